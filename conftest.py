@@ -1,0 +1,14 @@
+"""Names every doctest can use: ``np``, ``fa`` and ``paper_manipulator``."""
+
+import matplotlib
+import numpy as np
+import pytest
+
+matplotlib.use("Agg")
+
+import flexarm as fa  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def _doctest_names(doctest_namespace):
+    doctest_namespace.update(np=np, fa=fa, paper_manipulator=fa.paper_manipulator)

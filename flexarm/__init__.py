@@ -1,0 +1,39 @@
+"""flexarm: modal analysis of planar manipulators with flexible arms.
+
+Reproduces and extends *Comparison of the Dynamic Behavior of a Manipulator with Two Flexible
+Arms*: 2-D beam finite elements with 3 DOF per node, consistent mass, and the free-vibration
+eigenproblem solved by the paper's Cholesky reduction (Eq. 16-24).
+
+>>> import flexarm as fa
+>>> result = fa.modal(fa.paper_manipulator(), nodes=21, n_modes=3)
+>>> result.omega.round(1).tolist()
+[39.3, 236.5, 683.6]
+"""
+
+from .assembly import apply_boundary_conditions, assemble, assemble_boolean, global_matrices
+from .elements import consistent_mass, rotation, stiffness
+from .mesh import Mesh, boolean_matrix, mesh_frame, mesh_model
+from .modal import METHODS, ModalResult, modal
+from .model import Arm, Frame, Manipulator, paper_manipulator, read_table1
+
+__all__ = [
+    "METHODS",
+    "Arm",
+    "Frame",
+    "Manipulator",
+    "Mesh",
+    "ModalResult",
+    "apply_boundary_conditions",
+    "assemble",
+    "assemble_boolean",
+    "boolean_matrix",
+    "consistent_mass",
+    "global_matrices",
+    "mesh_frame",
+    "mesh_model",
+    "modal",
+    "paper_manipulator",
+    "read_table1",
+    "rotation",
+    "stiffness",
+]

@@ -1,0 +1,81 @@
+"""Global stiffness and mass matrices (Eq. 4) and boundary conditions.
+
+Two assemblies give the same matrices: the paper's ``K_G = B^T K_des B`` with the Boolean
+matrix B and the block-diagonal unassembled ``K_des``, and a vectorized scatter-add of all
+element matrices at once through COO into CSR (no Python loop over elements).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from . import elements as el
+from .mesh import Mesh, boolean_matrix
+
+
+def element_matrices(mesh: Mesh, element: str = "euler-bernoulli"):
+    """Global-axis stiffness and mass of every element, each of shape (n_elements, 6, 6)."""
+    if element == "euler-bernoulli":
+        k = el.stiffness(mesh.E, mesh.area, mesh.inertia, mesh.length)
+        m = el.consistent_mass(mesh.rho, mesh.area, mesh.length)
+    elif element == "timoshenko":
+        G = mesh.E / (2.0 * (1.0 + mesh.poisson))
+        k = el.timoshenko_stiffness(mesh.E, G, mesh.area, mesh.inertia, mesh.length, mesh.kappa)
+        phi = el.shear_parameter(mesh.E, G, mesh.area, mesh.inertia, mesh.length, mesh.kappa)
+        m = el.timoshenko_mass(mesh.rho, mesh.area, mesh.inertia, mesh.length, phi)
+    else:
+        allowed = ", ".join(repr(e) for e in el.ELEMENTS)
+        raise ValueError(f"element must be one of {allowed}, got {element!r}")
+    return el.to_global(k, mesh.beta), el.to_global(m, mesh.beta)
+
+
+def assemble(mesh: Mesh, matrices: np.ndarray) -> sp.csr_matrix:
+    """Scatter-add (n_elements, 6, 6) element matrices into a sparse (n_dof, n_dof) matrix."""
+    dofs = mesh.element_dofs
+    rows = np.broadcast_to(dofs[:, :, None], matrices.shape).ravel()
+    cols = np.broadcast_to(dofs[:, None, :], matrices.shape).ravel()
+    shape = (mesh.n_dof, mesh.n_dof)
+    return sp.coo_matrix((matrices.ravel(), (rows, cols)), shape=shape).tocsr()
+
+
+def assemble_boolean(mesh: Mesh, matrices: np.ndarray) -> sp.csr_matrix:
+    """The paper's assembly, Eq. 4: ``B^T blockdiag(Ke^1 ... Ke^N) B``."""
+    B = boolean_matrix(mesh)
+    unassembled = sp.block_diag(list(matrices), format="csr")
+    return (B.T @ unassembled @ B).tocsr()
+
+
+def point_mass_matrix(mesh: Mesh) -> sp.dia_matrix:
+    """Diagonal mass matrix of the point masses and rotary inertias at the nodes."""
+    m, j = mesh.point_masses.T
+    return sp.diags(np.column_stack([m, m, j]).ravel())
+
+
+def global_matrices(mesh: Mesh, element: str = "euler-bernoulli", boolean: bool = False):
+    """Global K and M (sparse CSR, all DOF, supports not yet applied), payloads included."""
+    ke, me = element_matrices(mesh, element)
+    build = assemble_boolean if boolean else assemble
+    return build(mesh, ke), (build(mesh, me) + point_mass_matrix(mesh)).tocsr()
+
+
+def apply_boundary_conditions(K, M, mesh: Mesh):
+    """Remove the supported DOF: rows and columns of ``mesh.free_dofs`` only."""
+    free = mesh.free_dofs
+    return K[free][:, free], M[free][:, free]
+
+
+def rigid_translation(mesh: Mesh, direction) -> np.ndarray:
+    """The global DOF vector of a unit rigid translation along ``direction`` = (dx, dy)."""
+    r = np.zeros((mesh.n_nodes, 3))
+    r[:, :2] = direction
+    return r.ravel()
+
+
+def gravity_load(mesh: Mesh, M, g: float = 9.81) -> np.ndarray:
+    """Consistent nodal load of the structure's own weight, gravity along -Y.
+
+    Rigid translation is exact in the element's shape functions, so the consistent load of a
+    uniform acceleration field is ``f = M r`` with r the rigid translation ``(0, -g)``.
+    """
+    return M @ rigid_translation(mesh, (0.0, -g))

@@ -1,0 +1,123 @@
+"""Solvers of the free-vibration eigenproblem ``K q0 = omega^2 M q0`` (Eq. 14).
+
+Every solver takes the reduced (supported DOF removed) K and M, dense or sparse, and returns
+``(omega_squared, modes)``: the ``n_modes`` lowest eigenvalues in ascending order and the modes
+as the columns of an (n, n_modes) array, normalized so that ``modes.T @ M @ modes = I``.
+
+* :func:`solve_cholesky_reduction` -- the paper's method, Eq. 16-22 (and the shift of Eq. 24);
+* :func:`solve_eigh` -- LAPACK's dense generalized symmetric solver (``scipy.linalg.eigh``);
+* :func:`solve_sparse` -- shift-invert Lanczos (``scipy.sparse.linalg.eigsh``) for large meshes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+#: A Cholesky pivot below this fraction of the largest diagonal entry of K means K is singular.
+SINGULAR_PIVOT_RTOL = 1e-10
+#: The automatic shift of Eq. 24, as a fraction of trace(K) / trace(M) (about omega_max^2).
+AUTO_SHIFT_FRACTION = 1e-6
+
+
+class SingularStiffnessError(np.linalg.LinAlgError):
+    """K is singular (rigid-body motion is possible): use a shift (Eq. 24)."""
+
+
+def solve_cholesky_reduction(K, M, n_modes: int, shift: float = 0.0):
+    """The paper's Cholesky reduction (Eq. 16-22), of ``K + shift M`` with a shift (Eq. 24).
+
+    Factor ``K + alpha M = C C^T`` (the paper's ``L^T L`` with ``L = C^T``), form the symmetric
+    ``H = C^-1 M C^-T`` (Eq. 20), take its largest eigenvalues ``lambda = 1 / (omega^2 + alpha)``
+    (Eq. 22), and recover the modes from ``X = C^T q0`` (Eq. 21).
+
+    >>> K = np.array([[2.0, -1.0], [-1.0, 2.0]]); M = np.eye(2)
+    >>> w2, q = solve_cholesky_reduction(K, M, 2)
+    >>> np.round(w2, 12).tolist()
+    [1.0, 3.0]
+    """
+    A, M = _dense(K) + shift * _dense(M), _dense(M)
+    C = cholesky_factor(A)
+    H = la.solve_triangular(C, la.solve_triangular(C, M, lower=True).T, lower=True)
+    H = 0.5 * (H + H.T)
+    n = len(H)
+    lam, X = la.eigh(H, subset_by_index=[n - n_modes, n - 1])
+    lam, X = lam[::-1], X[:, ::-1]
+    modes = la.solve_triangular(C, X, lower=True, trans="T") / np.sqrt(lam)
+    return 1.0 / lam - shift, modes
+
+
+def cholesky_factor(A) -> np.ndarray:
+    """Lower Cholesky factor C of ``A = C C^T``; raise SingularStiffnessError if A is singular."""
+    try:
+        C = la.cholesky(A, lower=True)
+    except la.LinAlgError:
+        raise SingularStiffnessError(_SINGULAR_MESSAGE) from None
+    pivots = np.diag(C) ** 2
+    if pivots.min() <= SINGULAR_PIVOT_RTOL * np.abs(np.diag(A)).max():
+        raise SingularStiffnessError(_SINGULAR_MESSAGE)
+    return C
+
+
+def is_singular(K) -> bool:
+    """True if the (reduced) stiffness matrix K is singular: the structure can move rigidly."""
+    if sp.issparse(K):
+        lu = spla.splu(sp.csc_matrix(K))
+        d = np.abs(lu.U.diagonal())
+        return bool(d.min() <= SINGULAR_PIVOT_RTOL * np.abs(K.diagonal()).max())
+    try:
+        cholesky_factor(_dense(K))
+    except SingularStiffnessError:
+        return True
+    return False
+
+
+def auto_shift(K, M) -> float:
+    """A shift alpha for Eq. 24 of the order of the structure's low omega^2.
+
+    ``AUTO_SHIFT_FRACTION * trace(K) / trace(M)``: trace(K) / trace(M) is of the order of the
+    highest omega^2 of the mesh, so alpha sits well inside the spectrum, where ``K + alpha M`` is
+    positive definite and well conditioned, without costing the low modes their accuracy.
+    """
+    return AUTO_SHIFT_FRACTION * float(K.diagonal().sum() / M.diagonal().sum())
+
+
+def solve_eigh(K, M, n_modes: int):
+    """Dense generalized symmetric eigensolver, ``scipy.linalg.eigh(K, M)``.
+
+    >>> w2, q = solve_eigh(np.array([[2.0, -1.0], [-1.0, 2.0]]), np.eye(2), 1)
+    >>> round(float(w2[0]), 12)
+    1.0
+    """
+    w2, modes = la.eigh(_dense(K), _dense(M), subset_by_index=[0, n_modes - 1])
+    return w2, modes
+
+
+def solve_sparse(K, M, n_modes: int, shift: float = 0.0):
+    """Shift-invert Lanczos about ``sigma = -shift`` (``scipy.sparse.linalg.eigsh``).
+
+    The operator is ``(K + shift M)^-1 M``: with no shift, the paper's inverse formulation of
+    Eq. 17; with a shift, Eq. 24.
+    """
+    K, M = sp.csc_matrix(K), sp.csc_matrix(M)
+    n = K.shape[0]
+    if n_modes >= n - 1:  # ARPACK needs k < n - 1: small problems go dense
+        return solve_cholesky_reduction(K, M, n_modes, shift)
+    v0 = np.ones(n)  # a fixed start vector keeps the result deterministic
+    w2, modes = spla.eigsh(K, k=n_modes, M=M, sigma=-shift, which="LM", v0=v0, tol=0.0)
+    order = np.argsort(w2)
+    w2, modes = w2[order], modes[:, order]
+    norms = np.sqrt(np.einsum("ij,ij->j", modes, M @ modes))
+    return w2, modes / norms
+
+
+def _dense(A) -> np.ndarray:
+    return A.toarray() if sp.issparse(A) else np.asarray(A, dtype=float)
+
+
+_SINGULAR_MESSAGE = (
+    "K is singular (the supports leave rigid-body motion free); solve with a shift "
+    "alpha > 0 of the order of omega^2, (K + alpha M) q0 = (omega^2 + alpha) M q0 (Eq. 24)"
+)

@@ -1,0 +1,176 @@
+"""Matrices of the 2-D frame element with 3 DOF per node (u, v, theta), local DOF order
+``(u1, v1, theta1, u2, v2, theta2)``.
+
+All functions are vectorized: scalar arguments give one (6, 6) matrix, arrays of n values give
+an (n, 6, 6) stack. The paper's printed Eq. 2, 3 and 9 contain misprints (Ke[5, 1] printed
+``6L`` for ``6aL``; row 6 of Me lost entries; the second row of T is garbled); the functions
+here implement the correct symmetric matrices, which ``tests/test_elements.py`` derives again
+from the shape functions.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+ELEMENTS = ("euler-bernoulli", "timoshenko")
+
+_AXIAL = np.array([0, 3])
+_BENDING = np.array([1, 2, 4, 5])
+
+
+def stiffness(E, area, inertia, length):
+    """Local stiffness Ke of the Euler-Bernoulli frame element (Eq. 1-2).
+
+    With ``a = E I / L^3`` and ``b = E S / L``.
+
+    >>> k = stiffness(71e9, 0.0012, 9e-8, 0.25)
+    >>> bool(np.allclose(k, k.T)), k.shape
+    (True, (6, 6))
+    """
+    E, area, inertia, length = np.broadcast_arrays(*map(np.asarray, (E, area, inertia, length)))
+    a = E * inertia / length**3
+    b = E * area / length
+    L = length
+    k = _zeros(a.shape)
+    k[..., 0, 0] = k[..., 3, 3] = b
+    k[..., 0, 3] = k[..., 3, 0] = -b
+    bend = np.stack(
+        [
+            [12 * a, 6 * a * L, -12 * a, 6 * a * L],
+            [6 * a * L, 4 * a * L**2, -6 * a * L, 2 * a * L**2],
+            [-12 * a, -6 * a * L, 12 * a, -6 * a * L],
+            [6 * a * L, 2 * a * L**2, -6 * a * L, 4 * a * L**2],
+        ]
+    )
+    k[..., _BENDING[:, None], _BENDING[None, :]] = np.moveaxis(bend, (0, 1), (-2, -1))
+    return k
+
+
+def consistent_mass(rho, area, length):
+    """Local consistent mass Me of the Euler-Bernoulli frame element (Eq. 3).
+
+    ``rho S L / 420`` times the classical matrix of linear axial and Hermite cubic bending
+    shape functions.
+
+    >>> m = consistent_mass(2710.0, 0.0012, 1.0)
+    >>> round(float(m[[0, 3]][:, [0, 3]].sum()), 6)  # the element's mass, rho S L
+    3.252
+    """
+    rho, area, length = np.broadcast_arrays(*map(np.asarray, (rho, area, length)))
+    c = rho * area * length / 420.0
+    L = length
+    m = _zeros(c.shape)
+    m[..., 0, 0] = m[..., 3, 3] = 140 * c
+    m[..., 0, 3] = m[..., 3, 0] = 70 * c
+    bend = np.stack(
+        [
+            [156 * c, 22 * L * c, 54 * c, -13 * L * c],
+            [22 * L * c, 4 * L**2 * c, 13 * L * c, -3 * L**2 * c],
+            [54 * c, 13 * L * c, 156 * c, -22 * L * c],
+            [-13 * L * c, -3 * L**2 * c, -22 * L * c, 4 * L**2 * c],
+        ]
+    )
+    m[..., _BENDING[:, None], _BENDING[None, :]] = np.moveaxis(bend, (0, 1), (-2, -1))
+    return m
+
+
+def timoshenko_stiffness(E, G, area, inertia, length, shear_coefficient=5.0 / 6.0):
+    """Local stiffness of the Timoshenko frame element (shear-flexible bending).
+
+    Bending part ``E I / ((1 + phi) L^3)`` times the classical matrix with
+    ``phi = 12 E I / (kappa G S L^2)``; it equals :func:`stiffness` when ``phi -> 0``.
+    """
+    E, G, area, inertia, length, kappa = np.broadcast_arrays(
+        *map(np.asarray, (E, G, area, inertia, length, shear_coefficient))
+    )
+    phi = shear_parameter(E, G, area, inertia, length, kappa)
+    L = length
+    a = E * inertia / ((1 + phi) * L**3)
+    b = E * area / L
+    k = _zeros(a.shape)
+    k[..., 0, 0] = k[..., 3, 3] = b
+    k[..., 0, 3] = k[..., 3, 0] = -b
+    bend = np.stack(
+        [
+            [12 * a, 6 * a * L, -12 * a, 6 * a * L],
+            [6 * a * L, (4 + phi) * a * L**2, -6 * a * L, (2 - phi) * a * L**2],
+            [-12 * a, -6 * a * L, 12 * a, -6 * a * L],
+            [6 * a * L, (2 - phi) * a * L**2, -6 * a * L, (4 + phi) * a * L**2],
+        ]
+    )
+    k[..., _BENDING[:, None], _BENDING[None, :]] = np.moveaxis(bend, (0, 1), (-2, -1))
+    return k
+
+
+def timoshenko_mass(rho, area, inertia, length, phi):
+    """Local consistent mass of the Timoshenko element, rotary inertia included.
+
+    The translational and rotary parts of the interdependent-interpolation element
+    (Friedman and Kosmatka, 1993); with ``phi = 0`` and no rotary inertia it equals
+    :func:`consistent_mass`.
+    """
+    rho, area, inertia, length, p = np.broadcast_arrays(
+        *map(np.asarray, (rho, area, inertia, length, phi))
+    )
+    L = length
+    ct = rho * area * L / (1 + p) ** 2
+    t1 = 13 / 35 + 7 / 10 * p + p**2 / 3
+    t2 = (11 / 210 + 11 / 120 * p + p**2 / 24) * L
+    t3 = 9 / 70 + 3 / 10 * p + p**2 / 6
+    t4 = (13 / 420 + 3 / 40 * p + p**2 / 24) * L
+    t5 = (1 / 105 + p / 60 + p**2 / 120) * L**2
+    t6 = (1 / 140 + p / 60 + p**2 / 120) * L**2
+    trans = ct * np.stack(
+        [[t1, t2, t3, -t4], [t2, t5, t4, -t6], [t3, t4, t1, -t2], [-t4, -t6, -t2, t5]]
+    )
+    cr = rho * inertia / ((1 + p) ** 2 * L)
+    r1 = 6 / 5 + 0 * p
+    r2 = (1 / 10 - p / 2) * L
+    r3 = (2 / 15 + p / 6 + p**2 / 3) * L**2
+    r4 = (-1 / 30 - p / 6 + p**2 / 6) * L**2
+    rot = cr * np.stack(
+        [[r1, r2, -r1, r2], [r2, r3, -r2, r4], [-r1, -r2, r1, -r2], [r2, r4, -r2, r3]]
+    )
+    c = rho * area * L / 6.0
+    m = _zeros(c.shape)
+    m[..., 0, 0] = m[..., 3, 3] = 2 * c
+    m[..., 0, 3] = m[..., 3, 0] = c
+    m[..., _BENDING[:, None], _BENDING[None, :]] = np.moveaxis(trans + rot, (0, 1), (-2, -1))
+    return m
+
+
+def shear_parameter(E, G, area, inertia, length, shear_coefficient=5.0 / 6.0):
+    """Timoshenko's ``phi = 12 E I / (kappa G S L^2)``: the ratio of shear to bending
+    flexibility of an element; it vanishes as the beam gets slender."""
+    return 12.0 * E * inertia / (shear_coefficient * G * area * np.asarray(length) ** 2)
+
+
+def rotation(beta):
+    """Rotation T(beta) from global to local DOF of one element (Eq. 9, both nodes).
+
+    ``T3 = [[cos b, sin b, 0], [-sin b, cos b, 0], [0, 0, 1]]`` on each node, so that
+    ``q_local = T q_global`` and ``K_global = T^T K_local T``.
+
+    >>> t = rotation(np.pi / 6)
+    >>> bool(np.allclose(t @ t.T, np.eye(6)))
+    True
+    """
+    beta = np.asarray(beta, dtype=float)
+    c, s = np.cos(beta), np.sin(beta)
+    t = _zeros(beta.shape)
+    for o in (0, 3):
+        t[..., o, o] = t[..., o + 1, o + 1] = c
+        t[..., o, o + 1] = s
+        t[..., o + 1, o] = -s
+        t[..., o + 2, o + 2] = 1.0
+    return t
+
+
+def to_global(local, beta):
+    """Transform local element matrices to global axes: ``T^T A T`` (Eq. 9)."""
+    t = rotation(beta)
+    return np.swapaxes(t, -1, -2) @ local @ t
+
+
+def _zeros(shape):
+    return np.zeros((*shape, 6, 6))

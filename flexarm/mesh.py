@@ -1,0 +1,148 @@
+"""Meshing a :class:`~flexarm.model.Frame`: nodes, element connectivity, DOF numbering and the
+Boolean matrix B of Eq. 4.
+
+Node k carries the global DOF ``3k, 3k + 1, 3k + 2`` = (u, v, theta) in X-Y. Nodes are numbered
+in the order the members are walked, so a chain of arms is numbered from the base to the tip
+(the paper's "9 nodes" model is nodes 0..8).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from .model import Frame, Manipulator
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """A meshed frame. Arrays of per-element properties have one entry per element."""
+
+    coords: np.ndarray  # (n_nodes, 2) node positions (m)
+    connectivity: np.ndarray  # (n_elements, 2) start and end node of each element
+    E: np.ndarray
+    rho: np.ndarray
+    area: np.ndarray
+    inertia: np.ndarray
+    poisson: np.ndarray
+    kappa: np.ndarray
+    member: np.ndarray  # (n_elements,) index of the frame member each element belongs to
+    frame_nodes: np.ndarray  # (n_frame_nodes,) mesh node of each frame node
+    fixed: np.ndarray  # (n_dof,) bool, True where a support fixes the DOF
+    point_masses: np.ndarray  # (n_nodes, 2) lumped mass (kg) and rotary inertia (kg m^2)
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.coords)
+
+    @property
+    def n_elements(self) -> int:
+        return len(self.connectivity)
+
+    @property
+    def n_dof(self) -> int:
+        return 3 * self.n_nodes
+
+    @property
+    def free_dofs(self) -> np.ndarray:
+        """Indices of the DOF left free by the supports."""
+        return np.flatnonzero(~self.fixed)
+
+    @property
+    def element_dofs(self) -> np.ndarray:
+        """(n_elements, 6) global DOF of each element, in local order (u1 v1 t1 u2 v2 t2)."""
+        return (3 * self.connectivity[:, :, None] + np.arange(3)).reshape(-1, 6)
+
+    @property
+    def length(self) -> np.ndarray:
+        d = np.diff(self.coords[self.connectivity], axis=1)[:, 0]
+        return np.hypot(d[:, 0], d[:, 1])
+
+    @property
+    def beta(self) -> np.ndarray:
+        """Angle of each element with the X axis (rad)."""
+        d = np.diff(self.coords[self.connectivity], axis=1)[:, 0]
+        return np.arctan2(d[:, 1], d[:, 0])
+
+
+def mesh_frame(frame: Frame) -> Mesh:
+    """Divide every member of ``frame`` into its equal elements and number nodes and DOF."""
+    if not frame.members:
+        raise ValueError("the frame has no members: add at least one with Frame.add_member")
+    xy = np.asarray(frame.nodes, dtype=float)
+    mesh_id = np.full(len(xy), -1)
+    coords, conn, member_of = [], [], []
+
+    def node(frame_node):
+        if mesh_id[frame_node] < 0:
+            mesh_id[frame_node] = len(coords)
+            coords.append(xy[frame_node])
+        return mesh_id[frame_node]
+
+    for k, m in enumerate(frame.members):
+        first = node(m.start)
+        t = np.arange(1, m.elements)[:, None] / m.elements
+        interior = list(range(len(coords), len(coords) + m.elements - 1))
+        coords.extend((1 - t) * xy[m.start] + t * xy[m.end])
+        chain = [first, *interior, node(m.end)]
+        conn.extend(zip(chain[:-1], chain[1:], strict=True))
+        member_of.extend([k] * m.elements)
+
+    for lonely in np.flatnonzero(mesh_id < 0):  # nodes no member touches still get DOF
+        node(lonely)
+
+    member_of = np.array(member_of)
+
+    def prop(name):
+        return np.array([getattr(frame.members[k], name) for k in member_of], dtype=float)
+
+    n_nodes = len(coords)
+    fixed = np.zeros(3 * n_nodes, dtype=bool)
+    for fnode, dofs in frame.supports.items():
+        fixed[3 * mesh_id[fnode] : 3 * mesh_id[fnode] + 3] = dofs
+    masses = np.zeros((n_nodes, 2))
+    for fnode, (m, j) in frame.masses.items():
+        masses[mesh_id[fnode]] += (m, j)
+
+    return Mesh(
+        coords=np.array(coords, dtype=float),
+        connectivity=np.array(conn, dtype=int),
+        E=prop("E"),
+        rho=prop("rho"),
+        area=prop("area"),
+        inertia=prop("inertia"),
+        poisson=prop("poisson"),
+        kappa=prop("shear_coefficient"),
+        member=member_of,
+        frame_nodes=mesh_id.copy(),
+        fixed=fixed,
+        point_masses=masses,
+    )
+
+
+def mesh_model(model, elements_per_arm=None, nodes=None) -> Mesh:
+    """Mesh a :class:`Manipulator` (with ``elements_per_arm`` or ``nodes``) or a :class:`Frame`."""
+    if isinstance(model, Manipulator):
+        return mesh_frame(model.to_frame(model.elements_per_arm(elements_per_arm, nodes)))
+    if isinstance(model, Frame):
+        if elements_per_arm is not None or nodes is not None:
+            raise ValueError(
+                "nodes and elements_per_arm apply to a Manipulator; a Frame's members set "
+                "their own number of elements (Frame.add_member(..., elements=n))"
+            )
+        return mesh_frame(model)
+    raise TypeError(f"model must be a flexarm Manipulator or Frame, got {type(model).__name__}")
+
+
+def boolean_matrix(mesh: Mesh) -> sp.csr_matrix:
+    """The Boolean (localization) matrix B of Eq. 4, shape (6 n_elements, n_dof).
+
+    Row ``6e + a`` has a single 1 in the column of the global DOF that local DOF ``a`` of
+    element ``e`` is attached to, so that ``q_unassembled = B q``.
+    """
+    rows = np.arange(6 * mesh.n_elements)
+    cols = mesh.element_dofs.ravel()
+    data = np.ones(rows.size)
+    return sp.csr_matrix((data, (rows, cols)), shape=(rows.size, mesh.n_dof))

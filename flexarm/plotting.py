@@ -1,0 +1,87 @@
+"""The house style for figures: one place for sizes, fonts, colours, and a byte-stable save."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib as mpl
+import matplotlib.pyplot as plt
+import numpy as np
+
+from .shapes import deformed_shape, element_points, mode_scale
+
+STYLE = {
+    "figure.figsize": (6.4, 4.4),
+    "figure.dpi": 100,
+    "savefig.dpi": 110,
+    "font.size": 10,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "svg.hashsalt": "flexarm",
+}
+UNDEFORMED = "0.6"
+DEFORMED = "C0"
+NODES = "C3"
+
+
+def use_style() -> None:
+    """Apply the house style to matplotlib (call once at the top of a notebook)."""
+    mpl.rcParams.update(STYLE)
+
+
+def save_figure(fig, path, **kwargs) -> Path:
+    """Save ``fig`` without dates or software metadata, so that regenerating changes no byte."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fmt = path.suffix.lstrip(".").lower()
+    metadata = {
+        "png": {"Software": None},
+        "svg": {"Date": None, "Creator": None},
+        "pdf": {"CreationDate": None, "Producer": None, "Creator": None},
+    }.get(fmt)
+    fig.savefig(path, metadata=metadata, **kwargs)
+    return path
+
+
+def plot_mode(
+    result,
+    mode: int,
+    ax=None,
+    scale: float | None = None,
+    label: str | None = None,
+    color=DEFORMED,
+    undeformed: bool = True,
+    points: int = 21,
+):
+    """Draw mode ``mode`` (0-based) of a :class:`~flexarm.ModalResult` over the undeformed robot.
+
+    The shape is interpolated inside each element with its shape functions and magnified by
+    ``scale`` (default: largest nodal displacement = 15 % of the robot's size); returns the
+    axes and the scale used.
+    """
+    if ax is None:
+        _, ax = plt.subplots()
+    mesh, q = result.mesh, result.modes[:, mode]
+    scale = mode_scale(mesh, q) if scale is None else scale
+    if undeformed:
+        rest = element_points(mesh, 2)
+        ax.plot(
+            *_polyline(rest), color=UNDEFORMED, lw=3, solid_capstyle="round", label="undeformed"
+        )
+    shape = deformed_shape(mesh, q, scale, points)
+    ax.plot(*_polyline(shape), color=color, lw=1.8, label=label or f"mode {mode + 1}")
+    node_xy = mesh.coords + scale * q.reshape(-1, 3)[:, :2]
+    ax.plot(node_xy[:, 0], node_xy[:, 1], "o", color=color, ms=3.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("X (m)")
+    ax.set_ylabel("Y (m)")
+    return ax, scale
+
+
+def _polyline(stations: np.ndarray):
+    """x and y of element station arrays (n_el, points, 2), joined with NaN between elements."""
+    gap = np.full((len(stations), 1, 2), np.nan)
+    xy = np.concatenate([stations, gap], axis=1).reshape(-1, 2)
+    return xy[:, 0], xy[:, 1]

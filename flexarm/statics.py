@@ -1,0 +1,57 @@
+"""Static deflection of a manipulator under its own weight, and the end of the arm it moves."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from . import _validate as check
+from .assembly import apply_boundary_conditions, global_matrices, gravity_load
+from .eigen import SingularStiffnessError, is_singular
+from .mesh import mesh_model
+from .model import Manipulator
+from .shapes import end_of_arm_flexible
+
+
+def gravity_deflection(
+    model, elements_per_arm=None, nodes=None, g: float = 9.81, element: str = "euler-bernoulli"
+):
+    """Solve ``K q = f`` for the structure's own weight (and payload), gravity along -Y.
+
+    Returns ``(mesh, q)`` with q the full global DOF vector (zeros at supports). Needs a base
+    that carries the weight (clamped): a pinned or free robot has no static equilibrium.
+
+    >>> mesh, q = gravity_deflection(paper_manipulator(), nodes=9)
+    >>> bool(q[-2] < 0)  # the tip sags
+    True
+    """
+    g = check.finite("g", g, "m/s^2")
+    mesh = mesh_model(model, elements_per_arm, nodes)
+    K_full, M_full = global_matrices(mesh, element)
+    K, _ = apply_boundary_conditions(K_full, M_full, mesh)
+    if is_singular(K):
+        raise SingularStiffnessError(
+            "a static deflection needs supports that stop rigid-body motion: use base='clamped'"
+        )
+    f = gravity_load(mesh, M_full, g)[mesh.free_dofs]
+    q = np.zeros(mesh.n_dof)
+    q[mesh.free_dofs] = spla.spsolve(K.tocsc(), f)
+    return mesh, q
+
+
+def end_of_arm_under_gravity(
+    manipulator: Manipulator, theta1_deg, elements_per_arm=None, nodes=None, g: float = 9.81
+):
+    """Rigid and flexible (statically sagging) end-of-arm positions as theta1 goes round.
+
+    Returns two arrays of shape (n_angles, 2): the rigid positions (Eq. 7 with R = 0) and the
+    flexible ones ``r + R`` with R the gravity deflection at each angle.
+    """
+    theta1 = np.atleast_1d(np.asarray(theta1_deg, dtype=float))
+    rigid, flexible = [], []
+    for t in theta1:
+        robot = manipulator.with_angles((t, *manipulator.joint_angles_deg[1:]))
+        mesh, q = gravity_deflection(robot, elements_per_arm, nodes, g)
+        rigid.append(robot.joints[-1])
+        flexible.append(end_of_arm_flexible(robot, mesh, q))
+    return np.array(rigid), np.array(flexible)
