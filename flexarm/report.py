@@ -1,0 +1,65 @@
+"""Helpers for the notebooks and scripts: repository paths, versions, stable tables.
+
+Paths are resolved from the package's own location, so a notebook finds ``data/`` and
+``figures/`` whatever its working directory.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import platform
+from pathlib import Path
+
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = ROOT / "data"
+RESULTS = DATA / "results"
+REFERENCE = DATA / "reference"
+FIGURES = ROOT / "figures"
+
+#: Significant digits of numbers written to data/results: stable across BLAS builds.
+CSV_FLOAT_FORMAT = "%.7g"
+
+
+def versions(packages=("flexarm", "numpy", "scipy", "matplotlib", "pandas")) -> str:
+    """One line of package versions for a notebook's first code cell (its output not compared)."""
+    parts = [f"python {platform.python_version()}"]
+    for name in packages:
+        try:
+            parts.append(f"{name} {importlib.metadata.version(name)}")
+        except importlib.metadata.PackageNotFoundError:
+            parts.append(f"{name} (not installed)")
+    return ", ".join(parts)
+
+
+def write_table(df: pd.DataFrame, name: str, index: bool = True) -> Path:
+    """Write ``df`` to ``data/results/<name>.csv`` with a fixed number of significant digits."""
+    path = RESULTS / f"{name}.csv"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    df.to_csv(path, index=index, float_format=CSV_FLOAT_FORMAT, lineterminator="\n")
+    return path
+
+
+def write_markdown(df: pd.DataFrame, name: str, floatfmt: str = ".2f") -> Path:
+    """Write ``df`` as a Markdown table to ``data/results/<name>.md`` (for the README)."""
+    path = RESULTS / f"{name}.md"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(_markdown(df, floatfmt) + "\n")
+    return path
+
+
+def _markdown(df: pd.DataFrame, floatfmt: str) -> str:
+    """A pipe table without the optional ``tabulate`` dependency."""
+    df = df.reset_index()
+    cells = [[_fmt(v, floatfmt) for v in row] for row in df.itertuples(index=False)]
+    header = [str(c) for c in df.columns]
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join(" ---: " for _ in header) + "|"]
+    lines += ["| " + " | ".join(row) + " |" for row in cells]
+    return "\n".join(lines)
+
+
+def _fmt(value, floatfmt):
+    if isinstance(value, float):
+        return "" if value != value else format(value, floatfmt)
+    return str(value)
