@@ -19,7 +19,9 @@ from .mesh import Mesh, mesh_model
 FEM_METHODS = ("cholesky", "eigh", "sparse")
 #: Independent reference solutions, ``name -> "module:function"`` taking
 #: ``(mesh, n_modes, element)`` and returning ``(omega_squared, modes or None)``.
-REFERENCE_METHODS: dict[str, str] = {}
+REFERENCE_METHODS: dict[str, str] = {
+    "opensees": "flexarm.references.opensees:modal_opensees",
+}
 METHODS = FEM_METHODS + tuple(REFERENCE_METHODS)
 
 

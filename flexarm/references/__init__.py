@@ -1,0 +1,1 @@
+"""Independent reference solutions used to check flexarm: other codes, exact solutions."""

@@ -1,0 +1,173 @@
+"""OpenSeesPy as a peer finite-element code on flexarm's own mesh.
+
+The mesh (nodes, elements, supports, point masses) is handed to OpenSees unchanged: ``ndm=2,
+ndf=3``, one ``geomTransf Linear`` per element angle, ``elasticBeamColumn`` (Euler-Bernoulli)
+or ``ElasticTimoshenkoBeam`` with ``-mass rho*A -cMass``, ``fix`` at the supports and ``mass``
+for payloads. Both OpenSees elements build the same consistent mass as flexarm (read in
+OpenSees's ``ElasticBeam2d::getMass`` and ``ElasticTimoshenkoBeam2d::setUp``): the axial part
+is the consistent ``rho A L / 6 [[2, 1], [1, 2]]`` (140/70 of Eq. 3), the bending part the
+Hermite cubic one; without ``-cMass`` OpenSees would lump ``rho A L / 2`` on the translations
+only. The frequencies therefore agree with flexarm's to round-off; only the eigen solver
+differs (LAPACK's dense ``dggev`` through ``eigen -fullGenLapack``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..elements import ELEMENTS
+
+#: The OpenSees eigen solver used by default: dense generalized LAPACK. It returns all
+#: eigenvalues of (K, M) without factorizing K, so a singular K (pinned or free base) is
+#: fine: its rigid-body modes come out as omega^2 ~ 0 (round-off, either sign).
+SOLVER = "-fullGenLapack"
+SOLVERS = ("-fullGenLapack", "-genBandArpack")
+MASSES = ("consistent", "lumped")
+
+_INSTALL_HINT = (
+    "OpenSeesPy is not importable: pip install openseespy (it needs the system BLAS/LAPACK: "
+    "apt-get install libblas3 liblapack3)"
+)
+
+
+def import_opensees():
+    """Import ``openseespy.opensees`` or raise ImportError with the install hint."""
+    try:
+        import openseespy.opensees as ops
+    except Exception as exc:  # a missing libblas raises OSError/RuntimeError, not ImportError
+        raise ImportError(f"{_INSTALL_HINT} ({type(exc).__name__}: {exc})") from exc
+    return ops
+
+
+def available() -> bool:
+    """True if OpenSeesPy can be imported here."""
+    try:
+        import_opensees()
+    except ImportError:
+        return False
+    return True
+
+
+def modal_opensees(mesh, n_modes, element="euler-bernoulli", solver=SOLVER, mass="consistent"):
+    """Lowest ``n_modes`` eigenvalues of ``mesh`` computed by OpenSees.
+
+    Parameters
+    ----------
+    mesh : flexarm.Mesh
+    n_modes : int
+    element : {"euler-bernoulli", "timoshenko"}
+        ``elasticBeamColumn`` or ``ElasticTimoshenkoBeam`` (shear area ``kappa A``,
+        ``G = E / (2 (1 + nu))``), both with consistent mass.
+    solver : {"-fullGenLapack", "-genBandArpack"}
+        OpenSees's eigen solver. ``-genBandArpack`` (shift-invert ARPACK on K) needs a
+        regular K and at most ``n_free - 1`` modes.
+    mass : {"consistent", "lumped"}
+        With or without ``-cMass``: OpenSees's lumped mass puts ``rho A L / 2`` on the two
+        translations of each end node and nothing on the rotations.
+
+    Returns
+    -------
+    omega_squared : ndarray, ascending
+    modes : ndarray (n_dof, n_modes)
+        OpenSees's eigenvectors in flexarm's global DOF order (zeros at supports), scaled to
+        ``q^T M q = 1`` with the matching mass matrix (flexarm's assembled consistent M, or the
+        lumped diagonal) -- a normalization only -- and signed so that the largest entry is
+        positive.
+
+    >>> from flexarm.mesh import mesh_model
+    >>> w2, _ = modal_opensees(mesh_model(paper_manipulator(), nodes=21), 3)
+    >>> np.sqrt(w2).round(1).tolist()
+    [39.3, 236.5, 683.6]
+    """
+    if element not in ELEMENTS:
+        allowed = ", ".join(repr(e) for e in ELEMENTS)
+        raise ValueError(f"element must be one of {allowed}, got {element!r}")
+    if solver not in SOLVERS:
+        allowed = ", ".join(repr(s) for s in SOLVERS)
+        raise ValueError(f"solver must be one of {allowed}, got {solver!r}")
+    if mass not in MASSES:
+        raise ValueError(f"mass must be 'consistent' or 'lumped', got {mass!r}")
+    n_free = len(mesh.free_dofs)
+    if not isinstance(n_modes, int | np.integer) or not 1 <= n_modes <= n_free:
+        raise ValueError(f"n_modes must be an integer in [1, {n_free}] here, got {n_modes!r}")
+    ops = import_opensees()
+    ops.wipe()
+    try:
+        build_model(ops, mesh, element, mass)
+        w2 = np.asarray(ops.eigen(solver, int(n_modes)), dtype=float)
+        if len(w2) != n_modes or not np.all(np.isfinite(w2)):
+            raise RuntimeError(
+                f"OpenSees eigen {solver} returned {len(w2)} eigenvalues for {n_modes} "
+                f"requested: {w2.tolist()}"
+            )
+        vectors = np.array(
+            [
+                [ops.nodeEigenvector(k + 1, mode + 1) for k in range(mesh.n_nodes)]
+                for mode in range(n_modes)
+            ],
+            dtype=float,
+        ).reshape(n_modes, -1)
+    finally:
+        ops.wipe()
+    order = np.argsort(w2, kind="stable")
+    return w2[order], _normalize(mesh, vectors[order].T, element, mass)
+
+
+def build_model(ops, mesh, element="euler-bernoulli", mass="consistent"):
+    """Define ``mesh`` in the (wiped) OpenSees domain ``ops``: tags are flexarm index + 1."""
+    ops.model("basic", "-ndm", 2, "-ndf", 3)
+    for k, (x, y) in enumerate(mesh.coords):
+        ops.node(k + 1, float(x), float(y))
+    for k, dofs in enumerate(mesh.fixed.reshape(-1, 3)):
+        if dofs.any():
+            ops.fix(k + 1, *(int(d) for d in dofs))
+    for k, (m, j) in enumerate(mesh.point_masses):
+        if m or j:
+            ops.mass(k + 1, float(m), float(m), float(j))
+    G = mesh.E / (2.0 * (1.0 + mesh.poisson))
+    for e, (i, j) in enumerate(mesh.connectivity):
+        ops.geomTransf("Linear", e + 1)
+        line_mass = ("-mass", float(mesh.rho[e] * mesh.area[e]))
+        line_mass += ("-cMass",) if mass == "consistent" else ()
+        if element == "euler-bernoulli":
+            args = (mesh.area[e], mesh.E[e], mesh.inertia[e])
+            ops.element(
+                "elasticBeamColumn",
+                e + 1,
+                int(i) + 1,
+                int(j) + 1,
+                *map(float, args),
+                e + 1,
+                *line_mass,
+            )
+        else:
+            args = (mesh.E[e], G[e], mesh.area[e], mesh.inertia[e], mesh.kappa[e] * mesh.area[e])
+            ops.element(
+                "ElasticTimoshenkoBeam",
+                e + 1,
+                int(i) + 1,
+                int(j) + 1,
+                *map(float, args),
+                e + 1,
+                *line_mass,
+            )
+
+
+def _normalize(mesh, modes, element, mass):
+    """Scale each column to unit modal mass and make its largest entry positive."""
+    from ..assembly import global_matrices, point_mass_matrix
+
+    modes = np.where(mesh.fixed[:, None], 0.0, modes)
+    if mass == "consistent":
+        _, M = global_matrices(mesh, element)
+    else:
+        half = 0.5 * mesh.rho * mesh.area * mesh.length
+        nodal = np.bincount(mesh.connectivity.ravel(), np.repeat(half, 2), mesh.n_nodes)
+        M = (
+            np.diag(np.column_stack([nodal, nodal, 0 * nodal]).ravel())
+            + point_mass_matrix(mesh).toarray()
+        )
+    modal_mass = np.einsum("ij,ij->j", modes, M @ modes)
+    modes = modes / np.sqrt(modal_mass)
+    idx = np.argmax(np.abs(modes), axis=0)
+    return modes * np.sign(modes[idx, np.arange(modes.shape[1])])
