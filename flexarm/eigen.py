@@ -64,7 +64,10 @@ def cholesky_factor(A) -> np.ndarray:
 def is_singular(K) -> bool:
     """True if the (reduced) stiffness matrix K is singular: the structure can move rigidly."""
     if sp.issparse(K):
-        lu = spla.splu(sp.csc_matrix(K))
+        try:
+            lu = spla.splu(sp.csc_matrix(K))
+        except RuntimeError:  # "Factor is exactly singular"
+            return True
         d = np.abs(lu.U.diagonal())
         return bool(d.min() <= SINGULAR_PIVOT_RTOL * np.abs(K.diagonal()).max())
     try:

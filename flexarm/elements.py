@@ -169,7 +169,8 @@ def rotation(beta):
 def to_global(local, beta):
     """Transform local element matrices to global axes: ``T^T A T`` (Eq. 9)."""
     t = rotation(beta)
-    return np.swapaxes(t, -1, -2) @ local @ t
+    g = np.swapaxes(t, -1, -2) @ local @ t
+    return 0.5 * (g + np.swapaxes(g, -1, -2))  # exactly symmetric, despite round-off
 
 
 def _zeros(shape):
