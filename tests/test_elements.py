@@ -113,7 +113,7 @@ def test_timoshenko_tends_to_euler_bernoulli_for_slender_elements():
 
 
 def test_printed_misprints_are_corrected():
-    """Eq. 2 prints Ke[5, 1] = 6L (not 6aL); Eq. 3 loses Me[5, 1] = -13L; both must be symmetric."""
+    """Eq. 2 prints Ke[5, 1] = 6L (not 6aL); Eq. 3 loses Me[5, 1] = -13L; both are symmetric."""
     K = el.stiffness(71e9, 0.0012, 9e-8, 0.25)
     M = el.consistent_mass(2710.0, 0.0012, 0.25)
     a, Lh = 71e9 * 9e-8 / 0.25**3, 0.25

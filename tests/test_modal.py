@@ -1,4 +1,4 @@
-"""modal(): closed-form cantilever, convergence, rigid-body modes, invariances, solver agreement."""
+"""modal(): closed-form cantilever, convergence, rigid modes, invariances, solver agreement."""
 
 import numpy as np
 import pytest
