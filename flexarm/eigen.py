@@ -38,15 +38,23 @@ def solve_cholesky_reduction(K, M, n_modes: int, shift: float = 0.0):
     >>> np.round(w2, 12).tolist()
     [1.0, 3.0]
     """
-    A, M = _dense(K) + shift * _dense(M), _dense(M)
-    C = cholesky_factor(A)
-    H = la.solve_triangular(C, la.solve_triangular(C, M, lower=True).T, lower=True)
-    H = 0.5 * (H + H.T)
+    C, H = cholesky_reduction(K, M, shift)
     n = len(H)
     lam, X = la.eigh(H, subset_by_index=[n - n_modes, n - 1])
     lam, X = lam[::-1], X[:, ::-1]
     modes = la.solve_triangular(C, X, lower=True, trans="T") / np.sqrt(lam)
     return 1.0 / lam - shift, modes
+
+
+def cholesky_reduction(K, M, shift: float = 0.0):
+    """The factor C of ``K + shift M = C C^T`` (Eq. 18) and ``H = C^-1 M C^-T`` (Eq. 20).
+
+    H is symmetric positive definite; its eigenvalues are ``1 / (omega^2 + shift)`` (Eq. 22).
+    """
+    M = _dense(M)
+    C = cholesky_factor(_dense(K) + shift * M)
+    H = la.solve_triangular(C, la.solve_triangular(C, M, lower=True).T, lower=True)
+    return C, 0.5 * (H + H.T)
 
 
 def cholesky_factor(A) -> np.ndarray:
