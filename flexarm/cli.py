@@ -13,6 +13,7 @@ import sys
 import numpy as np
 
 from .config import load_config
+from .dynamics_cli import add_simulate_command
 from .elements import ELEMENTS
 from .modal import METHODS, modal
 from .model import BASES, paper_manipulator
@@ -31,6 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="flexarm", description="Modal analysis of flexible manipulators.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     add_modal_command(sub)
+    add_simulate_command(sub)
     return parser
 
 
