@@ -21,7 +21,7 @@ reproduce: venv
 ## All tests: lint, unit/property tests with doctests, then the notebooks under nbval.
 test: venv lint
 	$(PY) -m pytest -q
-	$(PY) -m pytest -q --nbval --nbval-current-env --sanitize-with tests/nbval_sanitize.cfg notebooks
+	$(PY) -m pytest -q --nbval --nbval-current-env --nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
 
 lint: venv
 	$(PY) -m ruff check .

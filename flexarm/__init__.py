@@ -16,6 +16,18 @@ from .mesh import Mesh, boolean_matrix, mesh_frame, mesh_model
 from .modal import METHODS, ModalResult, modal
 from .model import Arm, Frame, Manipulator, paper_manipulator, read_table1
 
+_LAZY_SUBMODULES = ("plotting", "report", "statics", "symbolic")
+
+
+def __getattr__(name):
+    """Import the heavier submodules (matplotlib, sympy) only when first used."""
+    if name in _LAZY_SUBMODULES:
+        import importlib
+
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'flexarm' has no attribute {name!r}")
+
+
 __all__ = [
     "METHODS",
     "Arm",

@@ -10,6 +10,7 @@ import importlib.metadata
 import platform
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -63,3 +64,19 @@ def _fmt(value, floatfmt):
     if isinstance(value, float):
         return "" if value != value else format(value, floatfmt)
     return str(value)
+
+
+DOF_LABELS = ("u1", "v1", "θ1", "u2", "v2", "θ2")
+
+
+def matrix_table(matrix, labels=DOF_LABELS, digits: int = 6) -> pd.DataFrame:
+    """A matrix as a labelled table of strings with ``digits`` significant digits (stable in
+    print across BLAS builds; exact zeros shown as 0).
+
+    >>> matrix_table(np.eye(2) * 1e8 / 3, labels=("a", "b"), digits=3)
+              a         b
+    a  3.33e+07         0
+    b         0  3.33e+07
+    """
+    data = [[f"{float(v):.{digits}g}" if v else "0" for v in row] for row in np.asarray(matrix)]
+    return pd.DataFrame(data, index=list(labels), columns=list(labels))

@@ -22,8 +22,16 @@ def shape_functions():
     xi = x / L
     Nu = sp.Matrix([[1 - xi, 0, 0, xi, 0, 0]])
     Nv = sp.Matrix(
-        [[0, 1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3), 0, 3 * xi**2 - 2 * xi**3,
-          L * (xi**3 - xi**2)]]
+        [
+            [
+                0,
+                1 - 3 * xi**2 + 2 * xi**3,
+                L * (xi - 2 * xi**2 + xi**3),
+                0,
+                3 * xi**2 - 2 * xi**3,
+                L * (xi**3 - xi**2),
+            ]
+        ]
     )
     return Nu, Nv
 
