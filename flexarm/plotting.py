@@ -85,3 +85,31 @@ def _polyline(stations: np.ndarray):
     gap = np.full((len(stations), 1, 2), np.nan)
     xy = np.concatenate([stations, gap], axis=1).reshape(-1, 2)
     return xy[:, 0], xy[:, 1]
+
+
+def plot_mesh(mesh, ax=None, numbers: bool = True):
+    """Draw the elements and nodes of a mesh, with node numbers (0-based) if ``numbers``."""
+    if ax is None:
+        _, ax = plt.subplots()
+    ax.plot(*_polyline(element_points(mesh, 2)), color=UNDEFORMED, lw=3, solid_capstyle="round")
+    ax.plot(mesh.coords[:, 0], mesh.coords[:, 1], "o", color=NODES, ms=4)
+    if numbers:
+        for k, (x, y) in enumerate(mesh.coords):
+            ax.annotate(str(k), (x, y), textcoords="offset points", xytext=(4, -10), fontsize=8)
+    supported = np.flatnonzero(mesh.fixed.reshape(-1, 3).any(axis=1))
+    ax.plot(*mesh.coords[supported].T, "s", color="k", ms=8, label="support")
+    ax.set_aspect("equal")
+    ax.set_xlabel("X (m)")
+    ax.set_ylabel("Y (m)")
+    return ax
+
+
+def spy(matrix, ax=None, title: str = ""):
+    """Sparsity pattern of a (sparse or dense) matrix, with its shape and non-zero count."""
+    if ax is None:
+        _, ax = plt.subplots()
+    ax.spy(matrix, markersize=2.5, color=DEFORMED)
+    nnz = matrix.nnz if hasattr(matrix, "nnz") else int(np.count_nonzero(matrix))
+    ax.set_title(f"{title} {matrix.shape[0]}×{matrix.shape[1]}, {nnz} non-zeros".strip())
+    ax.grid(False)
+    return ax
