@@ -21,6 +21,7 @@ FEM_METHODS = ("cholesky", "eigh", "sparse")
 #: ``(mesh, n_modes, element)`` and returning ``(omega_squared, modes or None)``.
 REFERENCE_METHODS: dict[str, str] = {
     "opensees": "flexarm.references.opensees:modal_opensees",
+    "calculix": "flexarm.references.calculix:modal_calculix",
 }
 METHODS = FEM_METHODS + tuple(REFERENCE_METHODS)
 
