@@ -35,6 +35,7 @@ from functools import cached_property
 import numpy as np
 import pandas as pd
 import scipy.linalg as sla
+from scipy.signal import lfilter
 
 from . import _validate as check
 from .assembly import apply_boundary_conditions, rigid_translation
@@ -242,32 +243,44 @@ def damping_ratio(zeta) -> float:
     return z
 
 
+def transition(omega, zeta, tau) -> np.ndarray:
+    """Free-vibration transition matrices of ``eta'' + 2 zeta w eta' + w^2 eta = 0`` over times
+    ``tau``: ``(eta, eta')(tau) = Phi(tau) (eta, eta')(0)``, shape (n_tau, k, 2, 2).
+
+    ``Phi = e^{-zeta w tau} [[c + zeta w s / w_d, s / w_d], [-w^2 s / w_d, c - zeta w s / w_d]]``
+    with ``c, s = cos, sin(w_d tau)`` and ``w_d = w sqrt(1 - zeta^2)``.
+    """
+    w = np.atleast_1d(np.asarray(omega, dtype=float))
+    z = np.broadcast_to(np.asarray(zeta, dtype=float), w.shape)
+    tau = np.atleast_1d(np.asarray(tau, dtype=float))[:, None]
+    wd = w * np.sqrt(1 - z**2)
+    e = np.exp(-z * w * tau)
+    c, s = np.cos(wd * tau), np.sin(wd * tau)
+    Phi = np.empty((len(tau), len(w), 2, 2))
+    Phi[..., 0, 0] = e * (c + z * w / wd * s)
+    Phi[..., 0, 1] = e * s / wd
+    Phi[..., 1, 0] = -e * w**2 / wd * s
+    Phi[..., 1, 1] = e * (c - z * w / wd * s)
+    return Phi
+
+
 def oscillator_step(omega, zeta, dt):
     """Exact one-step matrices of ``eta'' + 2 zeta w eta' + w^2 eta = p``, p linear in a step.
 
     Returns ``(Phi, c0, c1)`` with shapes (k, 2, 2), (k, 2), (k, 2) such that
     ``x_{n+1} = Phi x_n + c0 p_n + c1 p_{n+1}`` for the state ``x = (eta, eta')``.
-    The homogeneous part is the closed-form transition of the underdamped oscillator; the forced
-    part follows from the particular solution ``(p_n + s tau) / w^2 - 2 zeta s / w^3`` of a
-    ramp ``p = p_n + s tau``: ``x_{n+1} = x_p(dt) + Phi (x_n - x_p(0))``.
+    The homogeneous part is :func:`transition`; the forced part follows from the particular
+    solution ``(p_n + s tau) / w^2 - 2 zeta s / w^3`` of a ramp ``p = p_n + s tau``:
+    ``x_{n+1} = x_p(dt) + Phi (x_n - x_p(0))``.
     """
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     z = np.broadcast_to(np.asarray(zeta, dtype=float), w.shape)
-    wd = w * np.sqrt(1 - z**2)
-    e = np.exp(-z * w * dt)
-    c, s = np.cos(wd * dt), np.sin(wd * dt)
-    Phi = np.empty((len(w), 2, 2))
-    Phi[:, 0, 0] = e * (c + z * w / wd * s)
-    Phi[:, 0, 1] = e * s / wd
-    Phi[:, 1, 0] = -e * w**2 / wd * s
-    Phi[:, 1, 1] = e * (c - z * w / wd * s)
-    eye = np.eye(2)
+    Phi = transition(w, z, dt)[0]
     # x_p(0) = P0 p_n + S0 s,  x_p(dt) = P0 p_n + S1 s,  s = (p_{n+1} - p_n) / dt
     P0 = np.stack([1 / w**2, np.zeros_like(w)], axis=-1)
     S0 = np.stack([-2 * z / w**3, 1 / w**2], axis=-1)
     S1 = S0 + np.stack([dt / w**2, np.zeros_like(w)], axis=-1)
-    I_minus = eye - Phi
-    cp = np.einsum("kij,kj->ki", I_minus, P0)  # coefficient of p_n
+    cp = np.einsum("kij,kj->ki", np.eye(2) - Phi, P0)  # coefficient of p_n
     cs = S1 - np.einsum("kij,kj->ki", Phi, S0)  # coefficient of s
     return Phi, cp - cs / dt, cs / dt
 
@@ -290,6 +303,14 @@ def integrate_modal(omega, zeta, dt, p, x0=None):
     -------
     eta, eta_dot : (n_t, k) arrays
 
+    Notes
+    -----
+    The recursion ``x_{n+1} = Phi x_n + c0 p_n + c1 p_{n+1}`` is run as a second-order digital
+    filter per mode (scipy.signal.lfilter): with ``y_n = x_n - c1 p_n``,
+    ``y_{n+1} = Phi y_n + b p_n`` (``b = Phi c1 + c0``), whose transfer function has the
+    denominator ``1 - tr(Phi) z^-1 + det(Phi) z^-2``; the initial state is propagated with
+    the closed-form ``Phi(n dt)``.
+
     >>> w = np.array([2.0]); p = np.full((101, 1), 4.0)  # a constant load, starting at rest
     >>> eta, _ = integrate_modal(w, 0.0, 0.01, p, x0=np.zeros((1, 2)))
     >>> bool(abs(eta[-1, 0] - (1.0 - np.cos(2.0))) < 1e-12)  # 1 - cos(w t) at t = 1
@@ -299,13 +320,21 @@ def integrate_modal(omega, zeta, dt, p, x0=None):
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     p = np.asarray(p, dtype=float).reshape(len(p), len(w))
     Phi, c0, c1 = oscillator_step(w, zeta, dt)
-    x = np.column_stack([p[0] / w**2, np.zeros_like(w)]) if x0 is None else np.array(x0, float)
-    out = np.empty((len(p), len(w), 2))
-    out[0] = x
-    for n in range(len(p) - 1):
-        x = np.einsum("kij,kj->ki", Phi, x) + c0 * p[n][:, None] + c1 * p[n + 1][:, None]
-        out[n + 1] = x
-    return out[..., 0], out[..., 1]
+    x0 = np.column_stack([p[0] / w**2, np.zeros_like(w)]) if x0 is None else np.array(x0, float)
+    b = np.einsum("kij,kj->ki", Phi, c1) + c0
+    y0 = x0 - c1 * p[0][:, None]
+    n_t = len(p)
+    y = np.einsum("nkij,kj->nki", transition(w, zeta, dt * np.arange(n_t)), y0)
+    trace = Phi[:, 0, 0] + Phi[:, 1, 1]
+    det = Phi[:, 0, 0] * Phi[:, 1, 1] - Phi[:, 0, 1] * Phi[:, 1, 0]
+    for k in range(len(w)):
+        den = [1.0, -trace[k], det[k]]
+        num_eta = [0.0, b[k, 0], Phi[k, 0, 1] * b[k, 1] - Phi[k, 1, 1] * b[k, 0]]
+        num_vel = [0.0, b[k, 1], Phi[k, 1, 0] * b[k, 0] - Phi[k, 0, 0] * b[k, 1]]
+        y[:, k, 0] += lfilter(num_eta, den, p[:, k])
+        y[:, k, 1] += lfilter(num_vel, den, p[:, k])
+    x = y + c1[None] * p[:, :, None]
+    return x[..., 0], x[..., 1]
 
 
 def newmark(M, K, f, dt, u0, v0, C=None, beta: float = 0.25, gamma: float = 0.5):

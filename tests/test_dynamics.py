@@ -1,0 +1,318 @@
+"""The end of the arm in motion (Section VI, Figure 9) and input shaping at the first frequency.
+
+Checks against independent results: the static solver (slow turn), a direct Newmark integration
+of the full M, K system (all modes kept), closed-form oscillator and shaper results, energy
+conservation of free vibration, and the >= 90 % ZV reduction of the issue's "done" criterion.
+"""
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import flexarm as fa
+from flexarm import dynamics as dyn
+from flexarm.statics import gravity_deflection
+
+
+@pytest.fixture(scope="module")
+def robot():
+    """Table I robot with theta2 = -30 deg: a kinked arm, so no symmetry hides a sign error."""
+    return fa.paper_manipulator(joint_angles_deg=(0.0, -30.0))
+
+
+@pytest.fixture(scope="module")
+def arm9(robot):
+    return dyn.RotatingArm(robot, nodes=9)
+
+
+@pytest.fixture(scope="module")
+def paper_arm():
+    """Section VI: theta2 = 0, the 21-node model, all modes."""
+    return dyn.RotatingArm(fa.paper_manipulator(joint_angles_deg=(0.0, 0.0)), nodes=21)
+
+
+def tip_free_index(arm):
+    free = list(arm.mesh.free_dofs)
+    return [free.index(k) for k in arm.tip_dofs]
+
+
+# ----------------------------------------------------------------- quasi-static limit
+def test_very_slow_turn_reproduces_the_static_gravity_deflection(robot, arm9):
+    """T = 1e5 s: inertia loads ~ (2 pi / T)^2 and dynamic lag ~ (Omega / omega_1)^2 are < 1e-7,
+    so the nodal displacements must equal K u = f (statics.gravity_deflection) at each angle."""
+    T = 1e5
+    r = arm9.simulate(dyn.command_for("turn", T), dt=T / 720, settle=0.0)
+    q = r.displacements("fixed")
+    for i in range(0, len(r.t), 45):  # every 22.5 deg of the turn, ends included
+        theta1 = np.degrees(r.theta[i])
+        _, q_static = gravity_deflection(robot.with_angles((theta1, -30.0)), nodes=9)
+        rel = np.linalg.norm(q[i] - q_static) / np.linalg.norm(q_static)
+        assert rel < 1e-6, (theta1, rel)
+
+
+def test_a_fast_turn_is_not_quasi_static(robot, arm9):
+    """The same comparison fails by far for a 1 s turn (the test above can fail)."""
+    r = arm9.simulate(dyn.command_for("turn", 1.0))
+    i = np.searchsorted(r.t, 0.5)
+    _, q_static = gravity_deflection(robot.with_angles((np.degrees(r.theta[i]), -30.0)), nodes=9)
+    q = r.displacements("fixed")[i]
+    assert np.linalg.norm(q - q_static) / np.linalg.norm(q_static) > 0.1
+
+
+def test_start_at_rest_in_static_sag_and_rigid_path_is_a_circle(paper_arm):
+    r = paper_arm.simulate(dyn.command_for("turn", 2.0))
+    _, q_static = gravity_deflection(fa.paper_manipulator(joint_angles_deg=(0, 0)), nodes=21)
+    np.testing.assert_allclose(r.error[0], q_static[paper_arm.tip_dofs], rtol=1e-10, atol=1e-15)
+    np.testing.assert_allclose(np.linalg.norm(r.rigid, axis=1), 2.0, rtol=1e-12)
+    np.testing.assert_allclose(r.rigid[-1], r.rigid[0], atol=1e-12)
+    # cantilever of 2 m under its weight: tip sag q L^4 / (8 EI) (beam tables)
+    w = 2710 * 0.0012 * 9.81
+    assert r.error[0, 1] == pytest.approx(-w * 2.0**4 / (8 * 71e9 * 9e-8), rel=1e-9)
+
+
+# ------------------------------------------------------------- direct integration check
+@pytest.fixture(scope="module")
+def newmark_runs(robot):
+    """Newmark (average acceleration) on the full free-DOF M, K, C at dt, dt/2, dt/4, dt/8
+    against the modal solution with all modes at dt_ref = 1e-4 s; a fast 90 deg move, zeta 2 %."""
+    arm = dyn.RotatingArm(robot, nodes=9, damping=0.02)
+    command = dyn.command_for("rest-to-rest", 0.3, 90.0)
+    dt_ref, t_end = 1e-4, 0.6
+    ref = arm.simulate(command, dt=dt_ref, settle=t_end - 0.3)
+    tip = tip_free_index(arm)
+    errors = {}
+    for dt in (4e-3, 2e-3, 1e-3, 5e-4):
+        t = np.arange(round(t_end / dt) + 1) * dt
+        f = arm.physical_load(command, t)
+        u0 = np.linalg.solve(arm.K.toarray(), f[0])
+        u, _, _ = dyn.newmark(arm.M, arm.K, f, dt, u0, np.zeros_like(u0), C=arm.damping_matrix())
+        step = round(dt / dt_ref)
+        errors[dt] = np.abs(u[:, tip] - ref.tip_deflection[::step]).max()
+    return errors, np.abs(ref.tip_deflection - ref.static_final).max()
+
+
+def test_modal_solution_with_all_modes_matches_newmark(newmark_runs):
+    errors, scale = newmark_runs
+    assert errors[5e-4] < 2e-3 * scale
+
+
+def test_newmark_converges_with_order_two(newmark_runs):
+    errors, _ = newmark_runs
+    e = np.array([errors[k] for k in sorted(errors, reverse=True)])
+    order = np.log2(e[:-1] / e[1:])
+    np.testing.assert_allclose(order, 2.0, atol=0.1)
+
+
+def test_undamped_free_vibration_after_a_move_conserves_energy(arm9):
+    r = arm9.simulate(dyn.command_for("rest-to-rest", 0.25, 60.0), settle=1.0)
+    energy = r.energy()[r.move_index :]
+    assert energy[0] > 1e-3  # a real vibration (J)
+    np.testing.assert_allclose(energy, energy[0], rtol=1e-10)
+
+
+def test_newmark_average_acceleration_conserves_free_vibration_energy(arm9):
+    rng = np.random.default_rng(1)
+    n = arm9.n_free
+    u0, v0 = rng.standard_normal(n) * 1e-3, rng.standard_normal(n) * 1e-2
+    u, v, _ = dyn.newmark(arm9.M, arm9.K, np.zeros((200, n)), 1e-3, u0, v0)
+    K, M = arm9.K.toarray(), arm9.M.toarray()
+    e = 0.5 * (np.einsum("ti,ij,tj->t", v, M, v) + np.einsum("ti,ij,tj->t", u, K, u))
+    np.testing.assert_allclose(e, e[0], rtol=1e-10)
+
+
+def test_damped_free_vibration_loses_energy_at_the_modal_rate(robot):
+    """Energy never grows and decays about like exp(-2 zeta omega_1 t) (mode 1 dominates)."""
+    zeta = 0.05
+    arm = dyn.RotatingArm(robot, nodes=9, damping=zeta)
+    r = arm.simulate(dyn.command_for("rest-to-rest", 0.25, 60.0), settle=1.0)
+    energy = r.energy()[r.move_index :]
+    assert np.all(np.diff(energy) <= 1e-12 * energy[0])
+    expected = np.exp(-2 * zeta * arm.omega1 * (r.t[-1] - r.move_end))
+    assert 0.5 * expected < energy[-1] / energy[0] < 2.0 * expected
+
+
+# ------------------------------------------------------------ modal truncation
+def test_modal_truncation_converges_in_k(paper_arm):
+    robot = fa.paper_manipulator(joint_angles_deg=(0.0, 0.0))
+    command = dyn.command_for("rest-to-rest", 1.0, 90.0)
+    ref = paper_arm.simulate(command)
+    errors = []
+    for k in (1, 2, 3, 6, 10, 20):
+        r = dyn.RotatingArm(robot, nodes=21, n_modes=k).simulate(command)
+        errors.append(np.abs(r.tip_deflection - ref.tip_deflection).max())
+    assert np.all(np.diff(errors) < 0)
+    assert errors[0] < 0.01 * np.abs(ref.tip_deflection).max()  # one mode is within 1 %
+
+
+def test_first_frequency_does_not_depend_on_theta1():
+    """Rotating the clamped robot rigidly changes nothing in the linear eigenproblem."""
+    w = [
+        fa.modal(fa.paper_manipulator(joint_angles_deg=(t, 0.0)), nodes=9, n_modes=1).omega[0]
+        for t in (0.0, 37.0, 90.0, 200.0)
+    ]
+    np.testing.assert_allclose(w, w[0], rtol=1e-10)
+
+
+# ------------------------------------------------------ the exact oscillator integrator
+@settings(max_examples=30, deadline=None)
+@given(
+    omega=st.floats(0.5, 50.0),
+    zeta=st.floats(0.0, 0.9),
+    dt=st.floats(1e-3, 0.5),
+)
+def test_oscillator_step_equals_the_matrix_exponential(omega, zeta, dt):
+    """Independent check: expm of the augmented system (eta, eta', p, p') over one step."""
+    A = np.zeros((4, 4))
+    A[0, 1], A[1, 0], A[1, 1], A[1, 2], A[2, 3] = 1, -(omega**2), -2 * zeta * omega, 1, 1
+    E = sla.expm(A * dt)
+    Phi, c0, c1 = dyn.oscillator_step(omega, zeta, dt)
+    np.testing.assert_allclose(Phi[0], E[:2, :2], rtol=1e-9, atol=1e-12)
+    # p linear: p_n -> column 2, slope (p_{n+1} - p_n) / dt -> column 3
+    np.testing.assert_allclose(c1[0], E[:2, 3] / dt, rtol=1e-7, atol=1e-12)
+    np.testing.assert_allclose(c0[0] + c1[0], E[:2, 2], rtol=1e-7, atol=1e-12)
+
+
+def test_filter_form_equals_the_step_by_step_recursion():
+    rng = np.random.default_rng(7)
+    w, zeta, dt = np.array([3.0, 40.0, 900.0, 2.0e5]), 0.03, 2e-3
+    p = rng.standard_normal((300, 4))
+    x = rng.standard_normal((4, 2))
+    eta, eta_dot = dyn.integrate_modal(w, zeta, dt, p, x0=x)
+    Phi, c0, c1 = dyn.oscillator_step(w, zeta, dt)
+    for n in range(len(p) - 1):
+        x = np.einsum("kij,kj->ki", Phi, x) + c0 * p[n][:, None] + c1 * p[n + 1][:, None]
+    np.testing.assert_allclose(eta[-1], x[:, 0], rtol=1e-9, atol=1e-12 * np.abs(x[:, 0]).max())
+    np.testing.assert_allclose(eta_dot[-1], x[:, 1], rtol=1e-9, atol=1e-12 * np.abs(x[:, 1]).max())
+
+
+@settings(max_examples=25, deadline=None)
+@given(omega=st.floats(5.0, 80.0), periods=st.floats(0.3, 8.0))
+def test_cycloidal_residual_closed_form(omega, periods):
+    """Integrate eta'' + w^2 eta = theta'' exactly; the free vibration after T has the amplitude
+    of :func:`cycloidal_residual` (Fourier transform of a one-cycle sine at w)."""
+    T = periods * 2 * np.pi / omega
+    move = dyn.Cycloidal(1.0, T)
+    n = 4000
+    t = np.linspace(0.0, T, n + 1)
+    eta, eta_dot = dyn.integrate_modal([omega], 0.0, T / n, move.accel(t)[:, None])
+    amplitude = np.hypot(eta[-1, 0], eta_dot[-1, 0] / omega)
+    expected = dyn.cycloidal_residual(omega, T)
+    peak = dyn.cycloidal_residual(omega, 2 * np.pi / omega * 2.5)  # scale of the curve
+    assert amplitude == pytest.approx(expected, abs=1e-5 * peak)
+
+
+def test_cycloidal_residual_vanishes_at_integer_periods_from_two():
+    w = 39.0
+    period = 2 * np.pi / w
+    zeros = dyn.cycloidal_residual(w, period * np.arange(2, 7))
+    assert np.all(zeros < 1e-12 * dyn.cycloidal_residual(w, 2.5 * period))
+    assert dyn.cycloidal_residual(w, period) > 0.1 * dyn.cycloidal_residual(w, 0.5 * period)
+
+
+# --------------------------------------------------------------------------- shapers
+@settings(max_examples=40, deadline=None)
+@given(omega=st.floats(0.1, 500.0), zeta=st.floats(0.0, 0.95))
+def test_shapers_sum_to_one_and_cancel_the_design_oscillator(omega, zeta):
+    for make in (dyn.zv_shaper, dyn.zvd_shaper):
+        s = make(omega, zeta)
+        assert s.amplitudes.sum() == pytest.approx(1.0, rel=1e-14)
+        assert np.all(s.amplitudes > 0) and np.all(np.diff(s.times) > 0)
+        assert dyn.shaper_residual(s, omega, zeta) < 1e-12
+    # ZVD: the residual is also flat in omega at the design point
+    s = dyn.zvd_shaper(omega, zeta)
+    h = 1e-4 * omega
+    slope = dyn.shaper_residual(s, omega + h, zeta) - dyn.shaper_residual(s, omega - h, zeta)
+    assert abs(slope / (2 * h)) * omega < 1e-6
+
+
+def test_undamped_zv_residual_is_cosine_of_the_frequency_error():
+    """Closed form for zeta = 0: V = |cos(pi w / (2 w_design))| (Singer & Seering)."""
+    w = np.linspace(5.0, 15.0, 11)
+    v = dyn.shaper_residual(dyn.zv_shaper(10.0), w)
+    np.testing.assert_allclose(v, np.abs(np.cos(np.pi * w / 20.0)), atol=1e-14)
+
+
+@settings(max_examples=15, deadline=None)
+@given(ratio=st.floats(0.6, 1.4), periods=st.floats(1.3, 6.0))
+def test_shaped_move_residual_is_shaper_residual_times_unshaped(ratio, periods):
+    """Linear superposition: an undamped oscillator driven by the shaped cycloidal acceleration
+    keeps V(w) of the unshaped residual, V from the closed form of :func:`shaper_residual`."""
+    w = 20.0
+    T = periods * 2 * np.pi / w
+    shaper = dyn.zv_shaper(ratio * w)
+    amplitudes = []
+    for command in (dyn.Cycloidal(1.0, T), dyn.ShapedCommand(dyn.Cycloidal(1.0, T), shaper)):
+        n = 3000
+        t = np.linspace(0.0, command.end_time, n + 1)
+        eta, eta_dot = dyn.integrate_modal([w], 0.0, t[1], command.accel(t)[:, None])
+        amplitudes.append(np.hypot(eta[-1, 0], eta_dot[-1, 0] / w))
+    expected = dyn.shaper_residual(shaper, w) * amplitudes[0]
+    scale = dyn.cycloidal_residual(w, 2.5 * 2 * np.pi / w)  # local maximum of the residual
+    assert amplitudes[1] == pytest.approx(expected, abs=1e-5 * scale)  # load sampling
+
+
+def test_damped_oscillator_shaped_move_has_no_residual():
+    w, zeta, T = 30.0, 0.08, 0.5
+    command = dyn.ShapedCommand(dyn.Cycloidal(1.0, T), dyn.zvd_shaper(w, zeta))
+    t = np.linspace(0.0, command.end_time, 5001)
+    unshaped_t = np.linspace(0.0, T, 5001)
+    eta, v = dyn.integrate_modal([w], zeta, t[1], command.accel(t)[:, None])
+    eta0, v0 = dyn.integrate_modal(
+        [w], zeta, unshaped_t[1], dyn.Cycloidal(1.0, T).accel(unshaped_t)[:, None]
+    )
+    # left: the O(dt^2) error of sampling the load (~2e-7 of the unshaped residual here)
+    assert np.hypot(eta[-1, 0], v[-1, 0] / w) < 1e-5 * np.hypot(eta0[-1, 0], v0[-1, 0] / w)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    angle=st.floats(-360.0, 360.0).filter(lambda a: abs(a) > 1e-3),
+    T=st.floats(0.05, 5.0),
+    omega=st.floats(5.0, 200.0),
+)
+def test_shaped_command_is_monotone_and_ends_at_the_target(angle, T, omega):
+    move = dyn.command_for("rest-to-rest", T, angle)
+    shaped = dyn.ShapedCommand(move, dyn.zvd_shaper(omega))
+    t = np.linspace(0.0, shaped.end_time, 400)
+    theta = shaped.theta(t) * np.sign(angle)
+    assert np.all(np.diff(theta) >= -1e-12)
+    assert shaped.theta(shaped.end_time) == pytest.approx(np.radians(angle), rel=1e-12)
+    assert shaped.rate(shaped.end_time + 1e-9) == 0.0
+
+
+# ----------------------------------------------------------- the issue's done criterion
+def test_zv_shaping_cuts_the_paper_robots_residual_vibration_by_90_percent(paper_arm):
+    """90 deg rest-to-rest in T = 1 s (6.1 periods of mode 1, between the zeros at 6 and 7)."""
+    command = dyn.command_for("rest-to-rest", 1.0, 90.0)
+    plain = paper_arm.simulate(command)
+    shaped = paper_arm.simulate(dyn.shape(command, dyn.zv_shaper(paper_arm.omega1)))
+    assert plain.residual_amplitude > 1e-3  # substantial: more than 1 mm at the end of the arm
+    assert shaped.residual_amplitude < 0.1 * plain.residual_amplitude
+
+
+def test_a_wrong_design_frequency_loses_the_reduction(paper_arm):
+    command = dyn.command_for("rest-to-rest", 1.0, 90.0)
+    plain = paper_arm.simulate(command).residual_amplitude
+    off = paper_arm.simulate(dyn.shape(command, dyn.zv_shaper(0.6 * paper_arm.omega1)))
+    assert off.residual_amplitude > 0.3 * plain
+
+
+# ------------------------------------------------------------------------- validation
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"move_time": -1.0}, "move_time"),
+        ({"move_time": 0.0}, "move_time"),
+        ({"damping": 1.0}, "damping"),
+        ({"damping": -0.1}, "damping"),
+        ({"n_modes": 28}, "n_modes"),
+        ({"move": "spin"}, "move"),
+        ({"shaper": "zz"}, "shaper"),
+        ({"move": "turn", "angle_deg": 90.0}, "angle"),
+    ],
+)
+def test_bad_arguments_are_rejected_with_their_name(robot, kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        dyn.simulate(robot, nodes=5, **kwargs)

@@ -1,0 +1,70 @@
+"""``python -m flexarm simulate``: JSON and text output, and a one-line error for bad values."""
+
+import json
+
+import pytest
+
+from flexarm import dynamics as dyn
+from flexarm import paper_manipulator
+from flexarm.cli import main
+
+
+def run(capsys, *argv):
+    code = main(["simulate", *argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_json_matches_the_library(capsys):
+    code, out, err = run(capsys, "--time", "1.0", "--shaper", "zv", "--nodes", "9", "--json")
+    data = json.loads(out)
+    assert code == 0 and err == ""
+    assert set(data) == {"omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper"}
+    r = dyn.simulate(
+        paper_manipulator(joint_angles_deg=(0, 0)), move_time=1.0, shaper="zv", nodes=9
+    )
+    assert data["shaper"] == "zv"
+    assert data["omega1_rad_s"] == pytest.approx(r.arm.omega1, rel=1e-12)
+    assert data["peak_error_m"] == pytest.approx(r.peak_error, rel=1e-12)
+    assert data["residual_amplitude_m"] == pytest.approx(r.residual_amplitude, rel=1e-12)
+
+
+def test_zv_shaper_reduces_the_residual_through_the_cli(capsys):
+    values = {}
+    for shaper in ("none", "zv"):
+        code, out, _ = run(capsys, "--time", "1.0", "--angle", "90", "--shaper", shaper, "--json")
+        assert code == 0
+        values[shaper] = json.loads(out)["residual_amplitude_m"]
+    assert values["zv"] < 0.1 * values["none"]
+
+
+def test_text_output_of_a_turn(capsys):
+    code, out, _ = run(capsys, "--move", "turn", "--time", "2", "--nodes", "9", "--modes", "4")
+    assert code == 0
+    assert "turn" in out and "4 of 24 modes" in out and "9 nodes" in out
+    assert "omega1 = " in out and "peak end-of-arm error" in out and "residual" in out
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["--time", "-1"], "--time"),
+        (["--time", "0"], "--time"),
+        (["--time", "1", "--damping", "1"], "zeta"),
+        (["--time", "1", "--damping", "-0.2"], "zeta"),
+        (["--time", "1", "--nodes", "9", "--modes", "25"], "n_modes"),
+        (["--time", "1", "--modes", "0"], "--modes"),
+        (["--time", "1", "--move", "spin"], "--move"),
+        (["--time", "1", "--shaper", "zvdd"], "--shaper"),
+        (["--time", "1", "--nodes", "10"], "nodes"),
+        (["--time", "1", "--move", "turn", "--angle", "90"], "angle"),
+        (["--time", "1", "--design-omega", "-3"], "design_omega"),
+        (["--time", "abc"], "--time"),
+        ([], "--time"),
+    ],
+)
+def test_bad_values_give_one_line_and_exit_2(capsys, argv, needle):
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and out == ""
+    assert err.startswith("flexarm: error: ") and err.count("\n") == 1
+    assert needle in err
