@@ -1,0 +1,67 @@
+"""The paper's printed results (Table II) and flexarm's computation of the same table.
+
+The printed numbers are read from ``data/paper_table2.csv`` (transcribed once, with their
+source) and shown beside ours; they are never used as inputs.
+"""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from .modal import modal
+from .model import paper_manipulator
+from .report import DATA
+
+PAPER_TABLE2_CSV = DATA / "paper_table2.csv"
+PAPER_COLUMNS = {
+    "nodes_9_rad_s": "paper 9 nodes",
+    "nodes_21_rad_s": "paper 21 nodes",
+    "abaqus_rad_s": "paper Abaqus",
+}
+
+
+def read_paper_table2(path=PAPER_TABLE2_CSV) -> pd.DataFrame:
+    """Table II as printed (rad/s), indexed by mode, in the paper's order.
+
+    >>> read_paper_table2().loc[1].tolist()
+    [15.49, 15.15, 14.03]
+    """
+    df = pd.read_csv(path, index_col="mode")
+    return df[list(PAPER_COLUMNS)].rename(columns=PAPER_COLUMNS)
+
+
+def flexarm_table2(
+    robot=None, n_modes: int = 3, reference_elements: int = 200, references=("exact", "opensees")
+) -> pd.DataFrame:
+    """flexarm's Table II (rad/s): the 9- and 21-node models, a converged mesh of
+    ``reference_elements`` per arm, and the named reference methods on the 21-node mesh
+    ("exact" needs no mesh: it is the exact solution of the continuous frame)."""
+    robot = paper_manipulator() if robot is None else robot
+    columns = {
+        "flexarm 9 nodes": modal(robot, nodes=9, n_modes=n_modes).omega,
+        "flexarm 21 nodes": modal(robot, nodes=21, n_modes=n_modes).omega,
+        f"flexarm {reference_elements} el/arm": modal(
+            robot, elements_per_arm=reference_elements, n_modes=n_modes
+        ).omega,
+    }
+    for method in references:
+        columns[f"{method} (21 nodes)" if method != "exact" else "exact"] = modal(
+            robot, nodes=21, n_modes=n_modes, method=method
+        ).omega
+    return pd.DataFrame(columns, index=pd.RangeIndex(1, n_modes + 1, name="mode"))
+
+
+def calculix_columns(n_modes: int = 3) -> pd.DataFrame:
+    """The cached CalculiX in-plane frequencies of the paper's robot (data/reference/), our
+    stand-in for the paper's "Abaqus Software" column: 21-node mesh and the fine mesh."""
+    from .references.calculix import paper_results
+
+    df = paper_results(recompute=False)
+    planar = df[df.planar & (df.kind == "in-plane")]
+    cols = {}
+    for run, label in (
+        ("21nodes_planar", "CalculiX (21 nodes)"),
+        ("fine_planar", "CalculiX fine"),
+    ):
+        cols[label] = planar[planar.run == run].omega_rad_s.to_numpy()[:n_modes]
+    return pd.DataFrame(cols, index=pd.RangeIndex(1, n_modes + 1, name="mode"))
