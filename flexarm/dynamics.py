@@ -495,6 +495,16 @@ class RotatingArm:
         Mq = self.M @ self.modes[self.mesh.free_dofs]
         return Mq @ np.diag(2 * self.zeta * self.omega) @ Mq.T
 
+    def single_mode_residual(self, move_time, angle_deg, mode: int = 0):
+        """Closed-form residual amplitude at the end of the arm of one mode, inertia load only.
+
+        The tangential load ``-alpha M r_rot`` drives mode j as ``eta'' + w^2 eta = -G alpha``
+        with ``G = phi_j^T M r_rot``; :func:`cycloidal_residual` gives its free vibration and
+        ``|phi_j(tip)|`` turns it into metres (weight and centripetal load left out).
+        """
+        gain = abs(self.modal_fields[mode, 2]) * np.linalg.norm(self.modes[self.tip_dofs, mode])
+        return gain * cycloidal_residual(self.omega[mode], move_time, np.radians(angle_deg))
+
     def default_dt(self, command) -> float:
         """``SAMPLES_PER_PERIOD`` samples per period of mode 1, and at least 200 per move."""
         return min(2 * np.pi / self.omega1 / SAMPLES_PER_PERIOD, command.end_time / 200)
@@ -695,3 +705,42 @@ def residual_sweep(arm: RotatingArm, move_times, angle_deg=90.0, shaper="none", 
         r = arm.simulate(command)
         rows.append((float(T), r.residual_amplitude, r.peak_error))
     return pd.DataFrame(rows, columns=["move_time_s", "residual_m", "peak_error_m"])
+
+
+def design_sensitivity(arm: RotatingArm, command: Cycloidal, shaper: str, ratios):
+    """Residual of ``command`` shaped by a ``shaper`` designed for ``ratio * omega_1`` (measured
+    by simulation), relative to the unshaped residual, for each ratio (DataFrame)."""
+    check.choice("shaper", shaper, SHAPERS[1:])
+    plain = arm.simulate(command).residual_amplitude
+    rows = []
+    for ratio in np.atleast_1d(ratios):
+        s = make_shaper(shaper, float(ratio) * arm.omega1, arm.zeta)
+        r = arm.simulate(shape(command, s)).residual_amplitude
+        rows.append((float(ratio), r, r / plain))
+    return pd.DataFrame(rows, columns=["design_ratio", "residual_m", "relative_residual"])
+
+
+def spectrum(t, x):
+    """One-sided amplitude spectrum of a uniformly sampled signal, mean removed, Hann window.
+
+    Returns ``(omega, amplitude)`` with omega in rad/s; a sine of amplitude A shows a peak of
+    about A (the window's coherent gain is divided out).
+
+    >>> t = np.arange(4000) * 1e-3  # 4 s: a 5 Hz sine falls on a frequency bin
+    >>> w, a = spectrum(t, 0.5 * np.sin(2 * np.pi * 5.0 * t))
+    >>> round(float(w[np.argmax(a)]), 4), round(float(a.max()), 3)
+    (31.4159, 0.5)
+    """
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    dt = t[1] - t[0]
+    window = np.hanning(len(x))
+    X = np.fft.rfft((x - x.mean()) * window)
+    amplitude = 2 * np.abs(X) / window.sum()
+    return 2 * np.pi * np.fft.rfftfreq(len(x), dt), amplitude
+
+
+def dominant_frequency(omega, amplitude, above: float = 0.0) -> float:
+    """The frequency (rad/s) of the largest spectral peak above ``above`` rad/s."""
+    keep = omega > above
+    return float(omega[keep][np.argmax(amplitude[keep])])

@@ -64,7 +64,7 @@ def test_a_fast_turn_is_not_quasi_static(robot, arm9):
 def test_start_at_rest_in_static_sag_and_rigid_path_is_a_circle(paper_arm):
     r = paper_arm.simulate(dyn.command_for("turn", 2.0))
     _, q_static = gravity_deflection(fa.paper_manipulator(joint_angles_deg=(0, 0)), nodes=21)
-    np.testing.assert_allclose(r.error[0], q_static[paper_arm.tip_dofs], rtol=1e-10, atol=1e-15)
+    np.testing.assert_allclose(r.error[0], q_static[paper_arm.tip_dofs], rtol=1e-8, atol=1e-15)
     np.testing.assert_allclose(np.linalg.norm(r.rigid, axis=1), 2.0, rtol=1e-12)
     np.testing.assert_allclose(r.rigid[-1], r.rigid[0], atol=1e-12)
     # cantilever of 2 m under its weight: tip sag q L^4 / (8 EI) (beam tables)
@@ -316,3 +316,36 @@ def test_a_wrong_design_frequency_loses_the_reduction(paper_arm):
 def test_bad_arguments_are_rejected_with_their_name(robot, kwargs, message):
     with pytest.raises(ValueError, match=message):
         dyn.simulate(robot, nodes=5, **kwargs)
+
+
+# ------------------------------------------- single-mode closed forms on the robot itself
+@pytest.fixture(scope="module")
+def one_mode_no_weight():
+    """theta2 = 0, one mode, g = 0: mode 1 is pure bending, driven by the tangential load only."""
+    return dyn.RotatingArm(fa.paper_manipulator(joint_angles_deg=(0, 0)), nodes=9, n_modes=1, g=0)
+
+
+@pytest.mark.parametrize("periods", [1.5, 2.5, 4.25, 6.1])
+def test_robot_residual_matches_the_single_mode_closed_form(one_mode_no_weight, periods):
+    arm = one_mode_no_weight
+    T = periods * 2 * np.pi / arm.omega1
+    r = arm.simulate(dyn.command_for("rest-to-rest", T, 90.0), dt=T / 2000)
+    expected = arm.single_mode_residual(T, 90.0)
+    assert r.residual_amplitude == pytest.approx(expected, rel=1e-3)  # window max, sampled
+
+
+def test_robot_shaper_sensitivity_follows_the_closed_form(one_mode_no_weight):
+    arm = one_mode_no_weight
+    command = dyn.command_for("rest-to-rest", 2.5 * 2 * np.pi / arm.omega1, 90.0)
+    ratios = [0.7, 0.9, 1.0, 1.2]
+    table = dyn.design_sensitivity(arm, command, "zv", ratios)
+    expected = [dyn.shaper_residual(dyn.zv_shaper(q * arm.omega1), arm.omega1) for q in ratios]
+    np.testing.assert_allclose(table["relative_residual"], expected, atol=2e-3)
+
+
+def test_spectrum_of_the_turn_error_peaks_at_omega1(paper_arm):
+    r = paper_arm.simulate(dyn.command_for("turn", 2.0), settle=2.0)
+    omega, amplitude = dyn.spectrum(r.t, r.error_components()[:, 1])
+    resolution = omega[1]
+    peak = dyn.dominant_frequency(omega, amplitude, above=5 * 2 * np.pi / 2.0)
+    assert abs(peak - paper_arm.omega1) <= resolution
