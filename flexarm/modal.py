@@ -22,6 +22,7 @@ FEM_METHODS = ("cholesky", "eigh", "sparse")
 REFERENCE_METHODS: dict[str, str] = {
     "opensees": "flexarm.references.opensees:modal_opensees",
     "calculix": "flexarm.references.calculix:modal_calculix",
+    "exact": "flexarm.references.exact:modal_exact",
 }
 METHODS = FEM_METHODS + tuple(REFERENCE_METHODS)
 

@@ -1,0 +1,499 @@
+"""Exact natural frequencies of a planar frame: dynamic stiffness and Wittrick-Williams.
+
+Every frame member is ONE exact member, whatever the mesh: the axial bar
+(``E A u'' = -rho A omega^2 u``) and the Bernoulli-Euler beam (``E I v'''' = rho A omega^2 v``)
+are solved in closed form, which gives the member's dynamic stiffness ``D(omega)``: the end
+forces of a harmonic motion of amplitude q, ``f = D(omega) q``, transcendental in omega. It is
+rotated to global axes with ``T(beta)`` (Eq. 9) and assembled over the frame nodes like the FEM
+(Eq. 4); point masses and rotary inertias add ``-omega^2 m`` on the diagonal, supports remove
+their DOF. Its natural frequencies are the roots of ``K(omega) q = 0``.
+
+They are found by the Wittrick-Williams algorithm (Wittrick and Williams, Q. J. Mech. Appl.
+Math. 24, 1971, 263-284): the number of natural frequencies below a trial omega is
+
+    J(omega) = J0(omega) + s{K(omega)},
+
+with ``s{K}`` the number of negative eigenvalues of the assembled ``K(omega)`` and ``J0`` the
+number of natural frequencies below omega of the members with both ends clamped (the modes the
+nodal DOF cannot see). Each frequency is bracketed by bisection on J, then converged with
+Brent's method on the eigenvalue of ``K(omega)`` that changes sign there. No root is missed or
+counted twice, multiple roots and roots at clamped-member frequencies included. Rigid-body
+modes (pinned or free base) are the null space of the static ``K(0)`` and come out as
+``omega = 0``.
+
+Euler-Bernoulli only: the FEM's Timoshenko element has no exact counterpart here.
+
+>>> w = exact_frequencies(paper_manipulator(), n_modes=3)
+>>> w.round(4).tolist()
+[39.2578, 236.5276, 683.5415]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import factorial
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .. import _validate as check
+from ..elements import to_global
+from ..mesh import Mesh, mesh_model
+from ..model import Manipulator
+
+#: Relative tolerance of the converged frequencies. The problem itself is conditioned to about
+#: ``eps * (E A / L) / (omega^2 m)``: a few 1e-12 for the first mode of the paper's robot.
+RTOL = 1e-13
+#: Below this lambda = beta L the bending functions use their power series (no cancellation).
+SERIES_BELOW = 1.5
+#: A scaled static stiffness eigenvalue below this fraction of the largest is a rigid-body mode.
+RIGID_RTOL = 1e-10
+#: Bisection on J stops and Brent's method takes over when the bracket is this narrow.
+BRENT_BRACKET = 1e-2
+
+#: Each frame member is modelled by this many exact pieces (see :func:`exact_frame`).
+SPLIT = 2
+
+_TERMS = 12
+_K = np.arange(_TERMS)
+_A = (-4.0) ** _K  # alternating coefficients of the products cos cosh, sin cosh, ...
+_F = np.array([1.0 / factorial(n) for n in range(4 * _TERMS + 8)])
+
+
+# --------------------------------------------------------------------------- one member
+
+
+def axial_dynamic_stiffness(E, rho, area, length, omega):
+    """Exact dynamic stiffness of the axial bar, shape (..., 2, 2) on (u1, u2).
+
+    With ``mu = omega L sqrt(rho / E)``: ``(E A / L) mu / sin(mu) [[cos mu, -1], [-1, cos mu]]``;
+    it tends to the static ``E A / L [[1, -1], [-1, 1]]`` as omega -> 0 and has poles at the
+    clamped-clamped bar frequencies ``mu = n pi``.
+
+    >>> d = axial_dynamic_stiffness(71e9, 2710.0, 0.0012, 1.0, 0.0)
+    >>> bool(np.allclose(d, 71e9 * 0.0012 * np.array([[1, -1], [-1, 1]])))
+    True
+    """
+    E, rho, area, length, omega = np.broadcast_arrays(
+        *map(np.asarray, (E, rho, area, length, omega))
+    )
+    mu = omega * length * np.sqrt(rho / E)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = 1.0 / np.sinc(mu / np.pi)  # mu / sin(mu), 1 at mu = 0
+    k = E * area / length
+    d = np.empty((*mu.shape, 2, 2))
+    d[..., 0, 0] = d[..., 1, 1] = k * ratio * np.cos(mu)
+    d[..., 0, 1] = d[..., 1, 0] = -k * ratio
+    return d
+
+
+def bending_dynamic_stiffness(E, rho, area, inertia, length, omega):
+    """Exact dynamic stiffness of the Bernoulli-Euler beam, shape (..., 4, 4) on (v1 t1 v2 t2).
+
+    With ``lambda = L (rho A omega^2 / (E I))^(1/4)``, ``c, s = cos, sin(lambda)``,
+    ``C, S = cosh, sinh(lambda)`` and ``Delta = 1 - c C`` (e.g. Banerjee, J. Sound Vib. 1997;
+    Howson, Comput. Struct. 1979), in the sign convention of Eq. 2::
+
+        F1 = EI/L^3 lambda^3 (s C + c S) / Delta     F2 = EI/L^2 lambda^2 s S / Delta
+        F3 = -EI/L^3 lambda^3 (s + S) / Delta        F4 = EI/L^2 lambda^2 (C - c) / Delta
+        F5 = EI/L lambda (s C - c S) / Delta         F6 = EI/L lambda (S - s) / Delta
+
+        D = [[F1, F2, F3, F4], [F2, F5, -F4, F6], [F3, -F4, F1, -F2], [F4, F6, -F2, F5]]
+
+    Small lambda uses the power series of the six functions (no cancellation in Delta), large
+    lambda their forms divided by cosh (no overflow). At omega = 0 this is the bending block of
+    Eq. 2 (12, 6L, 4L^2, 2L^2 times EI/L^3).
+
+    >>> d = bending_dynamic_stiffness(71e9, 2710.0, 0.0012, 9e-8, 1.0, 0.0)
+    >>> (d / (71e9 * 9e-8)).round(9)[0].tolist()
+    [12.0, 6.0, -12.0, 6.0]
+    """
+    E, rho, area, inertia, length, omega = np.broadcast_arrays(
+        *map(np.asarray, (E, rho, area, inertia, length, omega))
+    )
+    lam = length * np.sqrt(np.sqrt(rho * area * omega**2 / (E * inertia)))
+    flat = lam.ravel()
+    small = flat < SERIES_BELOW
+    f = np.empty((6, flat.size))
+    f[:, small] = _bending_series(flat[small])
+    f[:, ~small] = _bending_closed(flat[~small])
+    f = f.reshape(6, *lam.shape)
+    ei = E * inertia
+    F1, F3 = ei / length**3 * f[0], ei / length**3 * f[2]
+    F2, F4 = ei / length**2 * f[1], ei / length**2 * f[3]
+    F5, F6 = ei / length * f[4], ei / length * f[5]
+    rows = [[F1, F2, F3, F4], [F2, F5, -F4, F6], [F3, -F4, F1, -F2], [F4, F6, -F2, F5]]
+    return np.moveaxis(np.array(rows), (0, 1), (-2, -1))
+
+
+def _bending_series(lam):
+    """The six ``F * L^k / EI`` of :func:`bending_dynamic_stiffness` from power series.
+
+    In ``y = lambda^4``: ``1 - cC = lambda^4 4 sum (-4)^k y^k / (4k + 4)!``,
+    ``sC + cS = 2 lambda sum (-4)^k y^k / (4k + 1)!``, ``sS = lambda^2 2 sum (-4)^k y^k /
+    (4k + 2)!``, ``s + S = 2 lambda sum y^k / (4k + 1)!``, ``C - c = 2 lambda^2 sum y^k /
+    (4k + 2)!``, ``sC - cS = 4 lambda^3 sum (-4)^k y^k / (4k + 3)!``, ``S - s = 2 lambda^3 sum
+    y^k / (4k + 3)!``; the powers of lambda cancel in the ratios.
+    """
+    y = lam[..., None] ** 4
+    powers = y**_K
+    fac = lambda n: _F[4 * _K + n]  # noqa: E731  1 / (4k + n)!
+    d = 4.0 * (powers * _A * fac(4)).sum(-1)
+    p1 = 2.0 * (powers * _A * fac(1)).sum(-1)
+    p2 = 2.0 * (powers * _A * fac(2)).sum(-1)
+    p3 = 2.0 * (powers * fac(1)).sum(-1)
+    p4 = 2.0 * (powers * fac(2)).sum(-1)
+    p5 = 4.0 * (powers * _A * fac(3)).sum(-1)
+    p6 = 2.0 * (powers * fac(3)).sum(-1)
+    return np.array([p1, p2, -p3, p4, p5, p6]) / d
+
+
+def _bending_closed(lam):
+    """The six ``F * L^k / EI`` from the closed forms divided by cosh (t = tanh, e = sech)."""
+    s, c = np.sin(lam), np.cos(lam)
+    x = np.exp(-lam)
+    t = (1.0 - x * x) / (1.0 + x * x)
+    e = 2.0 * x / (1.0 + x * x)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        den = 1.0 / (e - c)  # (1 - c C) / C
+    return np.array(
+        [
+            lam**3 * (s + c * t) * den,
+            lam**2 * s * t * den,
+            -(lam**3) * (s * e + t) * den,
+            lam**2 * (1.0 - c * e) * den,
+            lam * (s - c * t) * den,
+            lam * (t - s * e) * den,
+        ]
+    )
+
+
+def member_dynamic_stiffness(E, rho, area, inertia, length, omega):
+    """Exact dynamic stiffness of the Euler-Bernoulli frame member in local axes, (..., 6, 6).
+
+    Local DOF order ``(u1, v1, theta1, u2, v2, theta2)`` as in Eq. 2; for small omega it is
+    ``Ke - omega^2 Me + O(omega^4)`` with the Ke, Me of Eq. 2-3.
+
+    >>> d = member_dynamic_stiffness(71e9, 2710.0, 0.0012, 9e-8, 1.0, 100.0)
+    >>> d.shape, bool(np.allclose(d, d.T))
+    ((6, 6), True)
+    """
+    a = axial_dynamic_stiffness(E, rho, area, length, omega)
+    b = bending_dynamic_stiffness(E, rho, area, inertia, length, omega)
+    d = np.zeros((*a.shape[:-2], 6, 6))
+    ax, bend = np.array([0, 3]), np.array([1, 2, 4, 5])
+    d[..., ax[:, None], ax[None, :]] = a
+    d[..., bend[:, None], bend[None, :]] = b
+    return d
+
+
+def clamped_axial_count(E, rho, length, omega):
+    """Number of natural frequencies of the clamped-clamped bar below omega.
+
+    Its frequencies are ``n pi sqrt(E / rho) / L`` (n = 1, 2, ...), so the count is
+    ``floor(mu / pi)`` with ``mu = omega L sqrt(rho / E)``.
+
+    >>> int(clamped_axial_count(71e9, 2710.0, 1.0, 2.0 * np.pi * np.sqrt(71e9 / 2710.0) + 1))
+    2
+    """
+    mu = np.asarray(omega) * np.asarray(length) * np.sqrt(np.asarray(rho) / np.asarray(E))
+    return np.floor(mu / np.pi).astype(int)
+
+
+def clamped_bending_count(E, rho, area, inertia, length, omega):
+    """Number of natural frequencies of the clamped-clamped Bernoulli-Euler beam below omega.
+
+    Williams and Wittrick (Int. J. Mech. Sci. 12, 1970, 781-791):
+    ``j = i - (1 - (-1)^i sgn(1 - cos(lambda) cosh(lambda))) / 2`` with ``i = floor(lambda /
+    pi)``; the roots of ``cos(lambda) cosh(lambda) = 1`` are 4.7300, 7.8532, 10.9956, ...
+
+    >>> [int(clamped_bending_count(1.0, 1.0, 1.0, 1.0, 1.0, x**2)) for x in (4.7, 4.8, 7.9)]
+    [0, 1, 2]
+    """
+    E, rho, area, inertia, length, omega = np.broadcast_arrays(
+        *map(np.asarray, (E, rho, area, inertia, length, omega))
+    )
+    lam = length * np.sqrt(np.sqrt(rho * area * omega**2 / (E * inertia)))
+    i = np.floor(lam / np.pi).astype(int)
+    # sign of 1 - c C, i.e. of sech(lambda) - cos(lambda); positive for small lambda
+    x = np.exp(-lam)
+    sign = np.where((lam < SERIES_BELOW) | (2.0 * x / (1.0 + x * x) - np.cos(lam) > 0), 1, -1)
+    return i - (1 - (1 - 2 * (i % 2)) * sign) // 2
+
+
+# --------------------------------------------------------------------------- the frame
+
+
+@dataclass(frozen=True, eq=False)
+class ExactFrame:
+    """The frame of a mesh with one exact member per frame member.
+
+    Nodes are the mesh nodes that end a member or belong to none; ``dofs`` (n_members, 6) are
+    the member DOF in the numbering of the free DOF (-1 where a support fixes the DOF).
+    """
+
+    E: np.ndarray
+    rho: np.ndarray
+    area: np.ndarray
+    inertia: np.ndarray
+    length: np.ndarray
+    beta: np.ndarray
+    dofs: np.ndarray
+    mass: np.ndarray  # (n_free,) point mass or rotary inertia on each free DOF
+    scale: np.ndarray  # (n_free,) 1 / sqrt(static diagonal): inertia-preserving scaling
+
+    @property
+    def n_free(self) -> int:
+        return len(self.mass)
+
+    @property
+    def n_members(self) -> int:
+        return len(self.length)
+
+    def stiffness(self, omega: float) -> np.ndarray:
+        """The assembled, scaled dynamic stiffness ``S K(omega) S`` of the free DOF (dense).
+
+        The constant positive diagonal scaling S changes no eigenvalue sign (Sylvester's law of
+        inertia) and balances translations against rotations.
+        """
+        local = member_dynamic_stiffness(
+            self.E, self.rho, self.area, self.inertia, self.length, omega
+        )
+        d = to_global(local, self.beta)
+        K = np.zeros((self.n_free + 1, self.n_free + 1))  # the last row/column collects fixed DOF
+        idx = np.where(self.dofs < 0, self.n_free, self.dofs)
+        np.add.at(K, (idx[:, :, None], idx[:, None, :]), d)
+        K = K[:-1, :-1]
+        K[np.diag_indices(self.n_free)] -= omega**2 * self.mass
+        return self.scale[:, None] * K * self.scale[None, :]
+
+    def clamped_count(self, omega: float) -> int:
+        """J0: natural frequencies below omega of all members with both ends clamped."""
+        axial = clamped_axial_count(self.E, self.rho, self.length, omega)
+        bending = clamped_bending_count(
+            self.E, self.rho, self.area, self.inertia, self.length, omega
+        )
+        return int(axial.sum() + bending.sum())
+
+    def eigenvalues(self, omega: float) -> np.ndarray:
+        """Ascending eigenvalues of the scaled ``K(omega)``."""
+        if self.n_free == 0:
+            return np.zeros(0)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            K = self.stiffness(omega)
+        if not np.isfinite(K).all():
+            raise FloatingPointError(f"omega = {omega!r} is a pole of the dynamic stiffness")
+        return np.linalg.eigvalsh(K)
+
+    def count(self, omega: float) -> int:
+        """Wittrick-Williams ``J(omega) = J0(omega) + s{K(omega)}``: frequencies below omega.
+
+        At a pole of K (a clamped-member frequency, where ``K`` is not finite) both terms are
+        taken at the next representable omega above it.
+        """
+        if omega <= 0.0:
+            return 0
+        while True:
+            try:
+                negative = int((self.eigenvalues(omega) < 0.0).sum())
+            except FloatingPointError:
+                omega = np.nextafter(omega, np.inf)
+                continue
+            return self.clamped_count(omega) + negative
+
+    def rigid_modes(self) -> int:
+        """Number of zero frequencies: the dimension of the null space of the static K(0)."""
+        if self.n_free == 0:
+            return 0
+        ev = np.linalg.eigvalsh(self.stiffness(0.0))
+        return int((ev <= RIGID_RTOL * max(ev.max(), 1.0)).sum())
+
+
+def exact_frame(mesh: Mesh, split: int = SPLIT) -> ExactFrame:
+    """Group the elements of ``mesh`` into its frame members; ``split`` exact pieces each.
+
+    Splitting changes no frequency (the dynamic stiffness is exact), but it keeps the poles of
+    K(omega) away from the frame's roots: the high modes of a member with a free or clamped
+    far end come exponentially close to the member's own clamped-clamped frequencies (the
+    cantilever's ``(n - 1/2) pi`` and the clamped beam's ``(n + 1/2) pi`` differ by about
+    ``2 sech(lambda)``), where the huge entries of K would drown the small eigenvalue that
+    counts the root; the halves' poles lie a quarter period away from them.
+    """
+    split = check.positive_int("split", split)
+    members = np.unique(mesh.member)
+    first, last = [], []
+    for k in members:
+        idx = np.flatnonzero(mesh.member == k)
+        chain = mesh.connectivity[idx]
+        if not np.array_equal(chain[1:, 0], chain[:-1, 1]):
+            raise ValueError(f"the elements of member {k} do not form a chain from end to end")
+        first.append(idx[0])
+        last.append(idx[-1])
+    first, last = np.array(first), np.array(last)
+    ends = np.column_stack([mesh.connectivity[first, 0], mesh.connectivity[last, 1]])
+    span = mesh.coords[ends[:, 1]] - mesh.coords[ends[:, 0]]  # from the frame nodes: the
+    # member's length and angle do not depend on how finely the mesh divides it
+    in_element = np.zeros(mesh.n_nodes, dtype=bool)
+    in_element[mesh.connectivity.ravel()] = True
+    keep = np.zeros(mesh.n_nodes, dtype=bool)
+    keep[ends.ravel()] = True
+    keep |= ~in_element
+    interior = np.flatnonzero(~keep)
+    fixed = mesh.fixed.reshape(-1, 3)
+    if fixed[interior].any() or mesh.point_masses[interior].any():
+        raise ValueError("supports and point masses must sit on frame nodes (member ends)")
+
+    kept_dofs = (3 * np.flatnonzero(keep)[:, None] + np.arange(3)).ravel()
+    free = ~mesh.fixed[kept_dofs]
+    n_node_free = int(free.sum())
+    number = np.full(mesh.n_dof, -1)
+    number[kept_dofs[free]] = np.arange(n_node_free)
+    end_dofs = number[3 * ends[:, :, None] + np.arange(3)]  # (n_members, 2, 3)
+    # split - 1 new free nodes inside every member, numbered after the frame nodes' DOF
+    n_m = len(members)
+    inner = n_node_free + 3 * np.arange(n_m * (split - 1)).reshape(n_m, split - 1, 1)
+    chain = np.concatenate([end_dofs[:, :1], inner + np.arange(3), end_dofs[:, 1:]], axis=1)
+    dofs = np.concatenate([chain[:, :-1], chain[:, 1:]], axis=2).reshape(-1, 6)
+    pm = mesh.point_masses
+    mass = np.column_stack([pm[:, 0], pm[:, 0], pm[:, 1]]).ravel()[kept_dofs[free]]
+    mass = np.concatenate([mass, np.zeros(3 * n_m * (split - 1))])
+
+    def each(a):
+        return np.repeat(a, split)
+
+    props = dict(
+        E=each(mesh.E[first]),
+        rho=each(mesh.rho[first]),
+        area=each(mesh.area[first]),
+        inertia=each(mesh.inertia[first]),
+        length=each(np.hypot(span[:, 0], span[:, 1]) / split),
+        beta=each(np.arctan2(span[:, 1], span[:, 0])),
+        dofs=dofs,
+        mass=mass,
+    )
+    unscaled = ExactFrame(**props, scale=np.ones(len(mass)))
+    diag = np.diag(unscaled.stiffness(0.0))
+    if ((diag <= 0.0) & (mass <= 0.0)).any():
+        raise ValueError("a free DOF has neither stiffness nor mass: the frame is degenerate")
+    scale = np.where(diag > 0.0, 1.0 / np.sqrt(np.where(diag > 0.0, diag, 1.0)), 1.0)
+    return ExactFrame(**props, scale=scale)
+
+
+# --------------------------------------------------------------------------- the roots
+
+
+def natural_frequencies(frame: ExactFrame, n_modes: int, rtol: float = RTOL) -> np.ndarray:
+    """The ``n_modes`` lowest exact natural frequencies (rad/s) of ``frame``, ascending.
+
+    Rigid-body modes are returned as 0; every other frequency is bracketed by bisection on the
+    Wittrick-Williams count J and converged with Brent's method to ``rtol``.
+    """
+    n_rigid = min(frame.rigid_modes(), n_modes)
+    samples = {0.0: n_rigid}  # omega -> J(omega); J(0+) = number of rigid-body modes
+
+    def J(w):
+        if w not in samples:
+            samples[w] = frame.count(w)
+        return samples[w]
+
+    hi = _start_omega(frame)
+    while J(hi) < n_modes:
+        hi *= 2.0
+    omega = np.zeros(n_modes)
+    for k in range(n_rigid + 1, n_modes + 1):
+        omega[k - 1] = _converge(frame, k, J, samples, rtol)
+    counts = [samples[w] for w in sorted(samples)]
+    if np.any(np.diff(counts) < 0):  # J must not decrease: round-off beat a sign count
+        raise FloatingPointError(
+            "the Wittrick-Williams count is not monotone in omega here (round-off near a pole "
+            "of K); try exact_frame(mesh, split=3)"
+        )
+    return omega
+
+
+def _start_omega(frame: ExactFrame) -> float:
+    """A first trial omega: a fraction of the lowest clamped-clamped bending frequency of the
+    members (a fraction that keeps it and its doublings off that pole)."""
+    lam1 = 0.6 * 4.730040744862704
+    w = (lam1 / frame.length) ** 2 * np.sqrt(frame.E * frame.inertia / (frame.rho * frame.area))
+    return float(w.min())
+
+
+def _converge(frame, k, J, samples, rtol):
+    """The k-th frequency (1-based): bisection on J, then Brent's method where it is safe."""
+    while True:
+        lo = max(w for w, j in samples.items() if j < k)
+        hi = min(w for w, j in samples.items() if j >= k)
+        if hi - lo <= rtol * hi:
+            return 0.5 * (lo + hi)
+        if hi - lo <= BRENT_BRACKET * hi:
+            j0 = frame.clamped_count(lo)
+            m = k - j0  # the m-th eigenvalue of K(omega) crosses zero at omega_k
+            if j0 == frame.clamped_count(hi) and 1 <= m <= frame.n_free:
+                root = _brent(frame, m, lo, hi, rtol)
+                if root is not None:
+                    return root
+        J(0.5 * (lo + hi))
+
+
+def _brent(frame, m, lo, hi, rtol):
+    """Root of the m-th eigenvalue of K(omega) in (lo, hi), or None if it has no sign change.
+
+    Between poles the eigenvalues of K(omega) decrease with omega (dK/d omega^2 is minus a
+    kinetic-energy matrix), so the sign change in the bracket is the k-th frequency.
+    """
+
+    def f(w):
+        return frame.eigenvalues(w)[m - 1]
+
+    f_lo, f_hi = f(lo), f(hi)
+    if not (f_lo > 0.0 > f_hi):
+        return None
+    return brentq(f, lo, hi, xtol=rtol * lo, rtol=max(rtol, 4 * np.finfo(float).eps), maxiter=200)
+
+
+# --------------------------------------------------------------------------- entry points
+
+
+def exact_frequencies(model, n_modes: int = 6, rtol: float = RTOL) -> np.ndarray:
+    """Exact Euler-Bernoulli natural frequencies (rad/s) of a Manipulator, Frame or Mesh.
+
+    >>> robot = paper_manipulator(base="free")
+    >>> w = exact_frequencies(robot, n_modes=4)
+    >>> w[:3].tolist(), bool(w[3] > 0)
+    ([0.0, 0.0, 0.0], True)
+    """
+    n_modes = check.positive_int("n_modes", n_modes)
+    return natural_frequencies(exact_frame(_mesh(model)), n_modes, rtol)
+
+
+def eigenvalue_count(model, omega: float) -> int:
+    """Wittrick-Williams J(omega): the number of natural frequencies strictly below omega.
+
+    >>> eigenvalue_count(paper_manipulator(), 40.0), eigenvalue_count(paper_manipulator(), 39.0)
+    (1, 0)
+    """
+    omega = check.non_negative("omega", omega, "rad/s")
+    return exact_frame(_mesh(model)).count(omega)
+
+
+def _mesh(model) -> Mesh:
+    """A Mesh as it is; a Manipulator with one element per arm; a Frame as its members say."""
+    if isinstance(model, Mesh):
+        return model
+    if isinstance(model, Manipulator):
+        return mesh_model(model, elements_per_arm=1)
+    return mesh_model(model)
+
+
+def modal_exact(mesh: Mesh, n_modes: int, element: str = "euler-bernoulli"):
+    """``REFERENCE_METHODS["exact"]``: exact omega^2 of the frame members of ``mesh``, no modes.
+
+    The mesh's subdivision of the members does not matter: each member is one exact member.
+    """
+    if element != "euler-bernoulli":
+        raise ValueError(
+            f"method 'exact' is the exact Euler-Bernoulli solution; element must be "
+            f"'euler-bernoulli', got {element!r} (compare Timoshenko with a fine FEM mesh)"
+        )
+    return exact_frequencies(mesh, n_modes) ** 2, None
