@@ -113,3 +113,49 @@ def spy(matrix, ax=None, title: str = ""):
     ax.set_title(f"{title} {matrix.shape[0]}×{matrix.shape[1]}, {nnz} non-zeros".strip())
     ax.grid(False)
     return ax
+
+
+def mode_figure(result, mode: int, scale: float | None = None, figsize=(6.4, 4.4)):
+    """A figure of mode ``mode`` (0-based) with omega, f and the magnification in its title."""
+    fig, ax = plt.subplots(figsize=figsize)
+    _, scale = plot_mode(result, mode, ax=ax, scale=scale)
+    w, f = result.omega[mode], result.hz[mode]
+    ax.set_title(
+        f"Mode {mode + 1}, {result.n_nodes} nodes: ω = {w:.2f} rad/s ({f:.2f} Hz)\n"
+        f"displacements × {scale:.3g} (mass-normalized mode)",
+        fontsize=10,
+    )
+    ax.legend(loc="best", fontsize=8)
+    return fig, ax, scale
+
+
+def animate_mode(result, mode: int, path, frames: int = 24, fps: int = 12, scale=None):
+    """Write an animated GIF of mode ``mode`` oscillating over the undeformed robot."""
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    mesh, q = result.mesh, result.modes[:, mode]
+    scale = mode_scale(mesh, q) if scale is None else scale
+    fig, ax = plt.subplots(figsize=(5, 4))
+    ax.plot(*_polyline(element_points(mesh, 2)), color=UNDEFORMED, lw=3)
+    (line,) = ax.plot([], [], color=DEFORMED, lw=1.8)
+    extent = deformed_shape(mesh, q, scale, 11).reshape(-1, 2)
+    lo = np.minimum(extent.min(axis=0), mesh.coords.min(axis=0)) - 0.1
+    hi = np.maximum(extent.max(axis=0), mesh.coords.max(axis=0)) + 0.1
+    extent = deformed_shape(mesh, -q, scale, 11).reshape(-1, 2)
+    lo, hi = np.minimum(lo, extent.min(axis=0) - 0.1), np.maximum(hi, extent.max(axis=0) + 0.1)
+    ax.set(
+        xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), aspect="equal", xlabel="X (m)", ylabel="Y (m)"
+    )
+    ax.set_title(f"Mode {mode + 1}: ω = {result.omega[mode]:.2f} rad/s (× {scale:.3g})")
+
+    def draw(k):
+        line.set_data(
+            *_polyline(deformed_shape(mesh, q, scale * np.sin(2 * np.pi * k / frames), 21))
+        )
+        return (line,)
+
+    anim = FuncAnimation(fig, draw, frames=frames, blit=True)
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    anim.save(path, writer=PillowWriter(fps=fps))
+    plt.close(fig)
+    return Path(path)

@@ -76,3 +76,15 @@ def end_of_arm_flexible(manipulator, mesh: Mesh, q: np.ndarray) -> np.ndarray:
     """End-of-arm position ``r + T^T R`` (Eq. 7-8) for a global displacement vector ``q``."""
     k = tip_node(mesh)
     return end_of_arm_rigid(manipulator) + q[3 * k : 3 * k + 2]
+
+
+def tip_displacement(mesh: Mesh, q: np.ndarray) -> np.ndarray:
+    """Global (u, v) of the end of the last arm in the displacement vector ``q``."""
+    k = tip_node(mesh)
+    return q[3 * k : 3 * k + 2]
+
+
+def aligned_sign(reference_tip: np.ndarray, mesh: Mesh, q: np.ndarray) -> np.ndarray:
+    """``q`` or ``-q``, whichever moves the tip in the direction of ``reference_tip``: a mode's
+    sign is arbitrary, so shapes from two meshes are compared after aligning it."""
+    return q if np.dot(tip_displacement(mesh, q), reference_tip) >= 0 else -q
