@@ -50,6 +50,8 @@ SHAPERS = ("none", "zv", "zvd")
 SAMPLES_PER_PERIOD = 64
 #: Default observation time after the move, in periods of the first mode.
 SETTLE_PERIODS = 4.0
+#: Below this ``omega dt`` the one-step matrices come from the matrix exponential.
+SMALL_STEP = 1.0
 
 
 # --------------------------------------------------------------------------- joint commands
@@ -271,7 +273,8 @@ def oscillator_step(omega, zeta, dt):
     ``x_{n+1} = Phi x_n + c0 p_n + c1 p_{n+1}`` for the state ``x = (eta, eta')``.
     The homogeneous part is :func:`transition`; the forced part follows from the particular
     solution ``(p_n + s tau) / w^2 - 2 zeta s / w^3`` of a ramp ``p = p_n + s tau``:
-    ``x_{n+1} = x_p(dt) + Phi (x_n - x_p(0))``.
+    ``x_{n+1} = x_p(dt) + Phi (x_n - x_p(0))``; for ``w dt < SMALL_STEP`` (where that form
+    loses digits) all three come from ``expm`` of the augmented 4x4 system instead.
     """
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     z = np.broadcast_to(np.asarray(zeta, dtype=float), w.shape)
@@ -282,7 +285,16 @@ def oscillator_step(omega, zeta, dt):
     S1 = S0 + np.stack([dt / w**2, np.zeros_like(w)], axis=-1)
     cp = np.einsum("kij,kj->ki", np.eye(2) - Phi, P0)  # coefficient of p_n
     cs = S1 - np.einsum("kij,kj->ki", Phi, S0)  # coefficient of s
-    return Phi, cp - cs / dt, cs / dt
+    c0, c1 = cp - cs / dt, cs / dt
+    # for w dt << 1 the closed form cancels O(1/w^3) terms down to O(dt^3): take those modes
+    # from the exponential of the augmented system (eta, eta', p, p'), accurate for small norms
+    for k in np.flatnonzero(w * dt < SMALL_STEP):
+        A = np.zeros((4, 4))
+        A[0, 1], A[1, 0], A[1, 1], A[1, 2], A[2, 3] = 1.0, -(w[k] ** 2), -2 * z[k] * w[k], 1.0, 1.0
+        E = sla.expm(A * dt)
+        Phi[k], c1[k] = E[:2, :2], E[:2, 3] / dt
+        c0[k] = E[:2, 2] - c1[k]
+    return Phi, c0, c1
 
 
 def integrate_modal(omega, zeta, dt, p, x0=None):

@@ -5,9 +5,9 @@ of the full M, K system (all modes kept), closed-form oscillator and shaper resu
 conservation of free vibration, and the >= 90 % ZV reduction of the issue's "done" criterion.
 """
 
+import mpmath
 import numpy as np
 import pytest
-import scipy.linalg as sla
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -156,22 +156,31 @@ def test_first_frequency_does_not_depend_on_theta1():
 
 
 # ------------------------------------------------------ the exact oscillator integrator
+def exact_step(omega, zeta, dt):
+    """Reference: exponential of the augmented system (eta, eta', p, p') in 40-digit mpmath."""
+    with mpmath.workdps(40):
+        w, z, h = mpmath.mpf(omega), mpmath.mpf(zeta), mpmath.mpf(dt)
+        A = mpmath.matrix(4, 4)
+        A[0, 1], A[1, 0], A[1, 1], A[1, 2], A[2, 3] = 1, -(w**2), -2 * z * w, 1, 1
+        E = mpmath.expm(A * h)
+        Phi = np.array([[float(E[i, j]) for j in range(2)] for i in range(2)])
+        c1 = np.array([float(E[i, 3] / h) for i in range(2)])
+        c0 = np.array([float(E[i, 2] - E[i, 3] / h) for i in range(2)])
+    return Phi, c0, c1
+
+
 @settings(max_examples=30, deadline=None)
 @given(
-    omega=st.floats(0.5, 50.0),
+    omega=st.floats(0.5, 300.0),
     zeta=st.floats(0.0, 0.9),
-    dt=st.floats(1e-3, 0.5),
+    dt=st.floats(1e-4, 0.5),
 )
-def test_oscillator_step_equals_the_matrix_exponential(omega, zeta, dt):
-    """Independent check: expm of the augmented system (eta, eta', p, p') over one step."""
-    A = np.zeros((4, 4))
-    A[0, 1], A[1, 0], A[1, 1], A[1, 2], A[2, 3] = 1, -(omega**2), -2 * zeta * omega, 1, 1
-    E = sla.expm(A * dt)
+def test_oscillator_step_equals_the_exact_exponential(omega, zeta, dt):
+    """One step against a 40-digit exponential, on both sides of SMALL_STEP (w dt = 1)."""
     Phi, c0, c1 = dyn.oscillator_step(omega, zeta, dt)
-    np.testing.assert_allclose(Phi[0], E[:2, :2], rtol=1e-9, atol=1e-12)
-    # p linear: p_n -> column 2, slope (p_{n+1} - p_n) / dt -> column 3
-    np.testing.assert_allclose(c1[0], E[:2, 3] / dt, rtol=1e-7, atol=1e-12)
-    np.testing.assert_allclose(c0[0] + c1[0], E[:2, 2], rtol=1e-7, atol=1e-12)
+    ref = exact_step(omega, zeta, dt)
+    for got, want in zip((Phi[0], c0[0], c1[0]), ref, strict=True):
+        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-13 * np.abs(want).max())
 
 
 def test_filter_form_equals_the_step_by_step_recursion():
