@@ -159,3 +159,16 @@ def animate_mode(result, mode: int, path, frames: int = 24, fps: int = 12, scale
     anim.save(path, writer=PillowWriter(fps=fps))
     plt.close(fig)
     return Path(path)
+
+
+def explorer_view(theta1=45.0, theta2=-15.0, nodes=21, mode=1, n_modes=6, base="clamped"):
+    """The explorer notebook's view: mode ``mode`` (1-based) of the Table I robot at the given
+    joint angles and mesh, and its frequency table. Returns ``(fig, table)``."""
+    from .modal import modal
+    from .model import paper_manipulator
+
+    robot = paper_manipulator(joint_angles_deg=(theta1, theta2), base=base)
+    result = modal(robot, nodes=nodes, n_modes=max(n_modes, mode))
+    fig, _, _ = mode_figure(result, mode - 1, figsize=(5.5, 4.2))
+    table = result.table().round(4)
+    return fig, table

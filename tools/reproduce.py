@@ -22,13 +22,20 @@ ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 
 
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+
+
 def clean(path: Path) -> None:
-    """Strip papermill's run-dependent metadata (times, durations) from a notebook."""
+    """Strip run-dependent data from a notebook: papermill's times and durations, and the
+    random model ids of ipywidgets (live widgets need a kernel anyway; their text stays)."""
     nb = nbformat.read(path, as_version=4)
     nb.metadata.pop("papermill", None)
+    nb.metadata.pop("widgets", None)
     for cell in nb.cells:
         cell.metadata.pop("papermill", None)
         cell.metadata.pop("execution", None)
+        for output in cell.get("outputs", []):
+            output.get("data", {}).pop(WIDGET_VIEW, None)
     nbformat.write(nb, path)
 
 
