@@ -145,3 +145,21 @@ def test_no_reading_reproduces_a_column_of_table2():
 def test_solve_rejects_unknown_options(kwargs, match):
     with pytest.raises(ValueError, match=match):
         rd.solve(mesh_model(fa.paper_manipulator(), nodes=9), **kwargs)
+
+
+def test_every_erratum_check_holds_for_flexarm():
+    table = rd.errata_table()
+    assert len(table) == len(rd.ERRATA) >= 12
+    assert set(table["flexarm corrected"]) == {True, "n/a"}
+    assert (table["flexarm corrected"] == "n/a").sum() == 1  # the equation numbering
+
+
+def test_erratum_checks_measure_the_printed_form_too():
+    """The Eq. 7 check would fail with T instead of T^T (nodes 1.41 m off), and Eq. 11
+    without M gives another first frequency (14.47 instead of 39.26 rad/s)."""
+    eq7 = rd.ERRATA[[e.key for e in rd.ERRATA].index("eq7")].check()
+    assert eq7["max |node - (r_1 + T R)| (m)"] == pytest.approx(np.sqrt(2))
+    eq11 = rd.check_erratum("eq11")
+    assert eq11["omega_1 of q'' + K q = 0 (rad/s)"] == "14.475"
+    with pytest.raises(ValueError, match="key must be one of"):
+        rd.check_erratum("eq99")
