@@ -43,11 +43,22 @@ class ModalResult:
     shift: float = 0.0
     K: object = field(default=None, repr=False)
     M: object = field(default=None, repr=False)
+    rigid_tol: float = 0.0
 
     @property
     def omega(self) -> np.ndarray:
-        """Angular frequencies (rad/s), ascending; rigid-body modes give 0, never NaN."""
-        return np.sqrt(np.clip(self.omega_squared, 0.0, None))
+        """Angular frequencies (rad/s), ascending; rigid-body modes give exactly 0, never NaN.
+
+        A mode whose ``|omega^2|`` is below ``rigid_tol`` (round-off level, see
+        :func:`rigid_tolerance`) is a rigid-body mode.
+        """
+        w2 = np.where(np.abs(self.omega_squared) <= self.rigid_tol, 0.0, self.omega_squared)
+        return np.sqrt(np.clip(w2, 0.0, None))
+
+    @property
+    def n_rigid(self) -> int:
+        """Number of rigid-body (zero-frequency) modes among the computed ones."""
+        return int(np.count_nonzero(self.omega == 0.0))
 
     @property
     def hz(self) -> np.ndarray:
@@ -165,7 +176,19 @@ def modal(
         w2, q = eigen.solve_sparse(K, M, n_modes, alpha)
     modes = np.zeros((mesh.n_dof, n_modes))
     modes[mesh.free_dofs] = _fix_signs(q)
-    return ModalResult(w2, modes, mesh, method, element, alpha, K_full, M_full)
+    return ModalResult(
+        w2, modes, mesh, method, element, alpha, K_full, M_full, rigid_tolerance(K, M)
+    )
+
+
+def rigid_tolerance(K, M) -> float:
+    """Round-off level of omega^2 (rad^2/s^2): ``1e-12 trace(K) / trace(M)``.
+
+    trace(K) / trace(M) is of the order of the mesh's highest omega^2; no double-precision
+    solver resolves an omega^2 twelve orders of magnitude below it, so a computed value this
+    small is a rigid-body mode (exactly 0 in exact arithmetic).
+    """
+    return 1e-12 * float(K.diagonal().sum() / M.diagonal().sum())
 
 
 def _shift_for(method, K, M, shift):

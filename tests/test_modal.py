@@ -65,7 +65,9 @@ def test_paper_configuration_frequencies():
 def test_rigid_body_modes(method, base, n_rigid):
     result = fa.modal(fa.paper_manipulator(base=base), nodes=21, n_modes=6, method=method)
     elastic = result.omega[n_rigid:]
-    assert np.all(result.omega[:n_rigid] < 1e-2)
+    assert result.n_rigid == n_rigid
+    assert np.all(result.omega[:n_rigid] == 0.0)
+    assert np.all(np.abs(result.omega_squared[:n_rigid]) < 1e-9 * result.omega_squared[-1])
     assert np.all(elastic > 10.0)
     assert np.all(np.isfinite(result.omega))
     assert (result.shift > 0) == (n_rigid > 0 and method != "eigh")
