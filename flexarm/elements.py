@@ -28,22 +28,7 @@ def stiffness(E, area, inertia, length):
     (True, (6, 6))
     """
     E, area, inertia, length = np.broadcast_arrays(*map(np.asarray, (E, area, inertia, length)))
-    a = E * inertia / length**3
-    b = E * area / length
-    L = length
-    k = _zeros(a.shape)
-    k[..., 0, 0] = k[..., 3, 3] = b
-    k[..., 0, 3] = k[..., 3, 0] = -b
-    bend = np.stack(
-        [
-            [12 * a, 6 * a * L, -12 * a, 6 * a * L],
-            [6 * a * L, 4 * a * L**2, -6 * a * L, 2 * a * L**2],
-            [-12 * a, -6 * a * L, 12 * a, -6 * a * L],
-            [6 * a * L, 2 * a * L**2, -6 * a * L, 4 * a * L**2],
-        ]
-    )
-    k[..., _BENDING[:, None], _BENDING[None, :]] = np.moveaxis(bend, (0, 1), (-2, -1))
-    return k
+    return _frame_stiffness(E * area / length, E * inertia / length**3, length, 0.0 * length)
 
 
 def consistent_mass(rho, area, length):
@@ -84,9 +69,13 @@ def timoshenko_stiffness(E, G, area, inertia, length, shear_coefficient=5.0 / 6.
         *map(np.asarray, (E, G, area, inertia, length, shear_coefficient))
     )
     phi = shear_parameter(E, G, area, inertia, length, kappa)
-    L = length
-    a = E * inertia / ((1 + phi) * L**3)
-    b = E * area / L
+    return _frame_stiffness(E * area / length, E * inertia / length**3, length, phi)
+
+
+def _frame_stiffness(b, a, L, phi):
+    """Axial ``b = E S / L`` and bending ``a = E I / L^3`` (Eq. 1) in the 6x6 local matrix of
+    Eq. 2, with Timoshenko's shear parameter ``phi`` (0 for Euler-Bernoulli)."""
+    a = a / (1 + phi)
     k = _zeros(a.shape)
     k[..., 0, 0] = k[..., 3, 3] = b
     k[..., 0, 3] = k[..., 3, 0] = -b
