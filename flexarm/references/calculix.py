@@ -401,3 +401,15 @@ def _boundary(mesh, n_nodes, planar):
     if planar:
         lines += ["NALL, 3, 3"]
     return ["*BOUNDARY", *lines] if lines else []
+
+
+def summary(results: pd.DataFrame, n_modes: int = 3) -> pd.DataFrame:
+    """The lowest ``n_modes`` in-plane and out-of-plane frequencies (rad/s) of every run of
+    :func:`paper_results`, one row per run and kind."""
+    rows = []
+    for (label, kind), df in results.groupby(["run", "kind"], sort=False):
+        omega = df.omega_rad_s.to_numpy()[:n_modes]
+        row = {"run": label, "kind": kind}
+        row |= {f"omega{k + 1}": omega[k] if k < len(omega) else np.nan for k in range(n_modes)}
+        rows.append(row)
+    return pd.DataFrame(rows).set_index(["run", "kind"])

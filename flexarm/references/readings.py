@@ -641,3 +641,34 @@ def _stable(value):
     if value != 0.0 and abs(value) < 1e-12:
         return "< 1e-12"
     return f"{value:.6g}"
+
+
+def nearest_values(table: pd.DataFrame) -> pd.DataFrame:
+    """For every number of the paper's Table II, the nearest single value any reading gave
+    (any mode, any mesh) in ``table`` (from :func:`table2_readings`), and how near it is."""
+    paper = read_paper_table2()
+    long = table.melt(id_vars=["reading", "nodes"], value_vars=["omega1", "omega2", "omega3"])
+    long = long[np.isfinite(long.value) & (long.value > 0)]
+    rows = []
+    for column in paper.columns:
+        for mode, target in paper[column].items():
+            gap = np.abs(np.log(long.value.to_numpy() / target))
+            k = int(np.argmin(gap))
+            hit = long.iloc[k]
+            row = {"paper column": column, "mode": mode, "paper": target}
+            row |= {"nearest value": hit.value, "reading": hit.reading, "nodes": hit.nodes}
+            row |= {"its mode": int(hit.variable[-1]), "rel": hit.value / target - 1}
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def coincidence_rate(table: pd.DataFrame, gap: float, low: float = 5.0, high: float = 20.0):
+    """Share of targets log-evenly spread over [low, high] rad/s (2001 of them, the range of
+    the paper's numbers) that have some value of ``table`` within ``|log ratio| <= gap``:
+    how often a near hit happens by chance alone, given how densely the readings cover
+    that range."""
+    values = table[["omega1", "omega2", "omega3"]].to_numpy().ravel()
+    values = values[np.isfinite(values) & (values > 0)]
+    targets = np.geomspace(low, high, 2001)
+    gaps = np.abs(np.log(values[None, :] / targets[:, None])).min(axis=1)
+    return float(np.mean(gaps <= gap))
