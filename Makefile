@@ -8,6 +8,7 @@ PY     := $(VENV)/bin/python
 venv: $(VENV)/.installed
 
 $(VENV)/.installed: environment.txt pyproject.toml
+	bash tools/system_deps.sh
 	$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "flexarm needs Python >= 3.11"'
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
