@@ -298,3 +298,11 @@ def test_missing_ccx_names_the_package(monkeypatch):
         cx.run("*HEADING\n")
     cached = cx.paper_results()  # without ccx: the cache, as stored
     assert len(cached) == len(cx.PAPER_RUNS) * cx.PAPER_MODES
+
+
+def test_summary_lists_the_lowest_modes_of_each_run_and_kind():
+    table = cx.summary(cx.paper_results(recompute=False), 3)
+    assert len(table) == 2 * len(cx.PAPER_RUNS)
+    first = table.loc[("21nodes", "in-plane")]
+    assert first.omega1 == pytest.approx(39.48, abs=0.01)
+    assert table.loc[("21nodes", "out-of-plane")].omega1 == pytest.approx(52.20, abs=0.01)

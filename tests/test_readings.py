@@ -163,3 +163,13 @@ def test_erratum_checks_measure_the_printed_form_too():
     assert eq11["omega_1 of q'' + K q = 0 (rad/s)"] == "14.475"
     with pytest.raises(ValueError, match="key must be one of"):
         rd.check_erratum("eq99")
+
+
+def test_nearest_values_and_the_chance_yardstick():
+    table = rd.table2_readings()
+    near = rd.nearest_values(table)
+    assert len(near) == 9  # three columns of three modes
+    assert np.all(np.isfinite(near.rel))
+    rates = [rd.coincidence_rate(table, g) for g in (0.0, 0.01, 0.05, 10.0)]
+    assert rates[0] < 1e-3 and rates[-1] == 1.0
+    assert rates == sorted(rates)
