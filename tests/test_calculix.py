@@ -128,7 +128,7 @@ def test_point_mass_becomes_a_mass_element_and_rotary_inertia_is_refused():
     [
         (dict(n_modes=0), "n_modes must be"),
         (dict(refine=0), "refine must be"),
-        (dict(element_type="B31"), "element_type must be one of"),
+        (dict(element_type="B33"), "element_type must be one of"),
     ],
 )
 def test_deck_arguments_are_validated(kwargs, match):
@@ -306,3 +306,24 @@ def test_summary_lists_the_lowest_modes_of_each_run_and_kind():
     first = table.loc[("21nodes", "in-plane")]
     assert first.omega1 == pytest.approx(39.48, abs=0.01)
     assert table.loc[("21nodes", "out-of-plane")].omega1 == pytest.approx(52.20, abs=0.01)
+
+
+def test_b31_deck_has_two_nodes_per_element_and_no_mid_nodes():
+    mesh = mesh_model(fa.paper_manipulator(), nodes=9)
+    deck = cx.write_deck(mesh, 4, refine=2, element_type="B31")
+    assert len(keyword_block(deck, "*NODE")) == mesh.n_nodes + mesh.n_elements
+    rows = [line.split(",") for line in keyword_block(deck, "*ELEMENT, TYPE=B31")]
+    assert len(rows) == 2 * mesh.n_elements and {len(r) for r in rows} == {3}
+
+
+@needs_ccx
+def test_linear_b31_beams_converge_to_the_same_in_plane_modes():
+    """B31 (expanded to C3D8I bricks), 20 elements per arm. Measured: 39.260, 236.62, 683.59
+    rad/s against flexarm's Timoshenko 39.251, 236.23, 681.48 (+0.02, +0.16, +0.31 %); at 40
+    per arm +0.003, +0.04, +0.12 %: B31 converges closer to beam theory than B32R (whose
+    4x-refined limit stays about 0.1 % above), so part of the B32R gap is its 3-D expansion,
+    not physics."""
+    robot = fa.paper_manipulator()
+    res = cx.run(cx.write_deck(mesh_model(robot, nodes=41), 6, planar=True, element_type="B31"))
+    rel = res.omega()[:3] / flexarm_reference(robot, 3) - 1
+    assert np.all((rel > 0) & (rel < 0.005))

@@ -51,7 +51,7 @@ from ..report import REFERENCE
 
 CCX = "ccx"
 INSTALL_HINT = "install CalculiX: apt-get install calculix-ccx (provides the ccx binary)"
-ELEMENT_TYPES = ("B32R", "B32")
+ELEMENT_TYPES = ("B32R", "B32", "B31")
 #: Seconds one ccx run may take before it is stopped.
 TIMEOUT = 300.0
 #: The paper's two meshes (9 and 21 flexarm nodes) are cached, with the fine reference mesh.
@@ -121,8 +121,9 @@ def write_deck(
         Fix uz at every node (no out-of-plane bending; see the module notes).
     refine : int
         Quadratic beam elements per flexarm element.
-    element_type : {"B32R", "B32"}
-        Expanded by CalculiX into C3D20R (reduced integration) or C3D20 bricks.
+    element_type : {"B32R", "B32", "B31"}
+        Quadratic beams expanded by CalculiX into C3D20R (reduced integration) or C3D20
+        bricks, or linear 2-node beams expanded into C3D8I (incompatible modes) bricks.
 
     >>> import flexarm as fa
     >>> deck = write_deck(fa.mesh_model(fa.paper_manipulator(), nodes=3), 4)
@@ -147,7 +148,7 @@ def write_deck(
             "boundary condition on a node with a MASS element; use planar=False and keep "
             "the modes labelled in-plane"
         )
-    coords, beams = _beam_nodes(mesh, int(refine))
+    coords, beams = _beam_nodes(mesh, int(refine), 2 if element_type == "B31" else 3)
     lines = ["*HEADING", f"{title}: {mesh.n_elements} flexarm elements x {refine} {element_type}"]
     lines.append("*NODE, NSET=NALL")
     lines += [f"{k + 1}, {x:.15g}, {y:.15g}, 0.0" for k, (x, y) in enumerate(coords)]
@@ -157,8 +158,8 @@ def write_deck(
         lines.append(f"*ELEMENT, TYPE={element_type}, ELSET=E{g + 1}")
         for e in elems:
             for s in range(refine):
-                a, m, b = beams[e, s]
-                lines.append(f"{e * refine + s + 1}, {a + 1}, {m + 1}, {b + 1}")
+                nodes = ", ".join(str(k + 1) for k in beams[e, s])
+                lines.append(f"{e * refine + s + 1}, {nodes}")
         h, w = rectangle(mesh.area[e0], mesh.inertia[e0])
         lines += [
             f"*BEAM SECTION, ELSET=E{g + 1}, MATERIAL=M{g + 1}, SECTION=RECT",
@@ -352,17 +353,19 @@ def ccx_version() -> str:
     return found[0] if found else out.strip()
 
 
-def _beam_nodes(mesh, refine):
-    """Coordinates of all beam nodes and the (a, mid, b) nodes of every B32 element, shape
-    (n_elements, refine, 3). flexarm node k keeps index k; new nodes follow."""
+def _beam_nodes(mesh, refine, per_element=3):
+    """Coordinates of all beam nodes and the nodes of every beam element, shape
+    (n_elements, refine, per_element): (a, mid, b) for B32, (a, b) for B31. flexarm node k
+    keeps index k; new nodes follow."""
     coords = [*mesh.coords]
-    beams = np.zeros((mesh.n_elements, refine, 3), dtype=int)
+    step = per_element - 1
+    beams = np.zeros((mesh.n_elements, refine, per_element), dtype=int)
     for e, (i, j) in enumerate(mesh.connectivity):
-        t = np.arange(1, 2 * refine) / (2 * refine)
+        t = np.arange(1, step * refine) / (step * refine)
         new = list(range(len(coords), len(coords) + len(t)))
         coords.extend((1 - t)[:, None] * mesh.coords[i] + t[:, None] * mesh.coords[j])
         chain = [int(i), *new, int(j)]
-        beams[e] = [chain[2 * s : 2 * s + 3] for s in range(refine)]
+        beams[e] = [chain[step * s : step * s + per_element] for s in range(refine)]
     return np.array(coords), beams
 
 
