@@ -42,7 +42,7 @@ from .assembly import apply_boundary_conditions, rigid_translation
 from .mesh import mesh_model
 from .modal import modal
 from .model import Manipulator
-from .shapes import tip_node
+from .shapes import deformed_shape, tip_node
 
 MOVES = ("turn", "rest-to-rest")
 SHAPERS = ("none", "zv", "zvd")
@@ -50,7 +50,7 @@ SHAPERS = ("none", "zv", "zvd")
 SAMPLES_PER_PERIOD = 64
 #: Default observation time after the move, in periods of the first mode.
 SETTLE_PERIODS = 4.0
-#: Below this ``omega dt`` the one-step matrices come from the matrix exponential.
+#: Below this ``omega dt`` the one-step matrices come from the augmented exponential.
 SMALL_STEP = 1.0
 
 
@@ -274,7 +274,8 @@ def oscillator_step(omega, zeta, dt):
     The homogeneous part is :func:`transition`; the forced part follows from the particular
     solution ``(p_n + s tau) / w^2 - 2 zeta s / w^3`` of a ramp ``p = p_n + s tau``:
     ``x_{n+1} = x_p(dt) + Phi (x_n - x_p(0))``; for ``w dt < SMALL_STEP`` (where that form
-    loses digits) all three come from ``expm`` of the augmented 4x4 system instead.
+    loses digits) all three come from the exponential of the augmented 4x4 system instead
+    (:func:`_augmented_exponential`).
     """
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     z = np.broadcast_to(np.asarray(zeta, dtype=float), w.shape)
@@ -288,13 +289,34 @@ def oscillator_step(omega, zeta, dt):
     c0, c1 = cp - cs / dt, cs / dt
     # for w dt << 1 the closed form cancels O(1/w^3) terms down to O(dt^3): take those modes
     # from the exponential of the augmented system (eta, eta', p, p'), accurate for small norms
-    for k in np.flatnonzero(w * dt < SMALL_STEP):
-        A = np.zeros((4, 4))
-        A[0, 1], A[1, 0], A[1, 1], A[1, 2], A[2, 3] = 1.0, -(w[k] ** 2), -2 * z[k] * w[k], 1.0, 1.0
-        E = sla.expm(A * dt)
-        Phi[k], c1[k] = E[:2, :2], E[:2, 3] / dt
-        c0[k] = E[:2, 2] - c1[k]
+    small = np.flatnonzero(w * dt < SMALL_STEP)
+    if len(small):
+        E = _augmented_exponential(w[small], z[small], dt)
+        Phi[small], c1[small] = E[:, :2, :2], E[:, :2, 3] / dt
+        c0[small] = E[:, :2, 2] - c1[small]
     return Phi, c0, c1
+
+
+def _augmented_exponential(w, z, dt, squarings: int = 2, terms: int = 18):
+    """``expm(A dt)`` of the augmented oscillator ``(eta, eta', p, p')`` for ``w dt < 1``, batched.
+
+    In the scaled state ``(w eta, eta', p / w, p' / w^2)`` the matrix is ``w B`` with
+    ``B = [[0, 1, 0, 0], [-1, -2 zeta, 1, 0], [0, 0, 0, 1], [0, 0, 0, 0]]`` (entries of order 1),
+    so a Taylor series with scaling and squaring of ``h B``, ``h = w dt < 1``, is accurate to
+    round-off; the result is scaled back, ``E_ij = G_ij S_j / S_i``.
+    """
+    m = len(w)
+    B = np.zeros((m, 4, 4))
+    B[:, 0, 1], B[:, 1, 0], B[:, 1, 1], B[:, 1, 2], B[:, 2, 3] = 1.0, -1.0, -2 * z, 1.0, 1.0
+    X = B * (w * dt / 2**squarings)[:, None, None]
+    G, term = np.broadcast_to(np.eye(4), X.shape).copy(), np.broadcast_to(np.eye(4), X.shape)
+    for n in range(1, terms + 1):
+        term = term @ X / n
+        G = G + term
+    for _ in range(squarings):
+        G = G @ G
+    S = np.stack([w, np.ones_like(w), 1 / w, 1 / w**2], axis=-1)  # x_scaled = S x
+    return G * S[:, None, :] / S[:, :, None]
 
 
 def integrate_modal(omega, zeta, dt, p, x0=None):
@@ -577,6 +599,13 @@ class Response:
         nodal[..., :2] = rotate(self.theta, nodal[..., :2])
         return nodal.reshape(len(self.t), -1)
 
+    def deformed_shape(self, index: int, scale: float = 1.0, points: int = 11) -> np.ndarray:
+        """Centre line of the robot at sample ``index`` in the fixed frame, elastic deflection
+        magnified by ``scale`` (0 gives the rigid robot), shape (n_elements, points, 2)."""
+        q = self.eta[index] @ self.arm.modes.T
+        body = deformed_shape(self.arm.mesh, q, scale, points)
+        return rotate(np.full(len(body), self.theta[index]), body)
+
     def velocities(self) -> np.ndarray:
         """Elastic nodal velocities in the body frame (n_t, n_dof)."""
         return self.eta_dot @ self.arm.modes.T
@@ -602,11 +631,13 @@ class Response:
         """Flexible end-of-arm position ``r + R(theta1) u_tip`` in the fixed frame, (n_t, 2)."""
         return self.rigid + self.error
 
-    def error_components(self) -> np.ndarray:
-        """Tip deflection along (radial) and across (tangential) the hub-to-tip line, (n_t, 2)."""
+    def error_components(self, about_final: bool = False) -> np.ndarray:
+        """Tip deflection along (radial) and across (tangential) the hub-to-tip line, (n_t, 2);
+        ``about_final=True`` subtracts the static sag at the final angle first."""
         e = self.arm.tip_body / np.linalg.norm(self.arm.tip_body)
         n = np.array([-e[1], e[0]])
-        return np.column_stack([self.tip_deflection @ e, self.tip_deflection @ n])
+        d = self.tip_deflection - (self.static_final if about_final else 0.0)
+        return np.column_stack([d @ e, d @ n])
 
     @property
     def peak_error(self) -> float:
@@ -756,3 +787,31 @@ def dominant_frequency(omega, amplitude, above: float = 0.0) -> float:
     """The frequency (rad/s) of the largest spectral peak above ``above`` rad/s."""
     keep = omega > above
     return float(omega[keep][np.argmax(amplitude[keep])])
+
+
+def compare_newmark(arm: RotatingArm, command, dts, dt_ref: float = 1e-4, settle: float = 0.3):
+    """Newmark (average acceleration) on the free-DOF M, K, C against the modal solution.
+
+    The reference is :meth:`RotatingArm.simulate` at ``dt_ref`` (exact for a load linear
+    between samples); each ``dt`` must be a multiple of ``dt_ref``. Returns a DataFrame with the
+    largest end-of-arm difference (m) and the observed order between successive steps.
+    """
+    dt_ref = check.positive("dt_ref", dt_ref, "s")
+    ref = arm.simulate(command, dt=dt_ref, settle=settle)
+    free = list(arm.mesh.free_dofs)
+    tip = [free.index(k) for k in arm.tip_dofs]
+    K, C = arm.K.toarray(), arm.damping_matrix()
+    rows = []
+    for dt in dts:
+        step = int(round(dt / dt_ref))
+        if step < 1 or not np.isclose(step * dt_ref, dt, rtol=1e-9):
+            raise ValueError(f"dts must be multiples of dt_ref = {dt_ref}, got {dt}")
+        t = ref.t[::step]
+        f = arm.physical_load(command, t)
+        u0 = np.linalg.solve(K, f[0])
+        u, _, _ = newmark(arm.M, K, f, step * dt_ref, u0, np.zeros_like(u0), C=C)
+        rows.append((float(dt), float(np.abs(u[:, tip] - ref.tip_deflection[::step]).max())))
+    table = pd.DataFrame(rows, columns=["dt_s", "max_tip_difference_m"])
+    e, h = table["max_tip_difference_m"].to_numpy(), table["dt_s"].to_numpy()
+    table["observed_order"] = np.r_[np.nan, np.log(e[1:] / e[:-1]) / np.log(h[1:] / h[:-1])]
+    return table

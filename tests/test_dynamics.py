@@ -183,6 +183,24 @@ def test_oscillator_step_equals_the_exact_exponential(omega, zeta, dt):
         np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-13 * np.abs(want).max())
 
 
+@pytest.mark.parametrize(
+    ("omega", "zeta", "dt"),
+    [
+        (2e4, 0.0, 1e-5),
+        (2e4, 0.9, 4.9e-5),
+        (39.0, 0.02, 2.5e-3),
+        (1.0, 0.5, 0.999),
+        (0.5, 0.0, 1e-4),
+    ],
+)
+def test_small_step_branch_against_the_exact_exponential(omega, zeta, dt):
+    """w dt < 1 (the series branch), including large w with a tiny step (badly scaled A dt)."""
+    assert omega * dt < dyn.SMALL_STEP
+    Phi, c0, c1 = dyn.oscillator_step(omega, zeta, dt)
+    for got, want in zip((Phi[0], c0[0], c1[0]), exact_step(omega, zeta, dt), strict=True):
+        np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-14 * np.abs(want).max())
+
+
 def test_filter_form_equals_the_step_by_step_recursion():
     rng = np.random.default_rng(7)
     w, zeta, dt = np.array([3.0, 40.0, 900.0, 2.0e5]), 0.03, 2e-3
@@ -358,3 +376,11 @@ def test_spectrum_of_the_turn_error_peaks_at_omega1(paper_arm):
     resolution = omega[1]
     peak = dyn.dominant_frequency(omega, amplitude, above=5 * 2 * np.pi / 2.0)
     assert abs(peak - paper_arm.omega1) <= resolution
+
+
+def test_deformed_shape_ends_at_the_flexible_end_of_arm(arm9):
+    r = arm9.simulate(dyn.command_for("turn", 1.5))
+    for i in (0, len(r.t) // 3, len(r.t) - 1):
+        np.testing.assert_allclose(r.deformed_shape(i, 1.0)[-1, -1], r.flexible[i], atol=1e-12)
+        np.testing.assert_allclose(r.deformed_shape(i, 0.0)[-1, -1], r.rigid[i], atol=1e-12)
+        np.testing.assert_allclose(r.deformed_shape(i, 0.0)[0, 0], [0.0, 0.0], atol=1e-15)
