@@ -15,6 +15,7 @@ from .elements import consistent_mass, rotation, stiffness
 from .mesh import Mesh, boolean_matrix, mesh_frame, mesh_model
 from .modal import METHODS, ModalResult, modal
 from .model import Arm, Frame, Manipulator, paper_manipulator, read_table1
+from .sweep import sweep  # the function; the module is flexarm.sweep in sys.modules
 
 _LAZY_SUBMODULES = ("plotting", "report", "statics", "symbolic")
 
@@ -48,4 +49,5 @@ __all__ = [
     "read_table1",
     "rotation",
     "stiffness",
+    "sweep",
 ]

@@ -16,6 +16,15 @@ from .mesh import Mesh, boolean_matrix
 
 def element_matrices(mesh: Mesh, element: str = "euler-bernoulli"):
     """Global-axis stiffness and mass of every element, each of shape (n_elements, 6, 6)."""
+    k, m = local_element_matrices(mesh, element)
+    return el.to_global(k, mesh.beta), el.to_global(m, mesh.beta)
+
+
+def local_element_matrices(mesh: Mesh, element: str = "euler-bernoulli"):
+    """Local-axis stiffness and mass of every element (Eq. 2-3), each (n_elements, 6, 6).
+
+    They depend on the sections and lengths only, not on the angles of the arms.
+    """
     if element == "euler-bernoulli":
         k = el.stiffness(mesh.E, mesh.area, mesh.inertia, mesh.length)
         m = el.consistent_mass(mesh.rho, mesh.area, mesh.length)
@@ -27,7 +36,7 @@ def element_matrices(mesh: Mesh, element: str = "euler-bernoulli"):
     else:
         allowed = ", ".join(repr(e) for e in el.ELEMENTS)
         raise ValueError(f"element must be one of {allowed}, got {element!r}")
-    return el.to_global(k, mesh.beta), el.to_global(m, mesh.beta)
+    return k, m
 
 
 def assemble(mesh: Mesh, matrices: np.ndarray) -> sp.csr_matrix:

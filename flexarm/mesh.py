@@ -57,14 +57,31 @@ class Mesh:
 
     @property
     def length(self) -> np.ndarray:
-        d = np.diff(self.coords[self.connectivity], axis=1)[:, 0]
-        return np.hypot(d[:, 0], d[:, 1])
+        """Length of each element (m): its member's length over its number of elements."""
+        d, count = self._member_chords()
+        return np.hypot(d[:, 0], d[:, 1]) / count
 
     @property
     def beta(self) -> np.ndarray:
-        """Angle of each element with the X axis (rad)."""
-        d = np.diff(self.coords[self.connectivity], axis=1)[:, 0]
+        """Angle of each element with the X axis (rad): that of its (straight) member."""
+        d, _ = self._member_chords()
         return np.arctan2(d[:, 1], d[:, 0])
+
+    def _member_chords(self):
+        """Per element, the vector from its member's first node to its last, and the member's
+        number of elements.
+
+        The elements of a member are collinear and equal by construction; taking their
+        geometry from the member's end nodes rather than from the interior node coordinates
+        keeps each member exactly straight, free of the 1e-16 rad kinks that rounding of the
+        interior coordinates would add (they cost the lowest frequency up to ~1e-10, relative).
+        """
+        k = self.member
+        starts = np.flatnonzero(np.r_[True, k[1:] != k[:-1]])  # first element of each run
+        ends = np.r_[starts[1:], len(k)] - 1
+        chord = self.coords[self.connectivity[ends, 1]] - self.coords[self.connectivity[starts, 0]]
+        run = np.repeat(np.arange(len(starts)), ends - starts + 1)
+        return chord[run], (ends - starts + 1)[run].astype(float)
 
 
 def mesh_frame(frame: Frame) -> Mesh:
