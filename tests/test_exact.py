@@ -396,3 +396,19 @@ def test_cli_method_exact_json(capsys):
     np.testing.assert_allclose(
         out["omega_rad_s"][1:], ex.exact_frequencies(fa.paper_manipulator(base="pinned"), 6)[1:]
     )
+
+
+def test_convergence_table_labels_regimes_and_measures_order_four():
+    """On 4, 8, 16 elements per arm the errors are far above round-off and fall at order ~4;
+    on 512 elements per arm omega_1 is lost in round-off (the spread of the shifted solves
+    exceeds the error), and the table says so rather than reporting a spurious order."""
+    table = ex.convergence_table(fa.paper_manipulator(), [4, 8, 16, 512], n_modes=3)
+    coarse = table[table.elements_per_arm <= 16]
+    assert (coarse.regime == "discretization").all()
+    assert (coarse.rel_error > 0).all()
+    order = ex.observed_order(table, (4, 16))
+    assert (np.abs(order - 4.0) < 0.15).all()
+    fine = table[(table.elements_per_arm == 512) & (table["mode"] == 1)]
+    assert (fine.regime == "round-off").all()
+    local = ex.local_orders(table)
+    assert np.isnan(local.loc["16->512", 1])
