@@ -31,8 +31,11 @@ def use_style() -> None:
     mpl.rcParams.update(STYLE)
 
 
-def save_figure(fig, path, **kwargs) -> Path:
-    """Save ``fig`` without dates or software metadata, so that regenerating changes no byte."""
+def save_figure(fig, path, **kwargs) -> None:
+    """Save ``fig`` without dates or software metadata, so that regenerating changes no byte.
+
+    Returns nothing, so that a notebook cell ending with it prints nothing.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fmt = path.suffix.lstrip(".").lower()
@@ -42,7 +45,6 @@ def save_figure(fig, path, **kwargs) -> Path:
         "pdf": {"CreationDate": None, "Producer": None, "Creator": None},
     }.get(fmt)
     fig.savefig(path, metadata=metadata, **kwargs)
-    return path
 
 
 def plot_mode(
@@ -108,8 +110,10 @@ def spy(matrix, ax=None, title: str = ""):
     """Sparsity pattern of a (sparse or dense) matrix, with its shape and non-zero count."""
     if ax is None:
         _, ax = plt.subplots()
-    ax.spy(matrix, markersize=2.5, color=DEFORMED)
-    nnz = matrix.nnz if hasattr(matrix, "nnz") else int(np.count_nonzero(matrix))
+    dense = np.abs(np.asarray(matrix.toarray() if hasattr(matrix, "toarray") else matrix))
+    pattern = dense > 1e-12 * dense.max()  # round-off left by cancellations is not an entry
+    ax.spy(pattern, markersize=2.5, color=DEFORMED)
+    nnz = int(np.count_nonzero(pattern))
     ax.set_title(f"{title} {matrix.shape[0]}×{matrix.shape[1]}, {nnz} non-zeros".strip())
     ax.grid(False)
     return ax
