@@ -80,3 +80,13 @@ def matrix_table(matrix, labels=DOF_LABELS, digits: int = 6) -> pd.DataFrame:
     """
     data = [[f"{float(v):.{digits}g}" if v else "0" for v in row] for row in np.asarray(matrix)]
     return pd.DataFrame(data, index=list(labels), columns=list(labels))
+
+
+def tidy(df: pd.DataFrame, decimals: int = 4) -> pd.DataFrame:
+    """``df`` rounded to ``decimals``, with -0.0 turned into 0.0 so that a value at round-off
+    level prints the same on every machine.
+
+    >>> tidy(pd.DataFrame({"x": [-1e-19, 1.23456]}), 2)["x"].tolist()
+    [0.0, 1.23]
+    """
+    return df.round(decimals) + 0.0
