@@ -11,6 +11,7 @@ eigenproblem solved by the paper's Cholesky reduction (Eq. 16-24).
 """
 
 from .assembly import apply_boundary_conditions, assemble, assemble_boolean, global_matrices
+from .dynamics import RotatingArm, simulate, zv_shaper, zvd_shaper
 from .elements import consistent_mass, rotation, stiffness
 from .mesh import Mesh, boolean_matrix, mesh_frame, mesh_model
 from .modal import METHODS, ModalResult, modal
@@ -36,6 +37,7 @@ __all__ = [
     "Manipulator",
     "Mesh",
     "ModalResult",
+    "RotatingArm",
     "apply_boundary_conditions",
     "assemble",
     "assemble_boolean",
@@ -48,6 +50,9 @@ __all__ = [
     "paper_manipulator",
     "read_table1",
     "rotation",
+    "simulate",
     "stiffness",
     "sweep",
+    "zv_shaper",
+    "zvd_shaper",
 ]

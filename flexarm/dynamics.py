@@ -35,7 +35,6 @@ from functools import cached_property
 import numpy as np
 import pandas as pd
 import scipy.linalg as sla
-from scipy.signal import lfilter
 
 from . import _validate as check
 from .assembly import apply_boundary_conditions, rigid_translation
@@ -350,6 +349,8 @@ def integrate_modal(omega, zeta, dt, p, x0=None):
     >>> bool(abs(eta[-1, 0] - (1.0 - np.cos(2.0))) < 1e-12)  # 1 - cos(w t) at t = 1
     True
     """
+    from scipy.signal import lfilter  # imported here: scipy.signal takes a second to load
+
     dt = check.positive("dt", dt, "s")
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     p = np.asarray(p, dtype=float).reshape(len(p), len(w))

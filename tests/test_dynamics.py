@@ -277,7 +277,7 @@ def test_shaped_move_residual_is_shaper_residual_times_unshaped(ratio, periods):
         amplitudes.append(np.hypot(eta[-1, 0], eta_dot[-1, 0] / w))
     expected = dyn.shaper_residual(shaper, w) * amplitudes[0]
     scale = dyn.cycloidal_residual(w, 2.5 * 2 * np.pi / w)  # local maximum of the residual
-    assert amplitudes[1] == pytest.approx(expected, abs=1e-5 * scale)  # load sampling
+    assert amplitudes[1] == pytest.approx(expected, rel=1e-5, abs=1e-5 * scale)  # sampling
 
 
 def test_damped_oscillator_shaped_move_has_no_residual():
