@@ -13,6 +13,8 @@ differs (LAPACK's dense ``dggev`` through ``eigen -fullGenLapack``).
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from ..elements import ELEMENTS
@@ -36,6 +38,9 @@ def import_opensees():
         import openseespy.opensees as ops
     except Exception as exc:  # a missing libblas raises OSError/RuntimeError, not ImportError
         raise ImportError(f"{_INSTALL_HINT} ({type(exc).__name__}: {exc})") from exc
+    # OpenSees echoes advice ("the 'fullGenLapack' eigen solver is VERY SLOW") to the console;
+    # failures still reach us as return values and exceptions, so the echo goes to a null log.
+    ops.logFile(os.devnull, "-noEcho")
     return ops
 
 
