@@ -548,7 +548,10 @@ class RotatingArm:
         """Integrate the modal equations for the base command (from rest in static equilibrium)
         until ``settle`` s (default four periods of mode 1) after the end of the move.
 
-        The step is shortened so that the end of the move falls on a sample.
+        The step is shortened so that the end of the move falls on a sample. The integration
+        is exact for the load interpolated linearly between samples; its difference from the
+        smooth load, ``O(dt^2 f'')``, is what remains, and a mode with ``omega dt`` near a
+        multiple of 2 pi can pick it up (aliasing). The default step resolves mode 1.
         """
         dt = self.default_dt(command) if dt is None else check.positive("dt", dt, "s")
         settle = (

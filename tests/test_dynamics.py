@@ -39,13 +39,22 @@ def tip_free_index(arm):
 
 
 # ----------------------------------------------------------------- quasi-static limit
-def test_very_slow_turn_reproduces_the_static_gravity_deflection(robot, arm9):
+@pytest.mark.parametrize("tip_mass", [0.0, 1.5])
+def test_very_slow_turn_reproduces_the_static_gravity_deflection(tip_mass):
     """T = 1e5 s: inertia loads ~ (2 pi / T)^2 and dynamic lag ~ (Omega / omega_1)^2 are < 1e-7,
-    so the nodal displacements must equal K u = f (statics.gravity_deflection) at each angle."""
-    T = 1e5
-    r = arm9.simulate(dyn.command_for("turn", T), dt=T / 720, settle=0.0)
+    so the nodal displacements must equal K u = f (statics.gravity_deflection) at each angle
+    (with and without a payload at the tip)."""
+    robot = fa.paper_manipulator(joint_angles_deg=(0.0, -30.0), tip_mass=tip_mass)
+    arm9 = dyn.RotatingArm(robot, nodes=9)
+    T, n = 1e5, 7200
+    # dt = 14 s is far above the periods, which the exact integration allows, but the load is
+    # linear between samples: keep w dt away from multiples of 2 pi, where the interpolation
+    # error would alias onto a mode (1e-6 errors appear with n = 720 and a payload)
+    phase = np.mod(arm9.omega[:3] * T / n, 2 * np.pi)
+    assert np.all(np.minimum(phase, 2 * np.pi - phase) > 0.5)
+    r = arm9.simulate(dyn.command_for("turn", T), dt=T / n, settle=0.0)
     q = r.displacements("fixed")
-    for i in range(0, len(r.t), 45):  # every 22.5 deg of the turn, ends included
+    for i in range(0, len(r.t), 450):  # 17 instants of the turn, ends included
         theta1 = np.degrees(r.theta[i])
         _, q_static = gravity_deflection(robot.with_angles((theta1, -30.0)), nodes=9)
         rel = np.linalg.norm(q[i] - q_static) / np.linalg.norm(q_static)
