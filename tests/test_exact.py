@@ -171,7 +171,7 @@ def test_one_member_cantilever_high_modes():
 def test_splitting_the_members_changes_no_frequency(split):
     robot = fa.paper_manipulator(base="pinned", tip_mass=0.2)
     mesh = fa.mesh_model(robot, elements_per_arm=1)
-    ref = ex.natural_frequencies(ex.exact_frame(mesh), 8)
+    ref = ex.natural_frequencies(ex.exact_frame(mesh, 2), 8)
     other = ex.natural_frequencies(ex.exact_frame(mesh, split=split), 8)
     assert other[0] == ref[0] == 0.0
     assert rel(other[1:], ref[1:]).max() < 1e-10
@@ -412,3 +412,65 @@ def test_convergence_table_labels_regimes_and_measures_order_four():
     assert (fine.regime == "round-off").all()
     local = ex.local_orders(table)
     assert np.isnan(local.loc["16->512", 1])
+
+
+def simply_supported_beam(length, elements=1, kappa=5.0 / 6.0):
+    """A single member on a pin (u, v fixed) and a roller (v fixed): both rotations free."""
+    f = fa.Frame()
+    a, b = f.add_node(0.0, 0.0), f.add_node(0.0, length)  # vertical, to exercise T(beta)
+    f.add_member(a, b, E=E, rho=RHO, area=S, inertia=I, elements=elements, shear_coefficient=kappa)
+    f.support(a, True, True, False)
+    f.support(b, True, False, False)  # global u is the transverse direction here
+    return f
+
+
+def test_exact_simply_supported_beam_matches_the_closed_form():
+    """(n pi / L)^2 sqrt(E I / (rho S)) in bending and (2n - 1) pi c / (2 L) axially."""
+    L = 1.3
+    bending = (np.arange(1, 15) * np.pi / L) ** 2 * np.sqrt(E * I / (RHO * S))
+    axial = (2 * np.arange(1, 4) - 1) * np.pi * C_BAR / (2 * L)
+    expected = np.sort(np.concatenate([bending, axial]))[:15]
+    assert rel(ex.exact_frequencies(simply_supported_beam(L), 15), expected).max() < 1e-10
+
+
+def test_timoshenko_element_converges_to_the_simply_supported_closed_form():
+    """A stubby beam, L / r = 10. With rotary inertia only (kappa -> infinity) the FEM
+    converges at order 4, like the Hermite cubics; with shear, at order 2: the
+    interdependent-interpolation element has a constant shear strain in each element, while
+    the shear force of a vibrating beam varies along it."""
+    L = 10 * np.sqrt(I / S)
+    for kappa, expected_order in ((1e9, 4.0), (5.0 / 6.0, 2.0)):
+        closed = ex.simply_supported_timoshenko(E, RHO, S, I, L, 1, 0.33, kappa)
+        err = np.array(
+            [
+                fa.modal(
+                    simply_supported_beam(L, n, kappa), n_modes=1, element="timoshenko"
+                ).omega[0]
+                / closed
+                - 1
+                for n in (8, 16, 32)
+            ]
+        )
+        assert (err > 0).all()
+        order = np.log2(err[:-1] / err[1:])
+        assert (np.abs(order - expected_order) < 0.15).all()
+        assert err[-1] < 1e-4
+
+
+def test_roots_near_a_pole_are_re_solved_with_another_cut(monkeypatch):
+    """Uncut, a cantilever's high modes sit within 1e-11 of its own clamped-clamped poles;
+    exact_frequencies notices (pole_distance) and re-solves them with the next cut."""
+    f = fa.Frame()
+    a, b = f.add_node(0.0, 0.0), f.add_node(1.0, 0.0)
+    f.add_member(a, b, E=E, rho=RHO, area=S, inertia=I)
+    f.support(a)
+    uncut = ex.exact_frame(fa.mesh_model(f), split=1)
+    w = ex.natural_frequencies(uncut, 12)
+    assert min(ex.pole_distance(uncut, x) for x in w) < 1e-9
+    monkeypatch.setattr(ex, "SPLIT_FRACTIONS", (1, (2.0 - np.sqrt(2.0),)))
+    expected = np.sort(
+        np.concatenate(
+            [bending_omega(cantilever_roots(12), 1.0), np.array([1, 3]) * np.pi * C_BAR / 2]
+        )
+    )[:12]
+    assert rel(ex.exact_frequencies(f, 12), expected).max() < 1e-10

@@ -52,8 +52,16 @@ RIGID_RTOL = 1e-10
 #: Bisection on J stops and Brent's method takes over when the bracket is this narrow.
 BRENT_BRACKET = 1e-2
 
-#: Each frame member is modelled by this many exact pieces (see :func:`exact_frame`).
-SPLIT = 2
+#: Where each frame member is cut into exact pieces (fractions of its length), first choice
+#: and fallbacks for roots that fall near a pole (see :func:`exact_frame`).
+SPLIT_FRACTIONS = ((2.0 - np.sqrt(2.0),), (1.0 / np.pi,), (np.sqrt(5.0) - 2.0,))
+SPLIT = SPLIT_FRACTIONS[0]
+#: A root whose lambda (or mu) lies within this relative distance of a piece's
+#: clamped-clamped value is re-solved with the next cut.
+NEAR_POLE = 1e-4
+_CC_ROOTS = np.array(
+    [4.730040744862704, 7.853204624095838, 10.99560783800167, 14.13716549125746]
+)  # cos(lambda) cosh(lambda) = 1; beyond, (n + 1/2) pi to within 1e-9
 
 _TERMS = 12
 _K = np.arange(_TERMS)
@@ -310,17 +318,22 @@ class ExactFrame:
         return int((ev <= RIGID_RTOL * max(ev.max(), 1.0)).sum())
 
 
-def exact_frame(mesh: Mesh, split: int = SPLIT) -> ExactFrame:
-    """Group the elements of ``mesh`` into its frame members; ``split`` exact pieces each.
+def exact_frame(mesh: Mesh, split=SPLIT) -> ExactFrame:
+    """Group the elements of ``mesh`` into its frame members, each cut into exact pieces.
 
-    Splitting changes no frequency (the dynamic stiffness is exact), but it keeps the poles of
-    K(omega) away from the frame's roots: the high modes of a member with a free or clamped
-    far end come exponentially close to the member's own clamped-clamped frequencies (the
-    cantilever's ``(n - 1/2) pi`` and the clamped beam's ``(n + 1/2) pi`` differ by about
-    ``2 sech(lambda)``), where the huge entries of K would drown the small eigenvalue that
-    counts the root; the halves' poles lie a quarter period away from them.
+    ``split`` is the number of equal pieces per member (int), or the fractions of the member
+    length at which to cut it (a sequence in (0, 1)). Cutting changes no frequency (the dynamic
+    stiffness is exact) but moves the poles of K(omega), the pieces' clamped-clamped
+    frequencies. A root very close to a pole is computed inaccurately, because the huge entries
+    of K near the pole drown the small eigenvalue that counts the root, and the close calls are
+    structural: the high modes of a member with a free or clamped far end come within about
+    ``2 sech(lambda)`` of its own clamped-clamped frequencies (cantilever ``(n - 1/2) pi``,
+    clamped beam ``(n + 1/2) pi``), and a pinned-pinned member's ``n pi`` hits the poles of its
+    halves. :data:`SPLIT_FRACTIONS` cut at irrational fractions, and
+    :func:`exact_frequencies` re-solves any root found near a pole with the next one.
     """
-    split = check.positive_int("split", split)
+    cuts = _cuts(split)
+    split = len(cuts) - 1  # pieces per member
     members = np.unique(mesh.member)
     first, last = [], []
     for k in members:
@@ -362,12 +375,13 @@ def exact_frame(mesh: Mesh, split: int = SPLIT) -> ExactFrame:
     def each(a):
         return np.repeat(a, split)
 
+    length = np.hypot(span[:, 0], span[:, 1])
     props = dict(
         E=each(mesh.E[first]),
         rho=each(mesh.rho[first]),
         area=each(mesh.area[first]),
         inertia=each(mesh.inertia[first]),
-        length=each(np.hypot(span[:, 0], span[:, 1]) / split),
+        length=(length[:, None] * np.diff(cuts)[None, :]).ravel(),
         beta=each(np.arctan2(span[:, 1], span[:, 0])),
         dofs=dofs,
         mass=mass,
@@ -378,6 +392,36 @@ def exact_frame(mesh: Mesh, split: int = SPLIT) -> ExactFrame:
         raise ValueError("a free DOF has neither stiffness nor mass: the frame is degenerate")
     scale = np.where(diag > 0.0, 1.0 / np.sqrt(np.where(diag > 0.0, diag, 1.0)), 1.0)
     return ExactFrame(**props, scale=scale)
+
+
+def _cuts(split) -> np.ndarray:
+    """Cut points 0 < ... < 1 of a member, from a number of equal pieces or fractions."""
+    if isinstance(split, int | np.integer) and not isinstance(split, bool):
+        n = check.positive_int("split", split)
+        return np.linspace(0.0, 1.0, n + 1)
+    f = np.sort(np.asarray(split, dtype=float).ravel())
+    if f.size and not ((f > 0.0) & (f < 1.0)).all():
+        raise ValueError(f"split fractions must lie in (0, 1), got {split!r}")
+    return np.concatenate([[0.0], f, [1.0]])
+
+
+def pole_distance(frame: ExactFrame, omega: float) -> float:
+    """Smallest relative distance, in lambda (bending) or mu (axial), from omega to a
+    clamped-clamped frequency of one of the frame's pieces (the poles of K)."""
+    if omega <= 0.0:
+        return np.inf
+    lam = frame.length * np.sqrt(
+        np.sqrt(frame.rho * frame.area * omega**2 / (frame.E * frame.inertia))
+    )
+    mu = omega * frame.length * np.sqrt(frame.rho / frame.E)
+    high = (np.floor(lam / np.pi - 0.5) + 0.5) * np.pi
+    poles = np.concatenate(
+        [np.broadcast_to(_CC_ROOTS, (len(lam), 4)), high[:, None], high[:, None] + np.pi], axis=1
+    )
+    d_bend = np.min(np.abs(poles - lam[:, None]), axis=1) / lam
+    m = np.maximum(np.round(mu / np.pi), 1.0) * np.pi
+    d_axial = np.abs(mu - m) / m
+    return float(min(d_bend.min(), d_axial.min()))
 
 
 # --------------------------------------------------------------------------- the roots
@@ -407,7 +451,7 @@ def natural_frequencies(frame: ExactFrame, n_modes: int, rtol: float = RTOL) -> 
     if np.any(np.diff(counts) < 0):  # J must not decrease: round-off beat a sign count
         raise FloatingPointError(
             "the Wittrick-Williams count is not monotone in omega here (round-off near a pole "
-            "of K); try exact_frame(mesh, split=3)"
+            "of K); try another exact_frame(mesh, split=...)"
         )
     return omega
 
@@ -465,7 +509,19 @@ def exact_frequencies(model, n_modes: int = 6, rtol: float = RTOL) -> np.ndarray
     ([0.0, 0.0, 0.0], True)
     """
     n_modes = check.positive_int("n_modes", n_modes)
-    return natural_frequencies(exact_frame(_mesh(model)), n_modes, rtol)
+    mesh = _mesh(model)
+    omega, todo = None, np.ones(n_modes, dtype=bool)
+    for split in SPLIT_FRACTIONS:
+        frame = exact_frame(mesh, split)
+        w = natural_frequencies(frame, n_modes, rtol)
+        omega = w if omega is None else np.where(todo, w, omega)
+        todo &= np.array([pole_distance(frame, x) < NEAR_POLE for x in w])
+        if not todo.any():
+            return omega
+    raise FloatingPointError(
+        f"modes {np.flatnonzero(todo) + 1} lie within {NEAR_POLE} of a pole of the dynamic "
+        "stiffness for every cut in SPLIT_FRACTIONS: their values may be inaccurate"
+    )
 
 
 def eigenvalue_count(model, omega: float) -> int:
@@ -587,3 +643,37 @@ def local_orders(table: pd.DataFrame) -> pd.DataFrame:
     p[~(ok.to_numpy()[:-1] & ok.to_numpy()[1:])] = np.nan
     labels = [f"{a}->{b}" for a, b in zip(e.index[:-1], e.index[1:], strict=True)]
     return pd.DataFrame(p, index=pd.Index(labels, name="elements_per_arm"), columns=e.columns)
+
+
+# --------------------------------------------------------------------------- Timoshenko check
+
+
+def simply_supported_timoshenko(
+    E, rho, area, inertia, length, n=1, poisson=0.33, shear_coefficient=5.0 / 6.0
+):
+    """Flexural frequency (rad/s) of mode ``n`` of a simply supported Timoshenko beam.
+
+    With ``v = A sin(k x)``, ``psi = B cos(k x)``, ``k = n pi / L`` the equations of motion
+    ``kappa G S (v'' - psi') = -rho S omega^2 v`` and ``E I psi'' + kappa G S (v' - psi) =
+    -rho I omega^2 psi`` give (Timoshenko 1921; e.g. Han, Benaroya and Wei, J. Sound Vib. 225,
+    1999, Eq. 52) the quadratic in omega^2
+
+        (rho S w^2 - kGS k^2)(rho I w^2 - E I k^2 - kGS) - (kGS k)^2 = 0,   kGS = kappa G S,
+
+    whose lower root is the flexural frequency (the upper one belongs to the second, shear,
+    spectrum). ``G = E / (2 (1 + poisson))``; a huge ``shear_coefficient`` leaves Rayleigh's
+    beam (rotary inertia only), and small ``inertia`` Euler-Bernoulli's ``(n pi / L)^2
+    sqrt(E I / (rho S))``.
+
+    >>> w = simply_supported_timoshenko(71e9, 2710.0, 0.0012, 9e-8, 1.0)
+    >>> eb = np.pi**2 * np.sqrt(71e9 * 9e-8 / (2710.0 * 0.0012))
+    >>> round(float(w / eb), 4)  # shear and rotary inertia: 0.15 % lower
+    0.9985
+    """
+    G = E / (2.0 * (1.0 + poisson))
+    ks = shear_coefficient * G * area
+    k = n * np.pi / length
+    a = rho * area * rho * inertia
+    b = -(rho * area * (E * inertia * k**2 + ks) + ks * k**2 * rho * inertia)
+    c = ks * k**2 * E * inertia * k**2  # = kGS k^2 (E I k^2 + kGS) - (kGS k)^2
+    return np.sqrt(2.0 * c / (-b + np.sqrt(b * b - 4.0 * a * c)))  # the smaller root, stably
