@@ -51,6 +51,9 @@ SAMPLES_PER_PERIOD = 64
 SETTLE_PERIODS = 4.0
 #: Below this ``omega dt`` the one-step matrices come from the augmented exponential.
 SMALL_STEP = 1.0
+#: Largest number of time samples of one simulation (memory: 16 bytes per sample and mode).
+MAX_SAMPLES = 400_000
+_CHUNK = 20_000
 
 
 # --------------------------------------------------------------------------- joint commands
@@ -359,7 +362,10 @@ def integrate_modal(omega, zeta, dt, p, x0=None):
     b = np.einsum("kij,kj->ki", Phi, c1) + c0
     y0 = x0 - c1 * p[0][:, None]
     n_t = len(p)
-    y = np.einsum("nkij,kj->nki", transition(w, zeta, dt * np.arange(n_t)), y0)
+    y = np.empty((n_t, len(w), 2))
+    for start in range(0, n_t, _CHUNK):  # free response of y0, a chunk of times at a time
+        tau = dt * np.arange(start, min(start + _CHUNK, n_t))
+        y[start : start + len(tau)] = np.einsum("nkij,kj->nki", transition(w, zeta, tau), y0)
     trace = Phi[:, 0, 0] + Phi[:, 1, 1]
     det = Phi[:, 0, 0] * Phi[:, 1, 1] - Phi[:, 0, 1] * Phi[:, 1, 0]
     for k in range(len(w)):
@@ -562,6 +568,12 @@ class RotatingArm:
         n_move = max(int(np.ceil(command.end_time / dt - 1e-9)), 1)
         dt = command.end_time / n_move
         n_total = n_move + int(np.ceil(settle / dt - 1e-9))
+        if n_total + 1 > MAX_SAMPLES:
+            raise ValueError(
+                f"the move needs {n_total + 1} samples at dt = {dt:.3g} s, more than "
+                f"{MAX_SAMPLES}: give a larger dt (the integration is exact for any dt; "
+                f"dt < {2 * np.pi / self.omega1 / 8:.3g} s resolves the first mode)"
+            )
         t = dt * np.arange(n_total + 1)
         p = load_coefficients(command, t, self.g) @ self.modal_fields.T
         x0 = np.column_stack([p[0] / self.omega**2, np.zeros(self.n_modes)])

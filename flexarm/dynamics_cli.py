@@ -24,6 +24,7 @@ def add_simulate_command(sub) -> None:
     p.add_argument("--design-omega", type=float, help="shaper design frequency (rad/s)")
     p.add_argument("--damping", type=float, default=0.0, help="modal damping ratio zeta")
     p.add_argument("--modes", type=int, help="modes kept, k (default all)")
+    p.add_argument("--dt", type=float, help="time step (s; default 1/64 of the first period)")
     size = p.add_mutually_exclusive_group()
     size.add_argument("--nodes", type=int, help="total nodes, n_arms * n + 1 (9, 21, ...)")
     size.add_argument("--elements-per-arm", type=int, help="elements per arm")
@@ -52,6 +53,7 @@ def run_simulate(args) -> int:
         nodes=args.nodes,
         start_deg=args.start,
         design_omega=args.design_omega,
+        dt=args.dt,
     )
     out = response.summary()
     if args.json:

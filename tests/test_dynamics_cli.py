@@ -60,6 +60,8 @@ def test_text_output_of_a_turn(capsys):
         (["--time", "1", "--move", "turn", "--angle", "90"], "angle"),
         (["--time", "1", "--design-omega", "-3"], "design_omega"),
         (["--time", "abc"], "--time"),
+        (["--time", "1", "--dt", "0"], "dt"),
+        (["--time", "5000"], "larger dt"),
         ([], "--time"),
     ],
 )
@@ -68,3 +70,13 @@ def test_bad_values_give_one_line_and_exit_2(capsys, argv, needle):
     assert code == 2 and out == ""
     assert err.startswith("flexarm: error: ") and err.count("\n") == 1
     assert needle in err
+
+
+def test_a_long_slow_move_runs_with_a_coarse_step(capsys):
+    """Exact integration: a 10^4 s move at dt = 0.5 s ends in the static sag, no vibration."""
+    code, out, _ = run(capsys, "--time", "1e4", "--dt", "0.5", "--nodes", "9", "--json")
+    data = json.loads(out)
+    assert code == 0
+    assert data["residual_amplitude_m"] < 1e-9
+    # the peak error is the static sag of the straight 2 m cantilever, q L^4 / (8 EI)
+    assert data["peak_error_m"] == pytest.approx(2710 * 0.0012 * 9.81 * 16 / (8 * 6390), rel=1e-6)
