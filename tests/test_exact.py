@@ -383,9 +383,12 @@ def test_modal_method_exact_ignores_the_mesh_size():
     np.testing.assert_array_equal(w_coarse.omega, w_fine.omega)  # members from frame nodes
 
 
-def test_exact_timoshenko_is_refused_clearly():
-    with pytest.raises(ValueError, match="exact Euler-Bernoulli"):
-        fa.modal(fa.paper_manipulator(), method="exact", element="timoshenko")
+def test_modal_method_exact_timoshenko():
+    w = fa.modal(fa.paper_manipulator(), n_modes=4, method="exact", element="timoshenko")
+    ref = ex.exact_frequencies(fa.paper_manipulator(), 4, element="timoshenko")
+    np.testing.assert_array_equal(w.omega, ref)
+    eb = ex.exact_frequencies(fa.paper_manipulator(), 4)
+    assert (ref < eb).all() and rel(ref, eb).max() < 0.01  # shear softens, slightly
 
 
 def test_cli_method_exact_json(capsys):
@@ -474,3 +477,71 @@ def test_roots_near_a_pole_are_re_solved_with_another_cut(monkeypatch):
         )
     )[:12]
     assert rel(ex.exact_frequencies(f, 12), expected).max() < 1e-10
+
+
+# ----------------------------------------------------------------- exact Timoshenko
+
+
+@pytest.mark.parametrize("length", [0.05, 1.0])
+def test_timoshenko_dynamic_stiffness_taylor_terms_are_the_fem_element(length):
+    """D(0) is the interdependent-interpolation stiffness and -dD/d omega^2 at 0 its consistent
+    mass (Friedman and Kosmatka 1993): the element is the exact static solution, so its
+    consistent mass is the first Taylor term. A stubby piece (phi = 4.6) and a slender one."""
+    G = E / (2 * 1.33)
+    ks = 5 / 6 * G * S
+    bend = np.ix_([1, 2, 4, 5], [1, 2, 4, 5])
+    k = el.timoshenko_stiffness(E, G, S, I, length)[bend]
+    m = el.timoshenko_mass(RHO, S, I, length, el.shear_parameter(E, G, S, I, length))[bend]
+    d0 = ex.timoshenko_bending_dynamic_stiffness(E, ks, RHO, S, I, length, 0.0)
+    np.testing.assert_allclose(d0, k, rtol=0, atol=1e-11 * np.abs(k).max())
+    w = 1e-3 * ex.timoshenko_clamped_bound(E, ks, RHO, S, I, length)
+    d1, d2 = (
+        ex.timoshenko_bending_dynamic_stiffness(E, ks, RHO, S, I, length, x) for x in (w, 2 * w)
+    )
+    slope = (4 * (d1 - k) / w**2 - (d2 - k) / (2 * w) ** 2) / 3
+    np.testing.assert_allclose(slope, -m, rtol=0, atol=1e-6 * np.abs(m).max())
+
+
+def test_exact_timoshenko_simply_supported_beam_matches_the_closed_form():
+    """L / r = 10, every frequency below 3e5 rad/s (under the second spectrum, which starts at
+    sqrt(kappa G S / (rho I)) = 3.3e5 rad/s): the flexural closed form and the bar's."""
+    L = 10 * np.sqrt(I / S)
+    flexural = [ex.simply_supported_timoshenko(E, RHO, S, I, L, n) for n in range(1, 12)]
+    axial = (2 * np.arange(1, 6) - 1) * np.pi * C_BAR / (2 * L)
+    expected = np.sort(np.concatenate([flexural, axial]))
+    expected = expected[expected < 3e5]
+    omega = ex.exact_frequencies(simply_supported_beam(L), len(expected), element="timoshenko")
+    assert rel(omega, expected).max() < 1e-10
+
+
+def test_timoshenko_fem_converges_to_the_exact_timoshenko_solution_from_above():
+    robot = fa.paper_manipulator()
+    exact = ex.exact_frequencies(robot, 6, element="timoshenko")
+    err = np.array(
+        [
+            fa.modal(robot, elements_per_arm=n, element="timoshenko", method="sparse").omega
+            / exact
+            - 1
+            for n in (20, 40, 80)
+        ]
+    )
+    assert (err > 0).all()
+    order = np.log2(err[:-1] / err[1:])
+    assert (np.abs(order[:, 2:] - 2.1) < 0.15).all()  # modes 3-6: order 2 (shear strain)
+    assert err[-1].max() < 1e-5
+
+
+def test_exact_timoshenko_clamped_clamped_member_and_the_bound():
+    """Both ends clamped: the frequencies come from the nodes between the pieces alone.
+    A stubby 0.2 m member (L / r = 23); the FEM is above and close, and the bound of
+    timoshenko_clamped_bound is indeed below the first frequency."""
+    f = fa.Frame()
+    a, b = f.add_node(0.0, 0.0), f.add_node(0.2, 0.0)
+    f.add_member(a, b, E=E, rho=RHO, area=S, inertia=I, elements=64)
+    f.support(a)
+    f.support(b)
+    exact = ex.exact_frequencies(f, 4, element="timoshenko")
+    fem = fa.modal(f, n_modes=4, element="timoshenko", method="sparse").omega
+    assert (fem >= exact).all() and rel(fem, exact).max() < 1e-3  # order 2
+    bound = ex.timoshenko_clamped_bound(E, 5 / 6 * E / 2.66 * S, RHO, S, I, 0.2)
+    assert 0.3 * exact[0] < bound < exact[0]

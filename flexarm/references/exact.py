@@ -1,6 +1,7 @@
 """Exact natural frequencies of a planar frame: dynamic stiffness and Wittrick-Williams.
 
-Every frame member is ONE exact member, whatever the mesh: the axial bar
+Every frame member is solved exactly, whatever the mesh (one member, or a few exact pieces of
+it, see :func:`exact_frame`, never the mesh's elements): the axial bar
 (``E A u'' = -rho A omega^2 u``) and the Bernoulli-Euler beam (``E I v'''' = rho A omega^2 v``)
 are solved in closed form, which gives the member's dynamic stiffness ``D(omega)``: the end
 forces of a harmonic motion of amplitude q, ``f = D(omega) q``, transcendental in omega. It is
@@ -21,7 +22,14 @@ counted twice, multiple roots and roots at clamped-member frequencies included. 
 modes (pinned or free base) are the null space of the static ``K(0)`` and come out as
 ``omega = 0``.
 
-Euler-Bernoulli only: the FEM's Timoshenko element has no exact counterpart here.
+Timoshenko members (``element="timoshenko"``) are solved exactly too, by the transfer matrix
+of their state ``(v, psi, Q, M)``; each member is then cut into pieces short enough that none
+has a clamped-clamped frequency below the trial omega (a rigorous bound), so that ``J0 = 0``
+and no Timoshenko clamped-member count is needed.
+
+Accuracy: the roots are converged to :data:`RTOL`, but the problem itself is conditioned to a
+few 1e-12 on the lowest mode of the paper's robot (the axial entries of K are 1e4 times its
+bending ones): two orientations of the same robot agree to 3e-12.
 
 >>> w = exact_frequencies(paper_manipulator(), n_modes=3)
 >>> w.round(4).tolist()
@@ -64,6 +72,7 @@ _CC_ROOTS = np.array(
 )  # cos(lambda) cosh(lambda) = 1; beyond, (n + 1/2) pi to within 1e-9
 
 _TERMS = 12
+_AX, _BEND = np.array([0, 3]), np.array([1, 2, 4, 5])
 _K = np.arange(_TERMS)
 _A = (-4.0) ** _K  # alternating coefficients of the products cos cosh, sin cosh, ...
 _F = np.array([1.0 / factorial(n) for n in range(4 * _TERMS + 8)])
@@ -196,6 +205,83 @@ def member_dynamic_stiffness(E, rho, area, inertia, length, omega):
     return d
 
 
+def timoshenko_bending_dynamic_stiffness(E, shear, rho, area, inertia, length, omega):
+    """Exact dynamic stiffness of the Timoshenko beam, shape (..., 4, 4) on (v1 psi1 v2 psi2).
+
+    ``shear`` is kappa G S. The state ``(v, psi, Q, M)`` with ``Q = kappa G S (v' - psi)`` and
+    ``M = E I psi'`` obeys ``v' = psi + Q / (kappa G S)``, ``psi' = M / (E I)``,
+    ``Q' = -rho S omega^2 v``, ``M' = -Q - rho I omega^2 psi``; in units of the member
+    (``v / L``, ``Q L^2 / EI``, ``M L / EI``) its coefficients are ``phi / 12``,
+    ``lambda^4`` and ``rho I omega^2 L^2 / (E I)``, and the transfer matrix over the member is
+    their matrix exponential, accurate for the short pieces this module uses (lambda below
+    the clamped-clamped value). The end forces are ``(-Q, -M)`` at x = 0 and ``(Q, M)`` at L.
+    At omega = 0 this is the element of :func:`flexarm.elements.timoshenko_stiffness`, and
+    ``-dD/d omega^2`` there is its consistent mass (tests check both).
+    """
+    E, shear, rho, area, inertia, length, omega = np.broadcast_arrays(
+        *map(np.asarray, (E, shear, rho, area, inertia, length, omega))
+    )
+    ei, L = E * inertia, length
+    a = np.zeros((*L.shape, 4, 4))
+    a[..., 0, 1] = 1.0
+    a[..., 0, 2] = ei / (shear * L**2)  # phi / 12
+    a[..., 1, 3] = 1.0
+    a[..., 2, 0] = -rho * area * omega**2 * L**4 / ei  # -lambda^4
+    a[..., 3, 1] = -rho * inertia * omega**2 * L**2 / ei
+    a[..., 3, 2] = -1.0
+    t = _expm(a)
+    t_dd, t_ds, t_sd, t_ss = t[..., :2, :2], t[..., :2, 2:], t[..., 2:, :2], t[..., 2:, 2:]
+    eye = np.broadcast_to(np.eye(2), t_dd.shape)
+    x = np.linalg.solve(t_ds, np.concatenate([-t_dd, eye], axis=-1))  # s(0) from (d0, dL)
+    y = np.concatenate([t_sd, np.zeros_like(t_sd)], axis=-1) + t_ss @ x  # s(L)
+    d = np.concatenate([-x, y], axis=-2)  # rows (Q1 M1 Q2 M2), columns (v1 psi1 v2 psi2)
+    force = np.stack([ei / L**2, ei / L, ei / L**2, ei / L], axis=-1)
+    disp = np.stack([1.0 / L, np.ones_like(L), 1.0 / L, np.ones_like(L)], axis=-1)
+    return force[..., :, None] * d * disp[..., None, :]
+
+
+def _expm(a: np.ndarray) -> np.ndarray:
+    """Matrix exponential of a stack of small matrices: scaling to norm 1/4, an 18-term Taylor
+    series (truncation below 1e-24) and squaring, each matrix with its own number of
+    squarings (scipy's Pade version is ~100 times slower on stacks of 4 x 4)."""
+    a = np.asarray(a, dtype=float)
+    flat = a.reshape(-1, *a.shape[-2:])
+    norm = np.abs(flat).sum(axis=-1).max(axis=-1)
+    squarings = np.ceil(np.log2(np.maximum(norm, 1e-300) / 0.25)).clip(0).astype(int)
+    out = np.empty_like(flat)
+    eye = np.eye(a.shape[-1])
+    for s in np.unique(squarings):
+        idx = squarings == s
+        x = flat[idx] / 2.0**s
+        term = np.broadcast_to(eye, x.shape).copy()
+        total = term.copy()
+        for k in range(1, 19):
+            term = term @ x / k
+            total += term
+        for _ in range(s):
+            total = total @ total
+        out[idx] = total
+    return out.reshape(a.shape)
+
+
+def timoshenko_clamped_bound(E, shear, rho, area, inertia, length):
+    """A lower bound (rad/s) on the first clamped-clamped frequency of a Timoshenko member.
+
+    With both ends fixed, ``int v^2 <= (L/pi)^2 int v'^2`` (Wirtinger) and ``v' = gamma + psi``
+    bound the kinetic by the strain energy term by term:
+    ``omega_1^2 >= min(kappa G S pi^2 / (2 rho S L^2), E I pi^4 / (2 rho S L^4 + rho I pi^2
+    L^2))``, and the bar's is ``pi sqrt(E / rho) / L``. Below it the member contributes
+    nothing to J0, which this module's Timoshenko solution relies on.
+    """
+    L2 = np.asarray(length) ** 2
+    shear_bound = shear * np.pi**2 / (2.0 * rho * area * L2)
+    bend_bound = (
+        E * inertia * np.pi**4 / (2.0 * rho * area * L2**2 + rho * inertia * np.pi**2 * L2)
+    )
+    axial = np.pi**2 * E / (rho * L2)
+    return np.sqrt(np.minimum(np.minimum(shear_bound, bend_bound), axial))
+
+
 def clamped_axial_count(E, rho, length, omega):
     """Number of natural frequencies of the clamped-clamped bar below omega.
 
@@ -250,6 +336,7 @@ class ExactFrame:
     dofs: np.ndarray
     mass: np.ndarray  # (n_free,) point mass or rotary inertia on each free DOF
     scale: np.ndarray  # (n_free,) 1 / sqrt(static diagonal): inertia-preserving scaling
+    shear: np.ndarray | None = None  # kappa G S of each piece (Timoshenko), None: Euler-Bernoulli
 
     @property
     def n_free(self) -> int:
@@ -265,9 +352,18 @@ class ExactFrame:
         The constant positive diagonal scaling S changes no eigenvalue sign (Sylvester's law of
         inertia) and balances translations against rotations.
         """
-        local = member_dynamic_stiffness(
-            self.E, self.rho, self.area, self.inertia, self.length, omega
-        )
+        if self.shear is None:
+            local = member_dynamic_stiffness(
+                self.E, self.rho, self.area, self.inertia, self.length, omega
+            )
+        else:
+            local = np.zeros((self.n_members, 6, 6))
+            local[:, _AX[:, None], _AX[None, :]] = axial_dynamic_stiffness(
+                self.E, self.rho, self.area, self.length, omega
+            )
+            local[:, _BEND[:, None], _BEND[None, :]] = timoshenko_bending_dynamic_stiffness(
+                self.E, self.shear, self.rho, self.area, self.inertia, self.length, omega
+            )
         d = to_global(local, self.beta)
         K = np.zeros((self.n_free + 1, self.n_free + 1))  # the last row/column collects fixed DOF
         idx = np.where(self.dofs < 0, self.n_free, self.dofs)
@@ -278,6 +374,13 @@ class ExactFrame:
 
     def clamped_count(self, omega: float) -> int:
         """J0: natural frequencies below omega of all members with both ends clamped."""
+        if self.shear is not None:  # Timoshenko pieces are cut short enough for J0 = 0
+            bound = timoshenko_clamped_bound(
+                self.E, self.shear, self.rho, self.area, self.inertia, self.length
+            )
+            if omega >= bound.min():
+                raise ValueError(f"Timoshenko pieces too long for omega = {omega!r}")
+            return 0
         axial = clamped_axial_count(self.E, self.rho, self.length, omega)
         bending = clamped_bending_count(
             self.E, self.rho, self.area, self.inertia, self.length, omega
@@ -318,8 +421,12 @@ class ExactFrame:
         return int((ev <= RIGID_RTOL * max(ev.max(), 1.0)).sum())
 
 
-def exact_frame(mesh: Mesh, split=SPLIT) -> ExactFrame:
+def exact_frame(mesh: Mesh, split=SPLIT, element: str = "euler-bernoulli") -> ExactFrame:
     """Group the elements of ``mesh`` into its frame members, each cut into exact pieces.
+
+    ``element`` "timoshenko" gives Timoshenko pieces (shear ``kappa G S`` with
+    ``G = E / (2 (1 + nu))`` and the rotary inertia ``rho I``), which must then be cut short
+    enough for the frequencies sought (see :func:`timoshenko_pieces`).
 
     ``split`` is the number of equal pieces per member (int), or the fractions of the member
     length at which to cut it (a sequence in (0, 1)). Cutting changes no frequency (the dynamic
@@ -386,6 +493,10 @@ def exact_frame(mesh: Mesh, split=SPLIT) -> ExactFrame:
         dofs=dofs,
         mass=mass,
     )
+    check.choice("element", element, ("euler-bernoulli", "timoshenko"))
+    if element == "timoshenko":
+        G = mesh.E[first] / (2.0 * (1.0 + mesh.poisson[first]))
+        props["shear"] = each(mesh.kappa[first] * G * mesh.area[first])
     unscaled = ExactFrame(**props, scale=np.ones(len(mass)))
     diag = np.diag(unscaled.stiffness(0.0))
     if ((diag <= 0.0) & (mass <= 0.0)).any():
@@ -427,26 +538,29 @@ def pole_distance(frame: ExactFrame, omega: float) -> float:
 # --------------------------------------------------------------------------- the roots
 
 
-def natural_frequencies(frame: ExactFrame, n_modes: int, rtol: float = RTOL) -> np.ndarray:
+def natural_frequencies(frame, n_modes: int, rtol: float = RTOL) -> np.ndarray:
     """The ``n_modes`` lowest exact natural frequencies (rad/s) of ``frame``, ascending.
 
-    Rigid-body modes are returned as 0; every other frequency is bracketed by bisection on the
-    Wittrick-Williams count J and converged with Brent's method to ``rtol``.
+    ``frame`` is an :class:`ExactFrame`, or a function ``omega -> ExactFrame`` giving a frame
+    valid up to omega (the Timoshenko pieces). Rigid-body modes are returned as 0; every other
+    frequency is bracketed by bisection on the Wittrick-Williams count J and converged with
+    Brent's method to ``rtol``.
     """
-    n_rigid = min(frame.rigid_modes(), n_modes)
+    frame_at = frame if callable(frame) else (lambda omega: frame)
+    n_rigid = min(frame_at(0.0).rigid_modes(), n_modes)
     samples = {0.0: n_rigid}  # omega -> J(omega); J(0+) = number of rigid-body modes
 
     def J(w):
         if w not in samples:
-            samples[w] = frame.count(w)
+            samples[w] = frame_at(w).count(w)
         return samples[w]
 
-    hi = _start_omega(frame)
+    hi = _start_omega(frame_at(0.0))
     while J(hi) < n_modes:
         hi *= 2.0
     omega = np.zeros(n_modes)
     for k in range(n_rigid + 1, n_modes + 1):
-        omega[k - 1] = _converge(frame, k, J, samples, rtol)
+        omega[k - 1] = _converge(frame_at, k, J, samples, rtol)
     counts = [samples[w] for w in sorted(samples)]
     if np.any(np.diff(counts) < 0):  # J must not decrease: round-off beat a sign count
         raise FloatingPointError(
@@ -454,6 +568,29 @@ def natural_frequencies(frame: ExactFrame, n_modes: int, rtol: float = RTOL) -> 
             "of K); try another exact_frame(mesh, split=...)"
         )
     return omega
+
+
+def timoshenko_pieces(mesh: Mesh):
+    """``omega -> ExactFrame`` of Timoshenko pieces, every member cut into equal pieces short
+    enough that ``omega / 0.9`` stays below :func:`timoshenko_clamped_bound`: then J0 = 0 and
+    K(omega) has no pole up to omega, so no Timoshenko clamped-member count is needed."""
+    base = exact_frame(mesh, split=1, element="timoshenko")
+    frames = {}
+
+    def frame_at(omega):
+        n = 1
+        while True:  # pieces per member, the same for all members
+            bound = timoshenko_clamped_bound(
+                base.E, base.shear, base.rho, base.area, base.inertia, base.length / n
+            )
+            if omega < 0.9 * bound.min():
+                break
+            n = max(n + 1, int(np.ceil(n * omega / (0.9 * bound.min()))))
+        if n not in frames:
+            frames[n] = exact_frame(mesh, split=n, element="timoshenko")
+        return frames[n]
+
+    return frame_at
 
 
 def _start_omega(frame: ExactFrame) -> float:
@@ -464,7 +601,7 @@ def _start_omega(frame: ExactFrame) -> float:
     return float(w.min())
 
 
-def _converge(frame, k, J, samples, rtol):
+def _converge(frame_at, k, J, samples, rtol):
     """The k-th frequency (1-based): bisection on J, then Brent's method where it is safe."""
     while True:
         lo = max(w for w, j in samples.items() if j < k)
@@ -472,6 +609,7 @@ def _converge(frame, k, J, samples, rtol):
         if hi - lo <= rtol * hi:
             return 0.5 * (lo + hi)
         if hi - lo <= BRENT_BRACKET * hi:
+            frame = frame_at(hi)  # valid on the whole bracket
             j0 = frame.clamped_count(lo)
             m = k - j0  # the m-th eigenvalue of K(omega) crosses zero at omega_k
             if j0 == frame.clamped_count(hi) and 1 <= m <= frame.n_free:
@@ -500,16 +638,26 @@ def _brent(frame, m, lo, hi, rtol):
 # --------------------------------------------------------------------------- entry points
 
 
-def exact_frequencies(model, n_modes: int = 6, rtol: float = RTOL) -> np.ndarray:
-    """Exact Euler-Bernoulli natural frequencies (rad/s) of a Manipulator, Frame or Mesh.
+def exact_frequencies(
+    model, n_modes: int = 6, rtol: float = RTOL, element: str = "euler-bernoulli"
+) -> np.ndarray:
+    """Exact natural frequencies (rad/s) of a Manipulator, Frame or Mesh.
+
+    ``element`` "euler-bernoulli" (the default) or "timoshenko" (shear and rotary inertia,
+    with each arm's ``poisson`` and ``shear_coefficient``).
 
     >>> robot = paper_manipulator(base="free")
     >>> w = exact_frequencies(robot, n_modes=4)
     >>> w[:3].tolist(), bool(w[3] > 0)
     ([0.0, 0.0, 0.0], True)
+    >>> exact_frequencies(paper_manipulator(), 2, element="timoshenko").round(4).tolist()
+    [39.2506, 236.2319]
     """
     n_modes = check.positive_int("n_modes", n_modes)
+    check.choice("element", element, ("euler-bernoulli", "timoshenko"))
     mesh = _mesh(model)
+    if element == "timoshenko":  # short pieces: no poles below the frequencies sought
+        return natural_frequencies(timoshenko_pieces(mesh), n_modes, rtol)
     omega, todo = None, np.ones(n_modes, dtype=bool)
     for split in SPLIT_FRACTIONS:
         frame = exact_frame(mesh, split)
@@ -546,14 +694,10 @@ def _mesh(model) -> Mesh:
 def modal_exact(mesh: Mesh, n_modes: int, element: str = "euler-bernoulli"):
     """``REFERENCE_METHODS["exact"]``: exact omega^2 of the frame members of ``mesh``, no modes.
 
-    The mesh's subdivision of the members does not matter: each member is one exact member.
+    Euler-Bernoulli or Timoshenko members; the mesh's subdivision of the members does not
+    matter: each member is solved exactly.
     """
-    if element != "euler-bernoulli":
-        raise ValueError(
-            f"method 'exact' is the exact Euler-Bernoulli solution; element must be "
-            f"'euler-bernoulli', got {element!r} (compare Timoshenko with a fine FEM mesh)"
-        )
-    return exact_frequencies(mesh, n_modes) ** 2, None
+    return exact_frequencies(mesh, n_modes, element=element) ** 2, None
 
 
 # --------------------------------------------------------------------------- FEM verification
