@@ -267,14 +267,15 @@ def test_tip_mass_cantilever_matches_the_closed_form(mass_ratio, inertia_ratio):
 # ----------------------------------------------------------------- rigid-body modes
 
 
+@pytest.mark.parametrize("element", ["euler-bernoulli", "timoshenko"])
 @pytest.mark.parametrize(("base", "n_rigid"), [("clamped", 0), ("pinned", 1), ("free", 3)])
-def test_rigid_body_modes_are_counted_and_reported_as_zero(base, n_rigid):
+def test_rigid_body_modes_are_counted_and_reported_as_zero(base, n_rigid, element):
     robot = fa.paper_manipulator(base=base, tip_mass=0.4, tip_inertia=0.01, hub_inertia=0.02)
-    omega = ex.exact_frequencies(robot, n_modes=n_rigid + 3)
+    omega = ex.exact_frequencies(robot, n_modes=n_rigid + 3, element=element)
     assert (omega[:n_rigid] == 0.0).all()
     assert (omega[n_rigid:] > 1.0).all()
-    assert ex.eigenvalue_count(robot, 1e-3 * omega[n_rigid]) == n_rigid
-    fem = fa.modal(robot, elements_per_arm=40, n_modes=n_rigid + 3).omega
+    assert ex.eigenvalue_count(robot, 1e-3 * omega[n_rigid], element) == n_rigid
+    fem = fa.modal(robot, elements_per_arm=40, n_modes=n_rigid + 3, element=element).omega
     assert rel(fem[n_rigid:], omega[n_rigid:]).max() < 1e-5
     assert (fem[n_rigid:] >= omega[n_rigid:] * (1 - 1e-9)).all()
 
@@ -363,14 +364,15 @@ def test_three_arm_robot_and_portal_frame_against_fine_fem():
     theta2=st.floats(-170, 170),
     l1=st.floats(0.5, 1.5),
     l2=st.floats(0.5, 1.5),
+    element=st.sampled_from(["euler-bernoulli", "timoshenko"]),
 )
-def test_fine_fem_is_above_and_close_to_exact_for_random_robots(theta1, theta2, l1, l2):
+def test_fine_fem_is_above_and_close_to_exact_for_random_robots(theta1, theta2, l1, l2, element):
     arms = (fa.Arm(l1, E, RHO, S, I), fa.Arm(l2, E, RHO, S, I))
     robot = fa.Manipulator(arms, (theta1, theta2))
-    exact = ex.exact_frequencies(robot, 4)
-    fem = fa.modal(robot, elements_per_arm=16, n_modes=4, method="sparse").omega
-    assert (fem >= exact * (1 - 1e-8)).all()
-    assert rel(fem, exact).max() < 2e-4
+    exact = ex.exact_frequencies(robot, 4, element=element)
+    fem = fa.modal(robot, elements_per_arm=16, n_modes=4, method="sparse", element=element)
+    assert (fem.omega >= exact * (1 - 1e-8)).all()
+    assert rel(fem.omega, exact).max() < 2e-4
 
 
 # ----------------------------------------------------------------- the modal() and CLI entries

@@ -672,13 +672,18 @@ def exact_frequencies(
     )
 
 
-def eigenvalue_count(model, omega: float) -> int:
+def eigenvalue_count(model, omega: float, element: str = "euler-bernoulli") -> int:
     """Wittrick-Williams J(omega): the number of natural frequencies strictly below omega.
 
     >>> eigenvalue_count(paper_manipulator(), 40.0), eigenvalue_count(paper_manipulator(), 39.0)
     (1, 0)
+    >>> eigenvalue_count(paper_manipulator(), 39.255, element="timoshenko")
+    1
     """
     omega = check.non_negative("omega", omega, "rad/s")
+    check.choice("element", element, ("euler-bernoulli", "timoshenko"))
+    if element == "timoshenko":
+        return timoshenko_pieces(_mesh(model))(omega).count(omega)
     return exact_frame(_mesh(model)).count(omega)
 
 
