@@ -547,3 +547,30 @@ def test_exact_timoshenko_clamped_clamped_member_and_the_bound():
     assert (fem >= exact).all() and rel(fem, exact).max() < 1e-3  # order 2
     bound = ex.timoshenko_clamped_bound(E, 5 / 6 * E / 2.66 * S, RHO, S, I, 0.2)
     assert 0.3 * exact[0] < bound < exact[0]
+
+
+@settings(max_examples=8, deadline=None)
+@given(
+    angles=st.lists(st.floats(0, 360), min_size=3, max_size=3),
+    lengths=st.lists(st.floats(0.4, 1.2), min_size=3, max_size=3),
+    pin=st.booleans(),
+    payload=st.floats(0.0, 2.0),
+)
+def test_star_frames_exact_against_fine_fem(angles, lengths, pin, payload):
+    """Three members meeting at one free node (a T or Y junction), the far ends clamped or
+    pinned, a payload with rotary inertia at the junction: both theories, the FEM with 24
+    elements per member above and close to the exact solution (the tolerances are the FEM's:
+    its axial modes converge at order 2, and so do its Timoshenko bending modes)."""
+    f = fa.Frame()
+    hub = f.add_node(0.0, 0.0)
+    for ang, length in zip(angles, lengths, strict=True):
+        t = np.radians(ang)
+        end = f.add_node(length * np.cos(t), length * np.sin(t))
+        f.add_member(hub, end, E=E, rho=RHO, area=S, inertia=I, elements=24)
+        f.support(end, True, True, not pin)
+    f.add_mass(hub, payload, 0.01 * payload)
+    for element, tol in (("euler-bernoulli", 1e-4), ("timoshenko", 1e-3)):
+        exact = ex.exact_frequencies(f, 5, element=element)
+        fem = fa.modal(f, n_modes=5, element=element, method="sparse").omega
+        assert (fem >= exact * (1 - 1e-8)).all()
+        assert rel(fem, exact).max() < tol
