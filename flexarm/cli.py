@@ -7,6 +7,7 @@ parameter and what is allowed.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 
@@ -68,16 +69,8 @@ def robot_from_args(args):
         changes["base"] = args.base
     if args.tip_mass is not None:
         changes["tip_mass"] = args.tip_mass
-    fields = dict(
-        arms=robot.arms,
-        base=robot.base,
-        tip_mass=robot.tip_mass,
-        tip_inertia=robot.tip_inertia,
-        hub_inertia=robot.hub_inertia,
-    )
-    fields.update(changes)
-    robot = type(robot)(**fields)
-    n = args.elements_per_arm if args.elements_per_arm is not None else None
+    robot = dataclasses.replace(robot, **changes)  # validates again
+    n = args.elements_per_arm
     if n is None and args.nodes is None:
         n = n_config
     return robot, robot.elements_per_arm(n, args.nodes)

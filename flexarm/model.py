@@ -9,6 +9,7 @@ the joints; the angle of arm *i* with the X axis is ``beta_i = theta_1 + ... + t
 from __future__ import annotations
 
 import csv
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -267,14 +268,7 @@ class Manipulator:
 
     def with_angles(self, joint_angles_deg) -> Manipulator:
         """The same robot at other joint angles."""
-        return Manipulator(
-            self.arms,
-            joint_angles_deg,
-            self.base,
-            self.tip_mass,
-            self.tip_inertia,
-            self.hub_inertia,
-        )
+        return dataclasses.replace(self, joint_angles_deg=joint_angles_deg)
 
     def elements_per_arm(
         self, elements_per_arm: int | None = None, nodes: int | None = None
