@@ -38,6 +38,8 @@ bending ones): two orientations of the same robot agree to 3e-12.
 
 from __future__ import annotations
 
+import importlib
+import warnings
 from dataclasses import dataclass
 from math import factorial
 
@@ -570,27 +572,40 @@ def natural_frequencies(frame, n_modes: int, rtol: float = RTOL) -> np.ndarray:
     return omega
 
 
-def timoshenko_pieces(mesh: Mesh):
-    """``omega -> ExactFrame`` of Timoshenko pieces, every member cut into equal pieces short
-    enough that ``omega / 0.9`` stays below :func:`timoshenko_clamped_bound`: then J0 = 0 and
-    K(omega) has no pole up to omega, so no Timoshenko clamped-member count is needed."""
-    base = exact_frame(mesh, split=1, element="timoshenko")
+def short_pieces(mesh: Mesh, element: str = "euler-bernoulli"):
+    """``omega -> ExactFrame``, every member cut into equal pieces short enough that
+    ``omega / 0.9`` stays below the first clamped-clamped frequency of every piece (exact for
+    Euler-Bernoulli, :func:`timoshenko_clamped_bound` for Timoshenko): then J0 = 0 and K(omega)
+    has no pole up to omega. The Timoshenko solution relies on it (no Timoshenko clamped-member
+    count is needed), the mode shapes use it for both theories."""
+    base = exact_frame(mesh, split=1, element=element)
     frames = {}
+
+    def bound(n):
+        L = base.length / n
+        if base.shear is not None:
+            b = timoshenko_clamped_bound(base.E, base.shear, base.rho, base.area, base.inertia, L)
+        else:
+            bend = (_CC_ROOTS[0] / L) ** 2 * np.sqrt(
+                base.E * base.inertia / (base.rho * base.area)
+            )
+            b = np.minimum(bend, np.pi * np.sqrt(base.E / base.rho) / L)
+        return 0.9 * b.min()
 
     def frame_at(omega):
         n = 1
-        while True:  # pieces per member, the same for all members
-            bound = timoshenko_clamped_bound(
-                base.E, base.shear, base.rho, base.area, base.inertia, base.length / n
-            )
-            if omega < 0.9 * bound.min():
-                break
-            n = max(n + 1, int(np.ceil(n * omega / (0.9 * bound.min()))))
+        while omega >= bound(n):  # pieces per member, the same for all members
+            n = max(n + 1, int(np.ceil(n * np.sqrt(omega / bound(n)))))
         if n not in frames:
-            frames[n] = exact_frame(mesh, split=n, element="timoshenko")
+            frames[n] = exact_frame(mesh, split=n, element=element)
         return frames[n]
 
     return frame_at
+
+
+def timoshenko_pieces(mesh: Mesh):
+    """:func:`short_pieces` of Timoshenko members."""
+    return short_pieces(mesh, "timoshenko")
 
 
 def _start_omega(frame: ExactFrame) -> float:
@@ -734,13 +749,19 @@ def convergence_table(
     Returns one row per mesh and mode: elements_per_arm, mode (1-based), omega_exact,
     omega_fem, rel_error, roundoff_spread, regime.
     """
-    from ..modal import modal
+    modal_module = importlib.import_module("flexarm.modal")
+    modal = modal_module.modal
+    # this table measures round-off on purpose: modal()'s accuracy warning would only repeat it
+    quiet = getattr(modal_module, "AccuracyWarning", None)
 
     exact = exact_frequencies(model, n_modes) if reference is None else np.asarray(reference)
     rows = []
     for n in elements_per_arm:
         kw = dict(elements_per_arm=n, n_modes=n_modes, method=method, element=element)
-        runs = [modal(model, **kw)] + [modal(model, **kw, shift=s) for s in ROUNDOFF_SHIFTS]
+        with warnings.catch_warnings():
+            if quiet is not None:
+                warnings.simplefilter("ignore", quiet)
+            runs = [modal(model, **kw)] + [modal(model, **kw, shift=s) for s in ROUNDOFF_SHIFTS]
         # raw omega^2: ModalResult.omega reports |omega^2| below its rigid-body tolerance
         # (~ 1e-12 tr K / tr M, which grows like h^-4) as 0, which past ~450 elements per arm
         # would hide the first flexible mode of this study
