@@ -712,12 +712,153 @@ def _mesh(model) -> Mesh:
 
 
 def modal_exact(mesh: Mesh, n_modes: int, element: str = "euler-bernoulli"):
-    """``REFERENCE_METHODS["exact"]``: exact omega^2 of the frame members of ``mesh``, no modes.
+    """``REFERENCE_METHODS["exact"]``: exact omega^2 of the frame members of ``mesh`` and the
+    exact mode shapes at its nodes (:func:`mode_shapes`, unit modal mass).
 
     Euler-Bernoulli or Timoshenko members; the mesh's subdivision of the members does not
-    matter: each member is solved exactly.
+    change the frequencies: each member is solved exactly, the mesh only says where the mode
+    shapes are sampled.
     """
-    return exact_frequencies(mesh, n_modes, element=element) ** 2, None
+    omega = exact_frequencies(mesh, n_modes, element=element)
+    return omega**2, mode_shapes(mesh, omega, element)
+
+
+# --------------------------------------------------------------------------- mode shapes
+
+
+def mode_shapes(mesh: Mesh, omega, element: str = "euler-bernoulli") -> np.ndarray:
+    """Exact mode shapes at the nodes of ``mesh`` for the exact frequencies ``omega`` (rad/s).
+
+        Returns an (n_dof, n_modes) array in global DOF order (u, v, theta per node; theta is the
+        section rotation psi for Timoshenko), zeros at the supports, largest entry of each mode
+        positive. The frame is cut into :func:`short_pieces` valid at each omega, so K(omega) has
+        no pole there and every mode moves some node: the nodal shape is the null vector of
+        K(omega) (a basis of the null space for a multiple root or the rigid-body modes), and each
+        piece's interior follows from its end motion through the closed-form bar solution and the
+        transfer matrix of the beam (:func:`timoshenko_bending_dynamic_stiffness`; Euler-Bernoulli
+        is its limit without shear and rotary inertia). Each mode is normalized to unit modal
+        mass ``-q^T dK/d omega^2 q``: the kinetic-energy integral of the continuous members plus
+        the point masses, the exact counterpart of ``q^T M q = 1`` (a standard property of exact
+    dynamic stiffness matrices; at omega -> 0 it is the consistent mass of Eq. 3).
+
+        >>> robot = paper_manipulator()
+        >>> mesh = fa.mesh_model(robot, elements_per_arm=4)
+        >>> w = exact_frequencies(robot, 2)
+        >>> q = mode_shapes(mesh, w)
+        >>> q.shape, bool(np.abs(q[:3]).max() == 0.0)  # clamped base node
+        ((27, 2), True)
+    """
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    frame_at = short_pieces(mesh, element)
+    modes = np.zeros((mesh.n_dof, len(omega)))
+    k = 0
+    while k < len(omega):
+        group = np.flatnonzero(np.abs(omega - omega[k]) <= 1e-9 * max(omega[k], 1e-300))
+        group = group[group >= k]
+        w = float(omega[k])
+        frame = frame_at(w)
+        z = _null_vectors(frame, w, len(group))
+        modes[:, group] = _mesh_displacements(mesh, frame, w, frame.scale[:, None] * z)
+        k = group[-1] + 1
+    idx = np.argmax(np.abs(modes), axis=0)
+    return modes * np.sign(modes[idx, np.arange(modes.shape[1])])
+
+
+def _null_vectors(frame: ExactFrame, omega: float, r: int) -> np.ndarray:
+    """r mass-orthonormal vectors (scaled DOF) spanning the (near) null space of K(omega)."""
+    ks = frame.stiffness(omega)
+    ev, vec = np.linalg.eigh(ks)
+    order = np.argsort(np.abs(ev))  # the null space: rigid-body modes at omega = 0
+    z = vec[:, order[:r]]
+    mass = _scaled_mass(frame, omega)
+    g = z.T @ mass @ z  # mass-orthonormalize the r vectors
+    val, rot = np.linalg.eigh(0.5 * (g + g.T))
+    return z @ rot / np.sqrt(val)
+
+
+def _scaled_mass(frame: ExactFrame, omega: float) -> np.ndarray:
+    """``-dK/d omega^2`` of the scaled K by central differences (one-sided at omega = 0)."""
+    if omega > 0.0:
+        d = 1e-4 * omega**2
+        hi, lo = frame.stiffness(np.sqrt(omega**2 + d)), frame.stiffness(np.sqrt(omega**2 - d))
+        return -(hi - lo) / (2.0 * d)
+    d = (1e-4 * _start_omega(frame)) ** 2
+    return -(frame.stiffness(np.sqrt(d)) - frame.stiffness(0.0)) / d
+
+
+def _mesh_displacements(mesh: Mesh, frame: ExactFrame, omega: float, q: np.ndarray):
+    """Global (u, v, theta) at every mesh node of the pieces' motions ``q`` (free DOF, one
+    column per mode), as an (n_dof, n_modes) array."""
+    n_members = len(np.unique(mesh.member))
+    n_pieces = frame.n_members // n_members
+    padded = np.vstack([q, np.zeros((1, q.shape[1]))])
+    ends = padded[np.where(frame.dofs < 0, frame.n_free, frame.dofs)]  # (pieces, 6, modes)
+    t = rotation_matrices(frame.beta)
+    local = t @ ends  # (pieces, 6, modes)
+    out = np.zeros((mesh.n_nodes, 3, q.shape[1]))
+    for m, member in enumerate(np.unique(mesh.member)):
+        idx = np.flatnonzero(mesh.member == member)
+        chain = np.concatenate([mesh.connectivity[idx, 0], mesh.connectivity[idx[-1:], 1]])
+        frac = np.concatenate([[0.0], np.cumsum(mesh.length[idx])]) / mesh.length[idx].sum()
+        piece = np.minimum((frac * n_pieces).astype(int), n_pieces - 1)
+        xi = frac * n_pieces - piece
+        p = m * n_pieces + piece
+        u, v, psi = _piece_field(frame, omega, p, xi, local[p])
+        c, s = np.cos(frame.beta[p])[:, None], np.sin(frame.beta[p])[:, None]
+        out[chain, 0] = c * u - s * v
+        out[chain, 1] = s * u + c * v
+        out[chain, 2] = psi
+    if np.setdiff1d(np.arange(mesh.n_nodes), mesh.connectivity.ravel()).size:
+        raise ValueError("mode shapes of nodes that no member touches are not supported")
+    return out.reshape(mesh.n_dof, -1) * ~mesh.fixed[:, None]
+
+
+def rotation_matrices(beta) -> np.ndarray:
+    """T(beta) of Eq. 9 for each piece, (n, 6, 6)."""
+    from ..elements import rotation
+
+    return rotation(np.asarray(beta))
+
+
+def _piece_field(frame: ExactFrame, omega: float, p, xi, d):
+    """Local axial u, transverse v and rotation psi at fraction xi of pieces p, from their
+    local end displacements d (n, 6, modes)."""
+    E, rho, A, I = frame.E[p], frame.rho[p], frame.area[p], frame.inertia[p]
+    L = frame.length[p]
+    mu = (omega * L * np.sqrt(rho / E))[:, None]
+    x = xi[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        base = np.sinc(mu / np.pi)
+        u = (
+            d[:, 0] * (1 - x) * np.sinc(mu * (1 - x) / np.pi)
+            + d[:, 3] * x * np.sinc(mu * x / np.pi)
+        ) / base
+    shear = np.full(len(p), np.inf) if frame.shear is None else frame.shear[p]
+    if frame.shear is None:
+        local = bending_dynamic_stiffness(E, rho, A, I, L, omega)
+    else:
+        local = timoshenko_bending_dynamic_stiffness(E, shear, rho, A, I, L, omega)
+    db = d[:, [1, 2, 4, 5]]  # (n, 4, modes)
+    f = local @ db  # (Q1 M1 Q2 M2) = (-Q(0), -M(0), Q(L), M(L))
+    ei = E * I
+    y0 = np.stack(
+        [
+            db[:, 0] / L[:, None],
+            db[:, 1],
+            -f[:, 0] * (L**2 / ei)[:, None],
+            -f[:, 1] * (L / ei)[:, None],
+        ],
+        axis=1,
+    )  # scaled state (v / L, psi, Q L^2 / EI, M L / EI) at x = 0
+    a = np.zeros((len(p), 4, 4))
+    a[:, 0, 1] = 1.0
+    a[:, 0, 2] = np.where(np.isinf(shear), 0.0, ei / (shear * L**2))
+    a[:, 1, 3] = 1.0
+    a[:, 2, 0] = -rho * A * omega**2 * L**4 / ei
+    a[:, 3, 1] = 0.0 if frame.shear is None else -rho * I * omega**2 * L**2 / ei
+    a[:, 3, 2] = -1.0
+    y = _expm(a * xi[:, None, None]) @ y0
+    return u, L[:, None] * y[:, 0], y[:, 1]
 
 
 # --------------------------------------------------------------------------- FEM verification
