@@ -163,3 +163,36 @@ def boolean_matrix(mesh: Mesh) -> sp.csr_matrix:
     cols = mesh.element_dofs.ravel()
     data = np.ones(rows.size)
     return sp.csr_matrix((data, (rows, cols)), shape=(rows.size, mesh.n_dof))
+
+
+def rigid_body_count(mesh: Mesh) -> int:
+    """Number of rigid-body modes the supports leave free: the dimension of the null space of
+    the supported K, counted from the geometry alone (no round-off involved).
+
+    Every connected piece of the frame has three rigid motions in the plane (two translations
+    and a rotation); the supports of that piece remove as many of them as the rank of the
+    supported rows of the three rigid fields. Joints are rigid, so nothing else is free.
+
+    >>> from flexarm import paper_manipulator
+    >>> [rigid_body_count(mesh_model(paper_manipulator(base=b), nodes=9))
+    ...  for b in ("clamped", "pinned", "free")]
+    [0, 1, 3]
+    """
+    from scipy.sparse.csgraph import connected_components
+
+    n = mesh.n_nodes
+    edges = sp.coo_matrix(
+        (np.ones(mesh.n_elements), (mesh.connectivity[:, 0], mesh.connectivity[:, 1])),
+        shape=(n, n),
+    )
+    n_pieces, piece = connected_components(edges, directed=False)
+    x, y = mesh.coords.T
+    fields = np.zeros((n, 3, 3))  # node, DOF (u, v, theta), rigid motion (tx, ty, spin)
+    fields[:, 0, 0] = fields[:, 1, 1] = fields[:, 2, 2] = 1.0
+    fields[:, 0, 2], fields[:, 1, 2] = -(y - y.mean()), x - x.mean()
+    fixed = mesh.fixed.reshape(n, 3)
+    count = 0
+    for p in range(n_pieces):
+        rows = fields[piece == p][fixed[piece == p]]  # (n_fixed_dof, 3)
+        count += 3 - (int(np.linalg.matrix_rank(rows)) if len(rows) else 0)
+    return count

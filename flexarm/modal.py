@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import pandas as pd
@@ -13,7 +14,7 @@ from . import _validate as check
 from . import eigen
 from .assembly import apply_boundary_conditions, global_matrices
 from .elements import ELEMENTS
-from .mesh import Mesh, mesh_model
+from .mesh import Mesh, mesh_model, rigid_body_count
 
 #: Finite-element solvers of the assembled K, M.
 FEM_METHODS = ("cholesky", "eigh", "sparse")
@@ -49,16 +50,18 @@ class ModalResult:
     def omega(self) -> np.ndarray:
         """Angular frequencies (rad/s), ascending; rigid-body modes give exactly 0, never NaN.
 
-        A mode whose ``|omega^2|`` is below ``rigid_tol`` (round-off level, see
-        :func:`rigid_tolerance`) is a rigid-body mode.
+        The supports leave :attr:`n_rigid` rigid-body modes (counted from the geometry, see
+        :func:`~flexarm.mesh.rigid_body_count`); they are the lowest, and their computed
+        omega^2, round-off of either sign, is reported as 0.
         """
-        w2 = np.where(np.abs(self.omega_squared) <= self.rigid_tol, 0.0, self.omega_squared)
+        w2 = np.array(self.omega_squared, dtype=float)
+        w2[: self.n_rigid] = 0.0
         return np.sqrt(np.clip(w2, 0.0, None))
 
-    @property
+    @cached_property
     def n_rigid(self) -> int:
         """Number of rigid-body (zero-frequency) modes among the computed ones."""
-        return int(np.count_nonzero(self.omega == 0.0))
+        return min(rigid_body_count(self.mesh), self.n_modes)
 
     @property
     def hz(self) -> np.ndarray:

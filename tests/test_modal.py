@@ -89,6 +89,14 @@ def test_solvers_agree_and_modes_are_m_orthonormal(base):
         assert r.residuals().max() < 1e-10
 
 
+def test_fine_clamped_mesh_has_no_rigid_mode():
+    """Rigid modes are counted from the supports, not guessed from a round-off threshold that
+    grows with the mesh (at 512 elements per arm omega1^2 = 1541 is tiny next to tr K / tr M)."""
+    result = fa.modal(fa.paper_manipulator(), elements_per_arm=512, n_modes=1, method="sparse")
+    assert result.n_rigid == 0
+    assert result.omega[0] == pytest.approx(39.2578, rel=1e-5)
+
+
 def test_zero_shift_on_singular_k_is_refused_with_a_pointer_to_eq_24():
     with pytest.raises(SingularStiffnessError, match=r"Eq\. 24"):
         fa.modal(fa.paper_manipulator(base="pinned"), nodes=9, shift=0.0)
