@@ -20,6 +20,8 @@ reproduce: venv
 	$(PY) tools/reproduce.py
 
 ## All tests: lint, unit/property tests with doctests, then the notebooks under nbval.
+## One BLAS thread: the matrices are small, and threads only contend on a loaded 2-core machine.
+test: export OPENBLAS_NUM_THREADS = 1
 test: venv lint
 	$(PY) -m pytest -q
 	$(PY) -m pytest -q --nbval --nbval-current-env --nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
