@@ -15,9 +15,21 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from scipy.linalg import lapack
 
 #: A Cholesky pivot below this fraction of the largest diagonal entry of K means K is singular.
-SINGULAR_PIVOT_RTOL = 1e-10
+#: (A regular clamped mesh has pivots down to ~n^-4: 1e-11 at 1000 elements per arm, which
+#: 1e-10 took for singular and shifted away its lowest frequency; round-off pivots are ~1e-16.)
+SINGULAR_PIVOT_RTOL = 1e-13
+#: is_singular checks sparse matrices up to this size by a dense Cholesky factorization.
+DENSE_SINGULARITY_CHECK = 600
+#: ARPACK's relative tolerance in :func:`solve_sparse`. 0 (machine precision) cannot be met on
+#: fine meshes, where ARPACK then iterates ~10 n times (27 s at 1000 elements per arm, against
+#: 0.15 s at 1e-10); the eigenvalue error is quadratic in the residual, so the frequencies come
+#: out the same to the digits round-off leaves.
+SPARSE_TOL = 1e-10
+#: ARPACK restarts before solve_sparse gives up (past the round-off floor it stalls).
+SPARSE_MAXITER = 300
 #: The automatic shift of Eq. 24, as a fraction of trace(K) / trace(M) (about omega_max^2).
 AUTO_SHIFT_FRACTION = 1e-6
 
@@ -39,11 +51,29 @@ def solve_cholesky_reduction(K, M, n_modes: int, shift: float = 0.0):
     [1.0, 3.0]
     """
     C, H = cholesky_reduction(K, M, shift)
-    n = len(H)
-    lam, X = la.eigh(H, subset_by_index=[n - n_modes, n - 1])
-    lam, X = lam[::-1], X[:, ::-1]
-    modes = la.solve_triangular(C, X, lower=True, trans="T") / np.sqrt(lam)
+    lam, X = _largest_eigenpairs(H, n_modes)
+    modes = _triangular_solve(C, X, trans=1) / np.sqrt(lam)
     return 1.0 / lam - shift, modes
+
+
+def _largest_eigenpairs(H: np.ndarray, k: int):
+    """The k largest eigenvalues (descending) of symmetric H and their vectors (LAPACK
+    ``dsyevr``, as ``scipy.linalg.eigh(H, subset_by_index=...)`` uses, without its wrapper)."""
+    n = len(H)
+    w, v, m, _, info = lapack.dsyevr(H, compute_v=1, range="I", il=n - k + 1, iu=n)
+    if info != 0 or m != k:  # pragma: no cover - LAPACK failed; let scipy report it
+        w, v = la.eigh(H, subset_by_index=[n - k, n - 1])
+    return w[:k][::-1], v[:, :k][:, ::-1]
+
+
+def _triangular_solve(C: np.ndarray, B: np.ndarray, trans: int = 0) -> np.ndarray:
+    """``C^-1 B`` (``trans=1``: ``C^-T B``) for lower triangular C by LAPACK ``dtrtrs``: the
+    algorithm of ``scipy.linalg.solve_triangular``, which on this scale spends 10-50x longer
+    in its wrapper and in BLAS threading than in the solve."""
+    x, info = lapack.dtrtrs(C, B, lower=1, trans=trans)
+    if info != 0:  # pragma: no cover - a zero pivot; cholesky_factor rules it out
+        return la.solve_triangular(C, B, lower=True, trans=trans)
+    return x
 
 
 def cholesky_reduction(K, M, shift: float = 0.0):
@@ -53,7 +83,7 @@ def cholesky_reduction(K, M, shift: float = 0.0):
     """
     M = _dense(M)
     C = cholesky_factor(_dense(K) + shift * M)
-    H = la.solve_triangular(C, la.solve_triangular(C, M, lower=True).T, lower=True)
+    H = _triangular_solve(C, _triangular_solve(C, M).T)
     return C, 0.5 * (H + H.T)
 
 
@@ -71,6 +101,8 @@ def cholesky_factor(A) -> np.ndarray:
 
 def is_singular(K) -> bool:
     """True if the (reduced) stiffness matrix K is singular: the structure can move rigidly."""
+    if sp.issparse(K) and K.shape[0] <= DENSE_SINGULARITY_CHECK:
+        K = K.toarray()  # a dense Cholesky is ~10x faster than splu on small matrices
     if sp.issparse(K):
         try:
             lu = spla.splu(sp.csc_matrix(K))
@@ -117,7 +149,23 @@ def solve_sparse(K, M, n_modes: int, shift: float = 0.0):
     if n_modes >= n - 1:  # ARPACK needs k < n - 1: small problems go dense
         return solve_cholesky_reduction(K, M, n_modes, shift)
     v0 = np.ones(n)  # a fixed start vector keeps the result deterministic
-    w2, modes = spla.eigsh(K, k=n_modes, M=M, sigma=-shift, which="LM", v0=v0, tol=0.0)
+    try:
+        w2, modes = spla.eigsh(
+            K,
+            k=n_modes,
+            M=M,
+            sigma=-shift,
+            which="LM",
+            v0=v0,
+            tol=SPARSE_TOL,
+            maxiter=SPARSE_MAXITER,
+        )
+    except spla.ArpackNoConvergence as exc:
+        raise np.linalg.LinAlgError(
+            f"shift-invert Lanczos did not converge in {SPARSE_MAXITER} restarts on this "
+            f"{n}-DOF problem: the mesh is too fine for double precision (its lowest "
+            "frequencies are lost to round-off); use a coarser mesh or fa.sweep"
+        ) from exc
     order = np.argsort(w2)
     w2, modes = w2[order], modes[:, order]
     norms = np.sqrt(np.einsum("ij,ij->j", modes, M @ modes))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -12,7 +13,7 @@ import scipy.sparse.linalg as spla
 
 from . import _validate as check
 from . import eigen
-from .assembly import apply_boundary_conditions, global_matrices
+from .assembly import apply_boundary_conditions, global_matrices, local_element_matrices
 from .elements import ELEMENTS
 from .mesh import Mesh, mesh_model, rigid_body_count
 
@@ -26,6 +27,13 @@ REFERENCE_METHODS: dict[str, str] = {
     "exact": "flexarm.references.exact:modal_exact",
 }
 METHODS = FEM_METHODS + tuple(REFERENCE_METHODS)
+#: modal() warns (AccuracyWarning) when a frequency's estimated relative error exceeds this.
+ACCURACY_RTOL = 1e-6
+
+
+class AccuracyWarning(UserWarning):
+    """Round-off has swamped some computed frequencies (a very fine mesh, or a solver that
+    loses the low modes): the warning names the mesh and the estimated relative error."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,6 +53,8 @@ class ModalResult:
     K: object = field(default=None, repr=False)
     M: object = field(default=None, repr=False)
     rigid_tol: float = 0.0
+    #: Estimated relative error of each omega (see :func:`energy_omega_squared`), or None.
+    error_estimate: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def omega(self) -> np.ndarray:
@@ -179,8 +189,71 @@ def modal(
         w2, q = eigen.solve_sparse(K, M, n_modes, alpha)
     modes = np.zeros((mesh.n_dof, n_modes))
     modes[mesh.free_dofs] = _fix_signs(q)
-    return ModalResult(
+    result = ModalResult(
         w2, modes, mesh, method, element, alpha, K_full, M_full, rigid_tolerance(K, M)
+    )
+    estimate = relative_error_estimate(result)
+    _warn_if_inaccurate(result, estimate)
+    return ModalResult(
+        w2, modes, mesh, method, element, alpha, K_full, M_full, result.rigid_tol, estimate
+    )
+
+
+def energy_omega_squared(mesh: Mesh, element: str, modes: np.ndarray, M) -> np.ndarray:
+    """Rayleigh quotients ``2 U / (q^T M q)`` of the modes, the strain energy U summed over
+    elements in relative (cantilever) coordinates.
+
+    In local axes element e's far node moves by ``d = q2 - A q1`` relative to the rigid motion
+    ``A q1 = (u1, v1 + L theta1, theta1)`` of its near node, and its energy is exactly
+    ``d^T Ke[3:, 3:] d / 2`` (Ke annihilates rigid motion). Forming d first keeps the large
+    stiffness entries of a fine mesh from multiplying the nearly equal displacements of
+    neighbouring nodes, so the quotient keeps ~1e-12 accuracy where ``q^T K q`` and the
+    solvers' own eigenvalues lose many digits; and it is second-order accurate in the mode.
+    """
+    from .elements import rotation
+
+    k, _ = local_element_matrices(mesh, element)
+    q = rotation(mesh.beta) @ modes[mesh.element_dofs]  # (n_el, 6, n_modes), local axes
+    d = q[:, 3:] - q[:, :3]
+    d[:, 1] -= mesh.length[:, None] * q[:, 2]
+    energy = np.einsum("eim,eij,ejm->m", d, k[:, 3:, 3:], d)
+    return energy / np.einsum("im,im->m", modes, M @ modes)
+
+
+def relative_error_estimate(result: ModalResult) -> np.ndarray:
+    """Estimated relative error of each computed omega: its distance to the element-energy
+    Rayleigh quotient (:func:`energy_omega_squared`), relative to the latter.
+
+    A mode both call rigid (omega^2 at round-off level) gets 0; one the solver calls rigid
+    while its strain energy says otherwise gets 1 (the whole frequency is lost).
+    """
+    rq = energy_omega_squared(result.mesh, result.element, result.modes, result.M)
+    exact = np.sqrt(np.clip(rq, 0.0, None))
+    # a rigid mode's strain energy is round-off squared: ~1e-32 trace(K) / trace(M)
+    rigid = np.abs(rq) <= 1e-8 * result.rigid_tol
+    with np.errstate(divide="ignore", invalid="ignore"):
+        err = np.abs(result.omega - exact) / exact
+    err = np.where(rigid, np.where(result.omega == 0.0, 0.0, 1.0), err)
+    return np.where(np.isfinite(err), err, 1.0)
+
+
+def _warn_if_inaccurate(result: ModalResult, estimate: np.ndarray) -> None:
+    """Warn with an AccuracyWarning if any estimated relative error exceeds ACCURACY_RTOL."""
+    worst = int(np.argmax(estimate))
+    if estimate[worst] <= ACCURACY_RTOL:
+        return
+    mesh = result.mesh
+    rq = energy_omega_squared(mesh, result.element, result.modes[:, [worst]], result.M)[0]
+    warnings.warn(
+        AccuracyWarning(
+            f"round-off swamps omega{worst + 1} of this mesh ({mesh.n_elements} elements, "
+            f"{len(mesh.free_dofs)} free DOF, method {result.method!r}): estimated relative "
+            f"error {estimate[worst]:.1e} (omega = {result.omega[worst]:.6g} rad/s, the "
+            f"strain-energy Rayleigh quotient gives {np.sqrt(max(rq, 0.0)):.6g}); use a "
+            "coarser mesh (the elements converge as h^4), method 'cholesky', or fa.sweep "
+            "for a manipulator (accurate at any mesh size)"
+        ),
+        stacklevel=3,
     )
 
 
