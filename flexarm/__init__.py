@@ -14,7 +14,7 @@ from .assembly import apply_boundary_conditions, assemble, assemble_boolean, glo
 from .dynamics import RotatingArm, simulate, zv_shaper, zvd_shaper
 from .elements import consistent_mass, rotation, stiffness
 from .mesh import Mesh, boolean_matrix, mesh_frame, mesh_model
-from .modal import METHODS, ModalResult, modal
+from .modal import METHODS, AccuracyWarning, ModalResult, modal
 from .model import Arm, Frame, Manipulator, paper_manipulator, read_table1
 from .sweep import sweep  # the function; the module is flexarm.sweep in sys.modules
 
@@ -32,6 +32,7 @@ def __getattr__(name):
 
 __all__ = [
     "METHODS",
+    "AccuracyWarning",
     "Arm",
     "Frame",
     "Manipulator",

@@ -13,6 +13,7 @@ import sys
 
 import numpy as np
 
+from .bench import add_bench_command
 from .config import load_config
 from .dynamics_cli import add_simulate_command
 from .elements import ELEMENTS
@@ -34,6 +35,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     add_modal_command(sub)
     add_simulate_command(sub)
+    add_bench_command(sub)
     return parser
 
 

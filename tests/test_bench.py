@@ -1,0 +1,64 @@
+"""The benchmark runs and reports well-formed figures (timings are never asserted)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from flexarm import bench, cli
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    return bench.run("tiny")
+
+
+def test_tiny_run_has_the_documented_json_shape(tiny):
+    json.dumps(tiny)  # serializable as is
+    for key in ("flexarm_s", "opensees_s", "ratio"):
+        assert key in tiny["single_solve"]
+    for key in ("configs_per_s", "ratio_vs_opensees", "ratio_vs_eigh"):
+        assert key in tiny["sweep"]
+    assert set(tiny["scaling"]) >= {"slope", "rows", "exact_omega1"}
+    assert [r["elements_per_arm"] for r in tiny["scaling"]["rows"]] == list(bench.TINY["scaling"])
+    assert tiny["machine"]["nproc"] >= 1
+    assert all(t > 0 for t in (tiny["single_solve"]["flexarm_s"], tiny["sweep"]["flexarm_s"]))
+
+
+def test_tiny_run_accuracy_columns_agree_with_the_exact_solution(tiny):
+    """Not timings: on 4 and 8 elements per arm every solver is within the h^4 discretization
+    error of the exact omega1 (2e-6 and 1.3e-7), and fa.sweep agrees with the loops."""
+    for row in tiny["scaling"]["rows"]:
+        assert 0 < row["sweep_error"] < 3e-6
+        assert row["sparse_error"] == pytest.approx(row["sweep_error"], rel=1e-3)
+        assert not row["sparse_warned"]
+    assert tiny["sweep"]["max_rel_difference_vs_eigh"] < 1e-7
+    for row in tiny["formulations"]["rows"]:
+        errors = [v for k, v in row.items() if k.endswith("_error")]
+        np.testing.assert_allclose(errors, errors[0], rtol=0, atol=3e-9)  # eigh: ~1e-9 off
+
+
+def test_table_names_every_section(tiny):
+    text = bench.format_table(tiny)
+    for words in ("21-node", "configurations", "slope", "formulation"):
+        assert words in text
+
+
+def test_fitted_slope_of_a_linear_and_a_quadratic_cost():
+    rows = [{"n_dof": n, "t": 1e-6 * n, "q": 1e-9 * n**2} for n in (10, 100, 1000)]
+    assert bench.fitted_slope(rows, "t") == pytest.approx(1.0)
+    assert bench.fitted_slope(rows, "q") == pytest.approx(2.0)
+    assert bench.fitted_slope(rows[:1], "t") is None
+
+
+def test_cli_bench_json(monkeypatch, capsys, tmp_path):
+    monkeypatch.setattr(bench, "QUICK", bench.TINY)
+    out = tmp_path / "bench.json"
+    assert cli.main(["bench", "--quick", "--json", "--output", str(out)]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["mode"] == "quick" and json.loads(out.read_text())["mode"] == "quick"
+
+
+def test_cli_bench_rejects_unknown_options(capsys):
+    assert cli.main(["bench", "--fast"]) == 2
+    assert "flexarm: error:" in capsys.readouterr().err
