@@ -218,18 +218,27 @@ def scaling(sizes, n_modes: int = 6, progress=None, peers: bool = True) -> dict:
         repeats = 5 if n <= 100 else 1
         mesh = mesh_model(robot, n)
         row = {"elements_per_arm": n, "n_dof": mesh.n_dof, "n_free_dof": len(mesh.free_dofs)}
-        t, res, flagged = _timed(
-            lambda n=n: modal(robot, n, n_modes=n_modes, method="sparse"), repeats
-        )
-        row.update(
-            sparse_s=t,
-            sparse_peak_bytes=peak_memory(
-                lambda n=n: modal(robot, n, n_modes=n_modes, method="sparse")
-            ),
-            sparse_omega1=float(res.omega[0]),
-            sparse_error_estimate=float(res.error_estimate[0]),
-            sparse_warned=flagged,
-        )
+        solve = lambda n=n: modal(robot, n, n_modes=n_modes, method="sparse")  # noqa: E731
+        t0 = time.perf_counter()
+        try:
+            t, res, flagged = _timed(solve, repeats)
+        except np.linalg.LinAlgError as exc:  # past the floor: ARPACK gives up, flexarm says so
+            row.update(
+                sparse_s=time.perf_counter() - t0,
+                sparse_peak_bytes=None,
+                sparse_omega1=None,
+                sparse_error_estimate=None,
+                sparse_warned=True,
+                sparse_failed=str(exc),
+            )
+        else:
+            row.update(
+                sparse_s=t,
+                sparse_peak_bytes=peak_memory(solve),
+                sparse_omega1=float(res.omega[0]),
+                sparse_error_estimate=float(res.error_estimate[0]),
+                sparse_warned=flagged,
+            )
         t, w, _ = _timed(
             lambda n=n: sweep(robot, [[45.0, -15.0]], elements_per_arm=n, n_modes=n_modes), repeats
         )
@@ -248,7 +257,8 @@ def scaling(sizes, n_modes: int = 6, progress=None, peers: bool = True) -> dict:
         for key in ("sparse", "sweep", "opensees"):
             if exact is not None and f"{key}_omega1" in row:
                 value = row[f"{key}_omega1"]
-                row[f"{key}_error"] = abs(value / exact - 1) if np.isfinite(value) else None
+                ok = value is not None and np.isfinite(value)
+                row[f"{key}_error"] = abs(value / exact - 1) if ok else None
         rows.append(row)
         if progress is not None:
             progress.update(1)
@@ -274,7 +284,7 @@ def fitted_slope(rows, key: str, correct_only: bool = False) -> float | None:
         for r in rows
         if r.get(key)
         and r[key] > 0
-        and (not correct_only or r.get("sparse_error_estimate", 0.0) <= ACCURACY_RTOL)
+        and (not correct_only or (r.get("sparse_error_estimate") or 1.0) <= ACCURACY_RTOL)
     ]
     if len(pts) < 2:
         return None
@@ -406,7 +416,7 @@ def format_table(result: dict) -> str:
     for r in sc["rows"]:
         line = (
             f"  {r['elements_per_arm']:>7} {r['n_dof']:>7}  {r['sparse_s']:8.3f} "
-            f"{r['sparse_peak_bytes'] / 1e6:7.1f} {_err(r.get('sparse_error')):>9}"
+            f"{(r['sparse_peak_bytes'] or 0) / 1e6:7.1f} {_err(r.get('sparse_error')):>9}"
             f"{'!' if r['sparse_warned'] else ' '}  {r['sweep_s']:8.3f} "
             f"{r['sweep_peak_bytes'] / 1e6:7.1f} {_err(r.get('sweep_error')):>9}"
         )
@@ -417,7 +427,10 @@ def format_table(result: dict) -> str:
         f"  log-log slope of time vs DOF: sparse {_num(sc['slope'])} (meshes it solves "
         f"correctly), fa.sweep {_num(sc['slope_sweep'])}, OpenSees {_num(sc['slope_opensees'])}"
     )
-    lines.append("  ! = fa.modal warned (AccuracyWarning); error 'NaN' = omega1 came out NaN")
+    lines.append(
+        "  ! = fa.modal warned (AccuracyWarning) or refused (LinAlgError, error 'NaN'); "
+        "OpenSees 'NaN' = omega1 came out NaN"
+    )
     lines += ["", "omega1 error against the exact solution, by formulation"]
     for r in result["formulations"]["rows"]:
         parts = [f"{k[:-6]} {_err(v)}" for k, v in r.items() if k.endswith("_error")]
