@@ -11,6 +11,7 @@ import pandas as pd
 from .modal import modal
 from .model import paper_manipulator
 from .report import DATA
+from .sweep import sweep
 
 PAPER_TABLE2_CSV = DATA / "paper_table2.csv"
 PAPER_COLUMNS = {
@@ -40,9 +41,11 @@ def flexarm_table2(
     columns = {
         "flexarm 9 nodes": modal(robot, nodes=9, n_modes=n_modes).omega,
         "flexarm 21 nodes": modal(robot, nodes=21, n_modes=n_modes).omega,
-        f"flexarm {reference_elements} el/arm": modal(
-            robot, elements_per_arm=reference_elements, n_modes=n_modes
-        ).omega,
+        # the same FEM, solved by fa.sweep: exact Cholesky factors in cantilever coordinates
+        # keep ~1e-12 at a mesh this fine, where the assembled solvers are off by ~1e-8
+        f"flexarm {reference_elements} el/arm": sweep(
+            robot, [robot.joint_angles_deg], elements_per_arm=reference_elements, n_modes=n_modes
+        )[0],
     }
     for method in references:
         columns[f"{method} (21 nodes)" if method != "exact" else "exact"] = modal(
