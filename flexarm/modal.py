@@ -107,7 +107,7 @@ class ModalResult:
         precision means the mode solves a problem within round-off of the given one.
         """
         if self.modes is None or self.K is None:
-            raise ValueError(f"method {self.method!r} gives no mode vectors to check")
+            raise ValueError(f"method {self.method!r} assembles no K and M: no residual to check")
         K, M = apply_boundary_conditions(self.K, self.M, self.mesh)
         q = self.modes[self.mesh.free_dofs]
         w2 = self.omega_squared
