@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import warnings
 from dataclasses import dataclass, field
@@ -52,7 +53,6 @@ class ModalResult:
     shift: float = 0.0
     K: object = field(default=None, repr=False)
     M: object = field(default=None, repr=False)
-    rigid_tol: float = 0.0
     #: Estimated relative error of each omega (see :func:`energy_omega_squared`), or None.
     error_estimate: np.ndarray | None = field(default=None, repr=False)
 
@@ -189,14 +189,10 @@ def modal(
         w2, q = eigen.solve_sparse(K, M, n_modes, alpha)
     modes = np.zeros((mesh.n_dof, n_modes))
     modes[mesh.free_dofs] = _fix_signs(q)
-    result = ModalResult(
-        w2, modes, mesh, method, element, alpha, K_full, M_full, rigid_tolerance(K, M)
-    )
+    result = ModalResult(w2, modes, mesh, method, element, alpha, K_full, M_full)
     estimate = relative_error_estimate(result)
     _warn_if_inaccurate(result, estimate)
-    return ModalResult(
-        w2, modes, mesh, method, element, alpha, K_full, M_full, result.rigid_tol, estimate
-    )
+    return dataclasses.replace(result, error_estimate=estimate)
 
 
 def energy_omega_squared(mesh: Mesh, element: str, modes: np.ndarray, M) -> np.ndarray:
@@ -224,16 +220,14 @@ def relative_error_estimate(result: ModalResult) -> np.ndarray:
     """Estimated relative error of each computed omega: its distance to the element-energy
     Rayleigh quotient (:func:`energy_omega_squared`), relative to the latter.
 
-    A mode both call rigid (omega^2 at round-off level) gets 0; one the solver calls rigid
-    while its strain energy says otherwise gets 1 (the whole frequency is lost).
+    The rigid-body modes (:attr:`ModalResult.n_rigid`, counted from the supports) are exact
+    zeros and get 0; a quotient that cannot be formed counts as the whole frequency lost (1).
     """
     rq = energy_omega_squared(result.mesh, result.element, result.modes, result.M)
     exact = np.sqrt(np.clip(rq, 0.0, None))
-    # a rigid mode's strain energy is round-off squared: ~1e-32 trace(K) / trace(M)
-    rigid = np.abs(rq) <= 1e-8 * result.rigid_tol
     with np.errstate(divide="ignore", invalid="ignore"):
         err = np.abs(result.omega - exact) / exact
-    err = np.where(rigid, np.where(result.omega == 0.0, 0.0, 1.0), err)
+    err[: result.n_rigid] = 0.0
     return np.where(np.isfinite(err), err, 1.0)
 
 
@@ -255,16 +249,6 @@ def _warn_if_inaccurate(result: ModalResult, estimate: np.ndarray) -> None:
         ),
         stacklevel=3,
     )
-
-
-def rigid_tolerance(K, M) -> float:
-    """Round-off level of omega^2 (rad^2/s^2): ``1e-12 trace(K) / trace(M)``.
-
-    trace(K) / trace(M) is of the order of the mesh's highest omega^2; no double-precision
-    solver resolves an omega^2 twelve orders of magnitude below it, so a computed value this
-    small is a rigid-body mode (exactly 0 in exact arithmetic).
-    """
-    return 1e-12 * float(K.diagonal().sum() / M.diagonal().sum())
 
 
 def _shift_for(method, K, M, shift):
