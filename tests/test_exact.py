@@ -314,6 +314,19 @@ def test_fine_fem_agrees_with_the_exact_solution():
     assert rel(fem, exact).max() < 5e-7
 
 
+def test_fine_fem_solved_without_round_off_agrees_to_1e_8():
+    """The same 200-element FEM solved by fa.sweep (exact Cholesky factors in cantilever
+    coordinates, ~1e-12) agrees with the exact solution to 1e-8 on omega_1..5; omega_6 is held
+    at 1e-7 by the h^2 axial discretization error, not by round-off."""
+    robot = fa.paper_manipulator()
+    exact = ex.exact_frequencies(robot, 6)
+    fem = fa.sweep(robot, [robot.joint_angles_deg], elements_per_arm=200, n_modes=6)[0]
+    err = rel(fem, exact)
+    assert (fem > exact).all()
+    assert err[:5].max() < 1e-8
+    assert err[5] < 1e-7
+
+
 def test_fem_converges_from_above_at_order_four_then_two():
     """Rayleigh-Ritz: the conforming FEM with consistent mass lies above the exact solution and
     falls with every refinement. On omega_1..3 the error ratio for h -> h/2 is about 16
