@@ -2,6 +2,11 @@
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
+# One BLAS thread everywhere: the matrices are small, threads only contend on 2 cores, and the
+# round-off that notebooks 08 and 11 display depends on the thread count.
+export OPENBLAS_NUM_THREADS := 1
+# Notebooks show their figures inline, as when they were executed (whatever MPLBACKEND says)
+INLINE := module://matplotlib_inline.backend_inline
 
 .PHONY: reproduce test venv lint format notebooks clean
 
@@ -20,11 +25,10 @@ reproduce: venv
 	$(PY) tools/reproduce.py
 
 ## All tests: lint, unit/property tests with doctests, then the notebooks under nbval.
-## One BLAS thread: the matrices are small, and threads only contend on a loaded 2-core machine.
-test: export OPENBLAS_NUM_THREADS = 1
 test: venv lint
 	$(PY) -m pytest -q
-	$(PY) -m pytest -q --nbval --nbval-current-env --nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
+	MPLBACKEND=$(INLINE) $(PY) -m pytest -q --nbval --nbval-current-env \
+		--nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
 
 lint: venv
 	$(PY) -m ruff check .

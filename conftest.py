@@ -1,4 +1,9 @@
-"""Names every doctest can use: ``np``, ``fa`` and ``paper_manipulator``."""
+"""Names every doctest can use: ``np``, ``fa`` and ``paper_manipulator``; one BLAS thread for
+the notebook kernels nbval starts, as when `make reproduce` executed them."""
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import matplotlib
 import numpy as np

@@ -64,7 +64,8 @@ def main(argv=None) -> int:
         help="a parameter for papermill (with one notebook)",
     )
     args = parser.parse_args(argv)
-    os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+    os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"  # figures inline
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"  # as in `make test`: displayed round-off matches
     paths = [p.resolve() for p in args.notebooks] or sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
     parameters = {name: _value(v) for name, v in args.p}
     if parameters and len(paths) != 1:
