@@ -48,7 +48,7 @@ import pandas as pd
 from scipy.optimize import brentq
 
 from .. import _validate as check
-from ..elements import to_global
+from ..elements import rotation, to_global
 from ..mesh import Mesh, mesh_model
 from ..model import Manipulator
 
@@ -793,7 +793,7 @@ def _mesh_displacements(mesh: Mesh, frame: ExactFrame, omega: float, q: np.ndarr
     n_pieces = frame.n_members // n_members
     padded = np.vstack([q, np.zeros((1, q.shape[1]))])
     ends = padded[np.where(frame.dofs < 0, frame.n_free, frame.dofs)]  # (pieces, 6, modes)
-    t = rotation_matrices(frame.beta)
+    t = rotation(np.asarray(frame.beta))  # T(beta) of Eq. 9 for each piece
     local = t @ ends  # (pieces, 6, modes)
     out = np.zeros((mesh.n_nodes, 3, q.shape[1]))
     for m, member in enumerate(np.unique(mesh.member)):
@@ -811,13 +811,6 @@ def _mesh_displacements(mesh: Mesh, frame: ExactFrame, omega: float, q: np.ndarr
     if np.setdiff1d(np.arange(mesh.n_nodes), mesh.connectivity.ravel()).size:
         raise ValueError("mode shapes of nodes that no member touches are not supported")
     return out.reshape(mesh.n_dof, -1) * ~mesh.fixed[:, None]
-
-
-def rotation_matrices(beta) -> np.ndarray:
-    """T(beta) of Eq. 9 for each piece, (n, 6, 6)."""
-    from ..elements import rotation
-
-    return rotation(np.asarray(beta))
 
 
 def _piece_field(frame: ExactFrame, omega: float, p, xi, d):
