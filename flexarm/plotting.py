@@ -70,10 +70,10 @@ def plot_mode(
     if undeformed:
         rest = element_points(mesh, 2)
         ax.plot(
-            *_polyline(rest), color=UNDEFORMED, lw=3, solid_capstyle="round", label="undeformed"
+            *polyline(rest), color=UNDEFORMED, lw=3, solid_capstyle="round", label="undeformed"
         )
     shape = deformed_shape(mesh, q, scale, points)
-    ax.plot(*_polyline(shape), color=color, lw=1.8, label=label or f"mode {mode + 1}")
+    ax.plot(*polyline(shape), color=color, lw=1.8, label=label or f"mode {mode + 1}")
     node_xy = mesh.coords + scale * q.reshape(-1, 3)[:, :2]
     ax.plot(node_xy[:, 0], node_xy[:, 1], "o", color=color, ms=3.5)
     ax.set_aspect("equal")
@@ -82,8 +82,9 @@ def plot_mode(
     return ax, scale
 
 
-def _polyline(stations: np.ndarray):
-    """x and y of element station arrays (n_el, points, 2), joined with NaN between elements."""
+def polyline(stations: np.ndarray):
+    """x and y of element station arrays (n_el, points, 2) for ``ax.plot``, with NaN between
+    elements so that one line draws them all."""
     gap = np.full((len(stations), 1, 2), np.nan)
     xy = np.concatenate([stations, gap], axis=1).reshape(-1, 2)
     return xy[:, 0], xy[:, 1]
@@ -93,7 +94,7 @@ def plot_mesh(mesh, ax=None, numbers: bool = True):
     """Draw the elements and nodes of a mesh, with node numbers (0-based) if ``numbers``."""
     if ax is None:
         _, ax = plt.subplots()
-    ax.plot(*_polyline(element_points(mesh, 2)), color=UNDEFORMED, lw=3, solid_capstyle="round")
+    ax.plot(*polyline(element_points(mesh, 2)), color=UNDEFORMED, lw=3, solid_capstyle="round")
     ax.plot(mesh.coords[:, 0], mesh.coords[:, 1], "o", color=NODES, ms=4)
     if numbers:
         for k, (x, y) in enumerate(mesh.coords):
@@ -140,7 +141,7 @@ def animate_mode(result, mode: int, path, frames: int = 24, fps: int = 12, scale
     mesh, q = result.mesh, result.modes[:, mode]
     scale = mode_scale(mesh, q) if scale is None else scale
     fig, ax = plt.subplots(figsize=(5, 4))
-    ax.plot(*_polyline(element_points(mesh, 2)), color=UNDEFORMED, lw=3)
+    ax.plot(*polyline(element_points(mesh, 2)), color=UNDEFORMED, lw=3)
     (line,) = ax.plot([], [], color=DEFORMED, lw=1.8)
     extent = deformed_shape(mesh, q, scale, 11).reshape(-1, 2)
     lo = np.minimum(extent.min(axis=0), mesh.coords.min(axis=0)) - 0.1
@@ -154,7 +155,7 @@ def animate_mode(result, mode: int, path, frames: int = 24, fps: int = 12, scale
 
     def draw(k):
         line.set_data(
-            *_polyline(deformed_shape(mesh, q, scale * np.sin(2 * np.pi * k / frames), 21))
+            *polyline(deformed_shape(mesh, q, scale * np.sin(2 * np.pi * k / frames), 21))
         )
         return (line,)
 
