@@ -10,23 +10,27 @@ eigenproblem solved by the paper's Cholesky reduction (Eq. 16-24).
 [39.3, 236.5, 683.6]
 """
 
+from . import shapes, statics  # noqa: F401  (fa.shapes, fa.statics as before)
+from .analysis import METHODS, modal
 from .assembly import apply_boundary_conditions, assemble, assemble_boolean, global_matrices
-from .dynamics import RotatingArm, simulate, zv_shaper, zvd_shaper
 from .elements import consistent_mass, rotation, stiffness
 from .mesh import Mesh, boolean_matrix, mesh_frame, mesh_model
-from .modal import METHODS, AccuracyWarning, ModalResult, modal
 from .model import Arm, Frame, Manipulator, paper_manipulator, read_table1
-from .sweep import sweep  # the function; the module is flexarm.sweep in sys.modules
+from .motion.rotating import RotatingArm, simulate, zv_shaper, zvd_shaper
+from .results import AccuracyWarning, ModalResult, SolverCheckError
+from .sweeping import sweep
 
-_LAZY_SUBMODULES = ("plotting", "report", "statics", "symbolic")
+#: Submodules imported on first use: they load matplotlib (plotting) or pandas tables only
+#: notebooks need. ``fa.plotting`` works as if imported.
+_LAZY_SUBMODULES = ("plotting", "report")
 
 
-def __getattr__(name):
-    """Import the heavier submodules (matplotlib, sympy) only when first used."""
+def __getattr__(name: str):
+    """Import the notebook-side submodules (matplotlib) only when first used."""
     if name in _LAZY_SUBMODULES:
-        import importlib
+        from importlib import import_module
 
-        return importlib.import_module(f".{name}", __name__)
+        return import_module(f".{name}", __name__)
     raise AttributeError(f"module 'flexarm' has no attribute {name!r}")
 
 
@@ -39,6 +43,7 @@ __all__ = [
     "Mesh",
     "ModalResult",
     "RotatingArm",
+    "SolverCheckError",
     "apply_boundary_conditions",
     "assemble",
     "assemble_boolean",

@@ -34,6 +34,16 @@ def positive_int(name: str, value) -> int:
     return int(value)
 
 
+def n_modes(value, n_free: int) -> int:
+    """Return ``value`` if it is an integer from 1 to ``n_free`` (the free DOF of the mesh)."""
+    value = positive_int("n_modes", value)
+    if value > n_free:
+        raise ValueError(
+            f"n_modes must be at most the number of free DOF ({n_free}) of this mesh, got {value}"
+        )
+    return value
+
+
 def choice(name: str, value, allowed) -> str:
     """Return ``value`` if it is one of ``allowed``, else raise naming the allowed values."""
     if value not in allowed:

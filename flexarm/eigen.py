@@ -17,6 +17,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.linalg import lapack
 
+from ._numerics import dense
+
 #: A Cholesky pivot below this fraction of the largest diagonal entry of K means K is singular.
 #: (A regular clamped mesh has pivots down to ~n^-4: 1e-11 at 1000 elements per arm, which
 #: 1e-10 took for singular and shifted away its lowest frequency; round-off pivots are ~1e-16.)
@@ -81,8 +83,8 @@ def cholesky_reduction(K, M, shift: float = 0.0):
 
     H is symmetric positive definite; its eigenvalues are ``1 / (omega^2 + shift)`` (Eq. 22).
     """
-    M = _dense(M)
-    C = cholesky_factor(_dense(K) + shift * M)
+    M = dense(M)
+    C = cholesky_factor(dense(K) + shift * M)
     H = _triangular_solve(C, _triangular_solve(C, M).T)
     return C, 0.5 * (H + H.T)
 
@@ -92,10 +94,10 @@ def cholesky_factor(A) -> np.ndarray:
     try:
         C = la.cholesky(A, lower=True)
     except la.LinAlgError:
-        raise SingularStiffnessError(_SINGULAR_MESSAGE) from None
+        raise SingularStiffnessError(SINGULAR_MESSAGE) from None
     pivots = np.diag(C) ** 2
     if pivots.min() <= SINGULAR_PIVOT_RTOL * np.abs(np.diag(A)).max():
-        raise SingularStiffnessError(_SINGULAR_MESSAGE)
+        raise SingularStiffnessError(SINGULAR_MESSAGE)
     return C
 
 
@@ -111,7 +113,7 @@ def is_singular(K) -> bool:
         d = np.abs(lu.U.diagonal())
         return bool(d.min() <= SINGULAR_PIVOT_RTOL * np.abs(K.diagonal()).max())
     try:
-        cholesky_factor(_dense(K))
+        cholesky_factor(dense(K))
     except SingularStiffnessError:
         return True
     return False
@@ -134,7 +136,7 @@ def solve_eigh(K, M, n_modes: int):
     >>> round(float(w2[0]), 12)
     1.0
     """
-    w2, modes = la.eigh(_dense(K), _dense(M), subset_by_index=[0, n_modes - 1])
+    w2, modes = la.eigh(dense(K), dense(M), subset_by_index=[0, n_modes - 1])
     return w2, modes
 
 
@@ -172,11 +174,7 @@ def solve_sparse(K, M, n_modes: int, shift: float = 0.0):
     return w2, modes / norms
 
 
-def _dense(A) -> np.ndarray:
-    return A.toarray() if sp.issparse(A) else np.asarray(A, dtype=float)
-
-
-_SINGULAR_MESSAGE = (
+SINGULAR_MESSAGE = (
     "K is singular (the supports leave rigid-body motion free); solve with a shift "
     "alpha > 0 of the order of omega^2, (K + alpha M) q0 = (omega^2 + alpha) M q0 (Eq. 24)"
 )

@@ -140,16 +140,17 @@ def mesh_frame(frame: Frame) -> Mesh:
 
 
 def mesh_model(model, elements_per_arm=None, nodes=None) -> Mesh:
-    """Mesh a :class:`Manipulator` (with ``elements_per_arm`` or ``nodes``) or a :class:`Frame`."""
+    """Mesh a :class:`Manipulator` (with ``elements_per_arm`` or ``nodes``) or a :class:`Frame`;
+    a :class:`Mesh` is returned as it is."""
     if isinstance(model, Manipulator):
         return mesh_frame(model.to_frame(model.elements_per_arm(elements_per_arm, nodes)))
-    if isinstance(model, Frame):
+    if isinstance(model, Frame | Mesh):
         if elements_per_arm is not None or nodes is not None:
             raise ValueError(
                 "nodes and elements_per_arm apply to a Manipulator; a Frame's members set "
                 "their own number of elements (Frame.add_member(..., elements=n))"
             )
-        return mesh_frame(model)
+        return model if isinstance(model, Mesh) else mesh_frame(model)
     raise TypeError(f"model must be a flexarm Manipulator or Frame, got {type(model).__name__}")
 
 
@@ -165,18 +166,14 @@ def boolean_matrix(mesh: Mesh) -> sp.csr_matrix:
     return sp.csr_matrix((data, (rows, cols)), shape=(rows.size, mesh.n_dof))
 
 
-def rigid_body_count(mesh: Mesh) -> int:
-    """Number of rigid-body modes the supports leave free: the dimension of the null space of
-    the supported K, counted from the geometry alone (no round-off involved).
+def rigid_body_modes(mesh: Mesh) -> np.ndarray:
+    """A basis of the rigid-body motions the supports leave free, shape (n_dof, n_rigid).
 
     Every connected piece of the frame has three rigid motions in the plane (two translations
-    and a rotation); the supports of that piece remove as many of them as the rank of the
-    supported rows of the three rigid fields. Joints are rigid, so nothing else is free.
-
-    >>> from flexarm import paper_manipulator
-    >>> [rigid_body_count(mesh_model(paper_manipulator(base=b), nodes=9))
-    ...  for b in ("clamped", "pinned", "free")]
-    [0, 1, 3]
+    and a spin about the piece's centroid); the supports of that piece keep the combinations
+    that vanish on every supported DOF (the null space of the supported rows). Joints are
+    rigid, so nothing else moves without strain. The basis comes from the geometry alone, so
+    solvers' eigenvalues can be checked against it, never the other way round.
     """
     from scipy.sparse.csgraph import connected_components
 
@@ -186,13 +183,47 @@ def rigid_body_count(mesh: Mesh) -> int:
         shape=(n, n),
     )
     n_pieces, piece = connected_components(edges, directed=False)
-    x, y = mesh.coords.T
-    fields = np.zeros((n, 3, 3))  # node, DOF (u, v, theta), rigid motion (tx, ty, spin)
-    fields[:, 0, 0] = fields[:, 1, 1] = fields[:, 2, 2] = 1.0
-    fields[:, 0, 2], fields[:, 1, 2] = -(y - y.mean()), x - x.mean()
     fixed = mesh.fixed.reshape(n, 3)
-    count = 0
+    basis = []
     for p in range(n_pieces):
-        rows = fields[piece == p][fixed[piece == p]]  # (n_fixed_dof, 3)
-        count += 3 - (int(np.linalg.matrix_rank(rows)) if len(rows) else 0)
-    return count
+        nodes = np.flatnonzero(piece == p)
+        x, y = mesh.coords[nodes].T
+        fields = np.zeros((len(nodes), 3, 3))  # node, DOF (u, v, theta), motion (tx, ty, spin)
+        fields[:, 0, 0] = fields[:, 1, 1] = fields[:, 2, 2] = 1.0
+        fields[:, 0, 2], fields[:, 1, 2] = -(y - y.mean()), x - x.mean()
+        rows = fields[fixed[nodes]]  # (n_supported_dof, 3)
+        free = _null_space(rows) if len(rows) else np.eye(3)
+        if free.shape[1]:
+            full = np.zeros((mesh.n_dof, free.shape[1]))
+            full[(3 * nodes[:, None] + np.arange(3)).ravel()] = (fields @ free).reshape(
+                -1, free.shape[1]
+            )
+            basis.append(full)
+    return np.hstack(basis) if basis else np.zeros((mesh.n_dof, 0))
+
+
+def rigid_body_count(mesh: Mesh) -> int:
+    """Number of rigid-body modes the supports leave free (:func:`rigid_body_modes`): the
+    dimension of the null space of the supported K, counted from the geometry alone.
+
+    >>> from flexarm import paper_manipulator
+    >>> [rigid_body_count(mesh_model(paper_manipulator(base=b), nodes=9))
+    ...  for b in ("clamped", "pinned", "free")]
+    [0, 1, 3]
+    """
+    return rigid_body_modes(mesh).shape[1]
+
+
+def _null_space(rows: np.ndarray) -> np.ndarray:
+    """Basis (3, k) of the vectors c with ``rows @ c = 0``.
+
+    The rows hold 0, 1 and lever arms (m): the spin column is taken per unit of the largest
+    lever arm and every row scaled to unit length, so the rank test is free of the units.
+    """
+    arm = np.abs(rows[:, 2]).max()
+    scale = np.array([1.0, 1.0, 1.0 / arm if arm > 0 else 1.0])
+    a = rows * scale
+    a = a / np.linalg.norm(a, axis=1, keepdims=True).clip(1e-300)
+    _, s, vt = np.linalg.svd(a)
+    rank = int((s > 1e-9).sum())
+    return scale[:, None] * vt[rank:].T

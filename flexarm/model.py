@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import io
 import math
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +21,8 @@ import numpy as np
 from . import _validate as check
 
 BASES = ("clamped", "pinned", "free")
-TABLE1_CSV = Path(__file__).resolve().parent.parent / "data" / "table1_properties.csv"
+#: Table I of the paper, shipped inside the package (read with importlib.resources).
+TABLE1_CSV = "table1_properties.csv"
 
 
 @dataclass(frozen=True)
@@ -312,17 +315,21 @@ class Manipulator:
         return frame
 
 
-def read_table1(path: Path | str = TABLE1_CSV) -> dict[str, float]:
-    """Read Table I (symbol -> value in SI units, angles in degrees).
+def read_table1(path: Path | str | None = None) -> dict[str, float]:
+    """Read Table I (symbol -> value in SI units, angles in degrees): the copy shipped with
+    flexarm (``flexarm/data/table1_properties.csv``), or the CSV file at ``path``.
 
     >>> read_table1()["E"]
     71000000000.0
     """
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"Table I file not found: {path}")
-    with path.open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
+    if path is None:
+        text = resources.files("flexarm.data").joinpath(TABLE1_CSV).read_text(encoding="utf-8")
+    else:
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"Table I file not found: {path}")
+        text = path.read_text(encoding="utf-8")
+    rows = list(csv.DictReader(io.StringIO(text)))
     try:
         return {row["symbol"]: float(row["value"]) for row in rows}
     except (KeyError, ValueError) as exc:

@@ -169,7 +169,7 @@ def animate_mode(result, mode: int, path, frames: int = 24, fps: int = 12, scale
 def explorer_view(theta1=45.0, theta2=-15.0, nodes=21, mode=1, n_modes=6, base="clamped"):
     """The explorer notebook's view: mode ``mode`` (1-based) of the Table I robot at the given
     joint angles and mesh, and its frequency table. Returns ``(fig, table)``."""
-    from .modal import modal
+    from .analysis import modal
     from .model import paper_manipulator
 
     robot = paper_manipulator(joint_angles_deg=(theta1, theta2), base=base)

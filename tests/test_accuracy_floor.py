@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import flexarm as fa
-from flexarm.modal import ACCURACY_RTOL, energy_omega_squared
+from flexarm.results import ACCURACY_RTOL, energy_omega_squared
 
 
 def quiet_modal(*args, **kw):
@@ -88,6 +88,10 @@ def test_timoshenko_estimate_is_small_too():
     assert np.all(r.error_estimate < 1e-8)
 
 
-def test_reference_methods_carry_no_estimate():
-    r = fa.modal(fa.paper_manipulator(), nodes=9, n_modes=2, method="exact")
-    assert r.error_estimate is None
+def test_exact_is_checked_against_the_fem_upper_bound():
+    """Consistent-mass FEM frequencies bound the exact ones from above (Rayleigh-Ritz): the
+    check of method "exact" is the excess over them, zero for a correct solution."""
+    r = fa.modal(fa.paper_manipulator(), nodes=9, n_modes=4, method="exact")
+    fem = fa.modal(fa.paper_manipulator(), nodes=9, n_modes=4).omega
+    assert np.all(r.omega <= fem)
+    assert np.all(r.error_estimate == 0.0)

@@ -19,6 +19,7 @@ import pytest
 
 import flexarm as fa
 from flexarm.mesh import mesh_model
+from flexarm.paper import calculix_cache as cc
 from flexarm.references import calculix as cx
 
 needs_ccx = pytest.mark.skipif(
@@ -143,11 +144,11 @@ def test_deck_arguments_are_validated(kwargs, match):
 def test_parser_reads_the_stored_dat_sample_and_matches_the_cache():
     dat = (fa.report.REFERENCE / "calculix_paper_9nodes.dat").read_text()
     table = cx.parse_eigenvalues(dat)
-    assert table["mode"].tolist() == list(range(1, cx.PAPER_MODES + 1))
+    assert table["mode"].tolist() == list(range(1, cc.PAPER_MODES + 1))
     np.testing.assert_allclose(table.omega_rad_s**2, table.eigenvalue, rtol=2e-6)
     np.testing.assert_allclose(table.freq_hz * 2 * np.pi, table.omega_rad_s, rtol=2e-6)
     assert np.all(np.diff(table.eigenvalue) > 0)
-    cached = pd.read_csv(cx.PAPER_CACHE)
+    cached = pd.read_csv(cc.PAPER_CACHE)
     cached = cached[cached.run == "9nodes"]
     np.testing.assert_allclose(cached.omega_rad_s, table.omega_rad_s, rtol=1e-6)
 
@@ -180,8 +181,8 @@ def test_cache_labels_and_the_paper_numbers_are_not_in_it():
     39.8 (in-plane) and 52.5 rad/s (out-of-plane) for the 9-node mesh, 39.3 for the finest:
     every one is more than 2.7 times the largest of Table II's Abaqus column (14.03, 7.74,
     7.10 rad/s)."""
-    df = cx.paper_results(recompute=False)
-    assert set(df.run) == {label for label, *_ in cx.PAPER_RUNS}
+    df = cc.paper_results(recompute=False)
+    assert set(df.run) == {label for label, *_ in cc.PAPER_RUNS}
     for label, sub in df.groupby("run"):
         assert np.all(np.diff(sub.omega_rad_s) > 0), label
         kinds = set(sub.kind)
@@ -276,10 +277,10 @@ def test_method_calculix_through_modal(overrides):
 
 @needs_ccx
 def test_fresh_runs_reproduce_the_cache():
-    cached = cx.paper_results(recompute=False)
-    for label, nodes, refine, planar in cx.PAPER_RUNS[:2]:
+    cached = cc.paper_results(recompute=False)
+    for label, nodes, refine, planar in cc.PAPER_RUNS[:2]:
         mesh = mesh_model(fa.paper_manipulator(), nodes=nodes)
-        fresh = cx.run(cx.write_deck(mesh, cx.PAPER_MODES, planar=planar, refine=refine))
+        fresh = cx.run(cx.write_deck(mesh, cc.PAPER_MODES, planar=planar, refine=refine))
         old = cached[cached.run == label]
         np.testing.assert_allclose(fresh.omega(), old.omega_rad_s, rtol=1e-6)
         assert fresh.modes.kind.tolist() == old.kind.tolist()
@@ -296,13 +297,13 @@ def test_missing_ccx_names_the_package(monkeypatch):
     assert not cx.available()
     with pytest.raises(FileNotFoundError, match="apt-get install calculix-ccx"):
         cx.run("*HEADING\n")
-    cached = cx.paper_results()  # without ccx: the cache, as stored
-    assert len(cached) == len(cx.PAPER_RUNS) * cx.PAPER_MODES
+    cached = cc.paper_results()  # without ccx: the cache, as stored
+    assert len(cached) == len(cc.PAPER_RUNS) * cc.PAPER_MODES
 
 
 def test_summary_lists_the_lowest_modes_of_each_run_and_kind():
-    table = cx.summary(cx.paper_results(recompute=False), 3)
-    assert len(table) == 2 * len(cx.PAPER_RUNS)
+    table = cc.summary(cc.paper_results(recompute=False), 3)
+    assert len(table) == 2 * len(cc.PAPER_RUNS)
     first = table.loc[("21nodes", "in-plane")]
     assert first.omega1 == pytest.approx(39.48, abs=0.01)
     assert table.loc[("21nodes", "out-of-plane")].omega1 == pytest.approx(52.20, abs=0.01)

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import flexarm as fa
-from flexarm import dynamics as dyn
+from flexarm.motion import rotating as dyn
 from flexarm.statics import gravity_deflection
 
 

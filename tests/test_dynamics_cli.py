@@ -4,9 +4,9 @@ import json
 
 import pytest
 
-from flexarm import dynamics as dyn
 from flexarm import paper_manipulator
 from flexarm.cli import main
+from flexarm.motion import rotating as dyn
 
 
 def run(capsys, *argv):

@@ -9,8 +9,8 @@ import scipy.linalg as la
 import flexarm as fa
 from flexarm import elements as el
 from flexarm.mesh import mesh_model
-from flexarm.paper import read_paper_table2
-from flexarm.references import readings as rd
+from flexarm.paper import readings as rd
+from flexarm.paper.table2 import read_paper_table2
 
 E, RHO, S, I, L = 71e9, 2710.0, 0.0012, 9e-8, 0.25
 

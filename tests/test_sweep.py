@@ -6,7 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import flexarm as fa
-from flexarm.sweep import RIGID_MODES, sweep
+from flexarm.mesh import mesh_model, rigid_body_count
+from flexarm.sweeping import sweep
 
 RTOL = 1e-10  # both sides are accurate to a few 1e-11 on the 21-node model (see sweep.py)
 
@@ -18,7 +19,7 @@ def modal_omega(robot, angles, **kw):
 def assert_matches_modal(robot, angles, n_modes, **mesh):
     got = sweep(robot, angles, n_modes=n_modes, **mesh)
     want = modal_omega(robot, angles, n_modes=n_modes, **mesh)
-    n_rigid = RIGID_MODES[robot.base]
+    n_rigid = rigid_body_count(mesh_model(robot, elements_per_arm=1))
     assert got.shape == (len(angles), n_modes)
     assert np.all(got[:, :n_rigid] == 0.0)  # rigid-body modes are exactly 0 in the sweep...
     assert np.all(want[:, :n_rigid] < 1e-3 * want[:, n_rigid:].min())  # ... and ~0 in modal

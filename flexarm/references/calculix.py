@@ -35,7 +35,6 @@ inertia for point masses, so a payload or hub inertia raises a ValueError.
 
 from __future__ import annotations
 
-import json
 import os
 import re
 import shutil
@@ -47,25 +46,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..report import REFERENCE
-
 CCX = "ccx"
 INSTALL_HINT = "install CalculiX: apt-get install calculix-ccx (provides the ccx binary)"
 ELEMENT_TYPES = ("B32R", "B32", "B31")
 #: Seconds one ccx run may take before it is stopped.
 TIMEOUT = 300.0
-#: The paper's two meshes (9 and 21 flexarm nodes) are cached, with the fine reference mesh.
-PAPER_CACHE = REFERENCE / "calculix_paper.csv"
-PAPER_RUNS = (
-    # (label, flexarm nodes, B32R elements per flexarm element, planar)
-    ("9nodes", 9, 1, False),
-    ("9nodes_planar", 9, 1, True),
-    ("21nodes", 21, 1, False),
-    ("21nodes_planar", 21, 1, True),
-    ("fine", 41, 8, False),
-    ("fine_planar", 41, 8, True),
-)
-PAPER_MODES = 12
 #: Largest share of uz^2 in sum |u|^2 of a mode labelled in-plane.
 IN_PLANE_Z_FRACTION = 0.01
 _EIGEN_LINE = re.compile(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$")
@@ -285,64 +270,6 @@ def modal_calculix(mesh, n_modes, element="euler-bernoulli", refine=1):
     return w[:n_modes] ** 2, None
 
 
-def paper_runs(n_modes: int = PAPER_MODES) -> pd.DataFrame:
-    """Run CalculiX on the paper's robot (Table I, clamped) for every entry of PAPER_RUNS."""
-    from ..mesh import mesh_model
-    from ..model import paper_manipulator
-
-    tables = []
-    for label, nodes, refine, planar in PAPER_RUNS:
-        mesh = mesh_model(paper_manipulator(), nodes=nodes)
-        res = run(write_deck(mesh, n_modes, planar=planar, refine=refine, title=label))
-        table = res.modes.assign(run=label, flexarm_nodes=nodes, refine=refine, planar=planar)
-        tables.append(table)
-    cols = ["run", "flexarm_nodes", "refine", "planar", "mode", "omega_rad_s", "freq_hz"]
-    return pd.concat(tables, ignore_index=True)[[*cols, "kind", "z_fraction"]]
-
-
-def write_paper_cache(n_modes: int = PAPER_MODES) -> pd.DataFrame:
-    """Recompute :func:`paper_runs` and store under data/reference/: the decks of the paper's
-    9- and 21-node meshes (``calculix_paper_<run>.inp``), the raw ``.dat`` of the 9-node run,
-    and every run's frequencies with their labels (``calculix_paper.csv`` and ``.json``)."""
-    from ..mesh import mesh_model
-    from ..model import paper_manipulator
-
-    REFERENCE.mkdir(parents=True, exist_ok=True)
-    for label, nodes, refine, planar in PAPER_RUNS:
-        if label in ("9nodes", "21nodes", "21nodes_planar"):
-            mesh = mesh_model(paper_manipulator(), nodes=nodes)
-            deck = write_deck(mesh, n_modes, planar=planar, refine=refine, title=label)
-            (REFERENCE / f"calculix_paper_{label}.inp").write_text(deck)
-            if label == "9nodes":  # a raw .dat sample for the parser's test
-                (REFERENCE / "calculix_paper_9nodes.dat").write_text(run(deck).dat)
-    df = paper_runs(n_modes)
-    df.to_csv(PAPER_CACHE, index=False, float_format="%.7g", lineterminator="\n")
-    meta = {"ccx": ccx_version(), "element": "B32R (expanded to C3D20R)", "n_modes": n_modes}
-    PAPER_CACHE.with_suffix(".json").write_text(json.dumps(meta, indent=1) + "\n")
-    return df
-
-
-def paper_results(recompute: bool | None = None, rtol: float = 1e-5) -> pd.DataFrame:
-    """CalculiX frequencies of the paper's robot: the cache in data/reference/, checked.
-
-    With ``recompute=None`` CalculiX is rerun when ``ccx`` is on PATH and the fresh numbers
-    are compared with the cache (a difference beyond ``rtol`` raises); without ccx the cache
-    is returned as stored. ``recompute=False`` always reads the cache.
-    """
-    cached = pd.read_csv(PAPER_CACHE)
-    if recompute is False or (recompute is None and not available()):
-        return cached
-    fresh = paper_runs(int(cached["mode"].max()))
-    same_kind = (fresh.kind.to_numpy() == cached.kind.to_numpy()).all()
-    rel = np.abs(fresh.omega_rad_s.to_numpy() / cached.omega_rad_s.to_numpy() - 1)
-    if len(fresh) != len(cached) or not same_kind or rel.max() > rtol:
-        raise RuntimeError(
-            f"CalculiX results differ from the cache {PAPER_CACHE.name} (max rel. "
-            f"difference {rel.max():.2e}); regenerate it with write_paper_cache()"
-        )
-    return fresh
-
-
 def ccx_version() -> str:
     """The version line ``ccx -v`` prints, e.g. "Version 2.20"."""
     exe = shutil.which(CCX)
@@ -404,15 +331,3 @@ def _boundary(mesh, n_nodes, planar):
     if planar:
         lines += ["NALL, 3, 3"]
     return ["*BOUNDARY", *lines] if lines else []
-
-
-def summary(results: pd.DataFrame, n_modes: int = 3) -> pd.DataFrame:
-    """The lowest ``n_modes`` in-plane and out-of-plane frequencies (rad/s) of every run of
-    :func:`paper_results`, one row per run and kind."""
-    rows = []
-    for (label, kind), df in results.groupby(["run", "kind"], sort=False):
-        omega = df.omega_rad_s.to_numpy()[:n_modes]
-        row = {"run": label, "kind": kind}
-        row |= {f"omega{k + 1}": omega[k] if k < len(omega) else np.nan for k in range(n_modes)}
-        rows.append(row)
-    return pd.DataFrame(rows).set_index(["run", "kind"])

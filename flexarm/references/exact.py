@@ -38,7 +38,6 @@ bending ones): two orientations of the same robot agree to 3e-12.
 
 from __future__ import annotations
 
-import importlib
 import warnings
 from dataclasses import dataclass
 from math import factorial
@@ -883,10 +882,10 @@ def convergence_table(
     Returns one row per mesh and mode: elements_per_arm, mode (1-based), omega_exact,
     omega_fem, rel_error, roundoff_spread, regime.
     """
-    modal_module = importlib.import_module("flexarm.modal")
-    modal = modal_module.modal
+    from ..analysis import modal  # moves to flexarm.verification
+    from ..results import AccuracyWarning as quiet
+
     # this table measures round-off on purpose: modal()'s accuracy warning would only repeat it
-    quiet = getattr(modal_module, "AccuracyWarning", None)
 
     exact = exact_frequencies(model, n_modes) if reference is None else np.asarray(reference)
     rows = []

@@ -35,11 +35,12 @@ import numpy as np
 import scipy
 import scipy.linalg as la
 
-from .assembly import apply_boundary_conditions, global_matrices
-from .mesh import mesh_model
-from .modal import AccuracyWarning, modal
-from .model import paper_manipulator
-from .sweep import sweep
+from ..analysis import modal
+from ..assembly import apply_boundary_conditions, global_matrices
+from ..mesh import mesh_model
+from ..model import paper_manipulator
+from ..results import AccuracyWarning
+from ..sweeping import sweep
 
 #: Sizes of the full run and of ``--quick`` (whole run under ~20 s).
 FULL = dict(
@@ -75,16 +76,16 @@ def median_time(fn, repeats: int) -> float:
 
 
 def opensees_available() -> bool:
-    from .references import opensees
+    from ..references import opensees
 
     return opensees.available()
 
 
 def _opensees_omega(mesh, n_modes, solver="-fullGenLapack"):
-    from .references.opensees import import_opensees
+    from ..references.opensees import import_opensees
 
     ops = import_opensees()
-    from .references.opensees import build_model
+    from ..references.opensees import build_model
 
     ops.wipe()
     try:
@@ -174,7 +175,7 @@ def sweep_benchmark(n_configs: int, repeats: int, peer_configs: int, progress=No
 
 def _exact_omega1(robot):
     try:
-        from .references.exact import exact_frequencies
+        from ..references.exact import exact_frequencies
     except ImportError:  # pragma: no cover - the exact reference ships with flexarm
         return None
     return float(exact_frequencies(robot, 1)[0])
@@ -277,7 +278,7 @@ def fitted_slope(rows, key: str, correct_only: bool = False) -> float | None:
     With ``correct_only``, only meshes whose omega1 error estimate is within the accuracy
     tolerance count ("up to the largest mesh that still gives correct frequencies").
     """
-    from .modal import ACCURACY_RTOL
+    from ..results import ACCURACY_RTOL
 
     pts = [
         (r["n_dof"], r[key])

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import json
 
-from . import _validate as check
-from .dynamics import MOVES, SHAPERS, damping_ratio, simulate
-from .model import paper_manipulator
+from .. import _validate as check
+from ..model import paper_manipulator
+from ..motion.rotating import MOVES, SHAPERS, damping_ratio, simulate
 
 
 def add_simulate_command(sub) -> None:

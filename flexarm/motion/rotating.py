@@ -36,12 +36,12 @@ import numpy as np
 import pandas as pd
 import scipy.linalg as sla
 
-from . import _validate as check
-from .assembly import apply_boundary_conditions, rigid_translation
-from .mesh import mesh_model
-from .modal import modal
-from .model import Manipulator
-from .shapes import deformed_shape, tip_node
+from .. import _validate as check
+from ..analysis import modal
+from ..assembly import apply_boundary_conditions, rigid_translation
+from ..mesh import mesh_model
+from ..model import Manipulator
+from ..shapes import deformed_shape, tip_node
 
 MOVES = ("turn", "rest-to-rest")
 SHAPERS = ("none", "zv", "zvd")

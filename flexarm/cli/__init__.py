@@ -13,12 +13,12 @@ import sys
 
 import numpy as np
 
-from .bench import add_bench_command
-from .config import load_config
-from .dynamics_cli import add_simulate_command
-from .elements import ELEMENTS
-from .modal import METHODS, modal
-from .model import BASES, paper_manipulator
+from ..analysis import METHODS, modal
+from ..bench import add_bench_command
+from ..config import load_config
+from ..elements import ELEMENTS
+from ..model import BASES, paper_manipulator
+from .simulate import add_simulate_command
 
 
 class CLIError(Exception):

@@ -29,13 +29,12 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate as check
+from .analysis import modal
 from .assembly import local_element_matrices
 from .elements import ELEMENTS
-from .mesh import mesh_model
+from .mesh import mesh_model, rigid_body_count
 from .model import Manipulator
 
-#: Number of rigid-body modes of a chain of arms per base support.
-RIGID_MODES = {"clamped": 0, "pinned": 1, "free": 3}
 #: Configurations times nodes solved together (bounds the memory: ~1.5 kB per node and
 #: configuration).
 CHUNK_NODES = 40_000
@@ -89,12 +88,7 @@ def sweep(
     check.choice("element", element, ELEMENTS)
     n = manipulator.elements_per_arm(elements_per_arm, nodes)
     chain = Chain(manipulator, n, element)
-    n_modes = check.positive_int("n_modes", n_modes)
-    if n_modes > chain.n_free:
-        raise ValueError(
-            f"n_modes must be at most the number of free DOF ({chain.n_free}) of this mesh, "
-            f"got {n_modes}"
-        )
+    n_modes = check.n_modes(n_modes, chain.n_free)
     # theta1 turns the whole robot: only the relative angles theta2.. change the frequencies
     relative, inverse = np.unique(angles[:, 1:], axis=0, return_inverse=True)
     unique = np.column_stack([np.zeros(len(relative)), relative])
@@ -103,8 +97,7 @@ def sweep(
     for idx in np.array_split(np.arange(len(unique)), max(n_chunks, 1)):
         if len(idx):
             w2[idx] = chain.omega_squared(unique[idx], n_modes)
-    w2[:, : RIGID_MODES[manipulator.base]] = 0.0
-    return np.sqrt(np.clip(w2, 0.0, None))[inverse.ravel()].reshape(len(angles), n_modes)
+    return np.sqrt(w2)[inverse.ravel()].reshape(len(angles), n_modes)
 
 
 def joint_angles(joint_angles_deg, n_arms: int) -> np.ndarray:
@@ -156,7 +149,8 @@ class Chain:
         self.element = element
         self.n_arms = manipulator.n_arms
         self.n_nodes = mesh.n_nodes
-        self.n_rigid = RIGID_MODES[manipulator.base]
+        # the base node's free DOF (none, theta, or u v theta) are the rigid coordinates
+        self.n_rigid = rigid_body_count(mesh)
         self.n_free = len(mesh.free_dofs)
         k, m = local_element_matrices(mesh, element)
         first = elements_per_arm * np.arange(self.n_arms)
@@ -324,9 +318,8 @@ def joint_rotation(c: np.ndarray, s: np.ndarray) -> np.ndarray:
 
 
 def _modal(robot, elements_per_arm, n_modes, element):
-    from .modal import modal  # modal imports nothing from here; import late to keep it so
-
-    return modal(robot, elements_per_arm, n_modes=n_modes, element=element).omega_squared
+    """omega^2 from :func:`flexarm.modal` (its rigid-body modes verified, reported as 0)."""
+    return modal(robot, elements_per_arm, n_modes=n_modes, element=element).omega ** 2
 
 
 def block_matvec(D: np.ndarray, U: np.ndarray, X: np.ndarray) -> np.ndarray:

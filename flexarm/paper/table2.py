@@ -1,19 +1,20 @@
 """The paper's printed results (Table II) and flexarm's computation of the same table.
 
-The printed numbers are read from ``data/paper_table2.csv`` (transcribed once, with their
-source) and shown beside ours; they are never used as inputs.
+The printed numbers are read from ``flexarm/data/paper_table2.csv`` (transcribed once, with
+their source) and shown beside ours; they are never used as inputs.
 """
 
 from __future__ import annotations
 
+from importlib import resources
+
 import pandas as pd
 
-from .modal import modal
-from .model import paper_manipulator
-from .report import DATA
-from .sweep import sweep
+from ..analysis import modal
+from ..model import paper_manipulator
+from ..sweeping import sweep
 
-PAPER_TABLE2_CSV = DATA / "paper_table2.csv"
+PAPER_TABLE2_CSV = "paper_table2.csv"
 PAPER_COLUMNS = {
     "nodes_9_rad_s": "paper 9 nodes",
     "nodes_21_rad_s": "paper 21 nodes",
@@ -21,13 +22,14 @@ PAPER_COLUMNS = {
 }
 
 
-def read_paper_table2(path=PAPER_TABLE2_CSV) -> pd.DataFrame:
+def read_paper_table2() -> pd.DataFrame:
     """Table II as printed (rad/s), indexed by mode, in the paper's order.
 
     >>> read_paper_table2().loc[1].tolist()
     [15.49, 15.15, 14.03]
     """
-    df = pd.read_csv(path, index_col="mode")
+    with resources.files("flexarm.data").joinpath(PAPER_TABLE2_CSV).open("rb") as fh:
+        df = pd.read_csv(fh, index_col="mode")
     return df[list(PAPER_COLUMNS)].rename(columns=PAPER_COLUMNS)
 
 
@@ -57,7 +59,7 @@ def flexarm_table2(
 def calculix_columns(n_modes: int = 3) -> pd.DataFrame:
     """The cached CalculiX in-plane frequencies of the paper's robot (data/reference/), our
     stand-in for the paper's "Abaqus Software" column: 21-node mesh and the fine mesh."""
-    from .references.calculix import paper_results
+    from .calculix_cache import paper_results
 
     df = paper_results(recompute=False)
     planar = df[df.planar & (df.kind == "in-plane")]

@@ -20,11 +20,11 @@ import pandas as pd
 import scipy.linalg as la
 
 from .. import elements as el
-from .. import symbolic
 from ..assembly import apply_boundary_conditions, assemble, local_element_matrices
 from ..mesh import mesh_model
 from ..model import paper_manipulator
-from ..paper import read_paper_table2
+from ..verification import symbolic
+from .table2 import read_paper_table2
 
 #: Mesh sizes of Table II: total nodes of the two-arm robot.
 TABLE2_NODES = (9, 21)
@@ -200,7 +200,7 @@ def _flexible_only(base):
 
 def _calculix(kind, scale=1.0):
     def compute(nodes, n_modes):
-        from .calculix import paper_results
+        from .calculix_cache import paper_results
 
         df = paper_results(recompute=False)
         run = df[(df.run == f"{nodes}nodes") & (df.kind == kind)]
@@ -211,7 +211,7 @@ def _calculix(kind, scale=1.0):
 
 def _out_of_plane(nodes, n_modes):
     """flexarm's planar model with the out-of-plane inertia h b^3 / 12 (torsion ignored)."""
-    from .calculix import rectangle
+    from ..references.calculix import rectangle
 
     arm = paper_manipulator().arms[0]
     h, b = rectangle(arm.area, arm.inertia)
@@ -517,7 +517,7 @@ def _check_eq10():
 
 
 def _check_eq11():
-    from ..modal import modal
+    from ..analysis import modal
 
     r = modal(paper_manipulator(), nodes=21, n_modes=3)
     res = r.residuals().max()
@@ -543,7 +543,7 @@ def _check_eq18():
 
 
 def _check_inertia():
-    from .calculix import rectangle
+    from ..references.calculix import rectangle
 
     robot = paper_manipulator()
     h, b = rectangle(robot.arms[0].area, robot.arms[0].inertia)
@@ -552,7 +552,7 @@ def _check_inertia():
 
 
 def _check_table2_order():
-    from ..modal import modal
+    from ..analysis import modal
 
     paper = read_paper_table2()
     ours = modal(paper_manipulator(), nodes=21, n_modes=3).omega
@@ -563,7 +563,7 @@ def _check_table2_order():
 
 
 def _check_timoshenko():
-    from ..modal import modal
+    from ..analysis import modal
 
     eb = modal(paper_manipulator(), nodes=21, n_modes=3).omega
     ti = modal(paper_manipulator(), nodes=21, n_modes=3, element="timoshenko").omega

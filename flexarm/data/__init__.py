@@ -1,0 +1,2 @@
+"""Data shipped with flexarm: Table I and the paper's printed Table II, read with
+importlib.resources."""

@@ -1,0 +1,319 @@
+"""The modal result, and the one step that turns any solver's raw eigenpairs into it.
+
+Every method of :func:`flexarm.modal` (the FEM solvers of :mod:`flexarm.eigen` and the
+references) hands its raw ``omega^2`` and vectors to :func:`finalize`. There, and only there:
+
+1. the eigenpairs are sorted ascending;
+2. the rigid-body modes are counted from the supports (:func:`~flexarm.mesh.rigid_body_count`)
+   and *verified*: that many computed eigenvalues must be zero on the problem's own scale
+   (below ``ZERO_RTOL`` times the first elastic one) and, where vectors exist, be rigid motions
+   (:func:`~flexarm.mesh.rigid_body_modes`), while the elastic ones are neither. A solver that
+   misses a zero, or finds one too many, raises :class:`SolverCheckError`; a computed non-zero
+   eigenvalue is never reported as 0;
+3. mode vectors get one sign convention (:func:`flexarm._numerics.normalize_signs`);
+4. one accuracy check runs, the one the method names (for the FEM's own solvers the
+   element-energy Rayleigh quotient, :func:`rayleigh_check`), and warns with
+   :class:`AccuracyWarning` when an estimated relative error exceeds its tolerance.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import scipy.sparse.linalg as spla
+
+from ._numerics import normalize_signs
+from .assembly import apply_boundary_conditions, global_matrices, local_element_matrices
+from .elements import rotation
+from .mesh import Mesh, rigid_body_count, rigid_body_modes
+
+#: A rigid-body eigenvalue must be below this fraction of the first elastic one...
+ZERO_RTOL = 1e-6
+#: ... and its vector at least this share (in kinetic energy) a rigid motion; an elastic mode at
+#: most ``1 - RIGID_SHARE``.
+RIGID_SHARE = 1.0 - 1e-6
+#: :func:`finalize` warns (AccuracyWarning) when an estimated relative error exceeds this.
+ACCURACY_RTOL = 1e-6
+
+
+class AccuracyWarning(UserWarning):
+    """Some computed frequencies fail their accuracy check (round-off on a very fine mesh, or a
+    solver that lost a mode): the warning names the mesh, the check and what to do."""
+
+
+class SolverCheckError(np.linalg.LinAlgError):
+    """A solver's eigenpairs contradict the supports (a missing or spurious rigid-body mode)."""
+
+
+@dataclass(frozen=True, eq=False)
+class ModalResult:
+    """Frequencies and mode shapes of one modal analysis (built by :func:`finalize`).
+
+    ``modes`` holds one mode per column in global DOF order (node k: u, v, theta at rows
+    3k..3k+2, zeros at supported DOF), normalized so that ``modes.T @ M @ modes = I``.
+    """
+
+    #: The computed eigenvalues omega^2 (rad^2/s^2), ascending, as the solver returned them.
+    omega_squared: np.ndarray
+    #: Mode vectors (n_dof, n_modes), or None for a method without mode shapes.
+    modes: np.ndarray | None
+    mesh: Mesh
+    method: str
+    element: str
+    #: Rigid-body modes among the computed ones, counted from the supports and verified.
+    n_rigid: int = 0
+    #: The alpha of Eq. 24 the solver used (0: none).
+    shift: float = 0.0
+    K: Any = field(default=None, repr=False)
+    M: Any = field(default=None, repr=False)
+    #: Estimated relative error of each omega (from the method's accuracy check), or None.
+    error_estimate: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Angular frequencies (rad/s), ascending; the verified rigid-body modes give 0.
+
+        The first :attr:`n_rigid` eigenvalues passed :func:`finalize`'s check (zero on the
+        problem's scale, rigid vectors), so they are reported as exactly 0, never as the
+        square root of round-off or as NaN.
+        """
+        w2 = np.array(self.omega_squared, dtype=float)
+        w2[: self.n_rigid] = 0.0
+        return np.sqrt(w2)
+
+    @property
+    def hz(self) -> np.ndarray:
+        """Frequencies in Hz, ``omega / (2 pi)``."""
+        return self.omega / (2.0 * np.pi)
+
+    @property
+    def n_modes(self) -> int:
+        return len(self.omega_squared)
+
+    @property
+    def n_nodes(self) -> int:
+        return self.mesh.n_nodes
+
+    @property
+    def n_dof(self) -> int:
+        """Number of DOF of the mesh, supported ones included (3 per node)."""
+        return self.mesh.n_dof
+
+    @property
+    def n_free_dof(self) -> int:
+        return len(self.mesh.free_dofs)
+
+    def nodal(self, mode: int) -> np.ndarray:
+        """Nodal (u, v, theta) of mode ``mode`` (0-based) in global X-Y, shape (n_nodes, 3)."""
+        modes = self._checked_modes(mode)
+        return modes[:, mode].reshape(-1, 3)
+
+    def residuals(self) -> np.ndarray:
+        """Backward error of each mode, ``||K q - w2 M q|| / ((||K|| + |w2| ||M||) ||q||)``.
+
+        Norms are 1-norms of the reduced matrices and 2-norms of vectors; a value near machine
+        precision means the mode solves a problem within round-off of the given one.
+        """
+        if self.modes is None:
+            raise ValueError(f"method {self.method!r} gives no mode shapes: no residual")
+        K, M = apply_boundary_conditions(*self._matrices(), self.mesh)
+        q = self.modes[self.mesh.free_dofs]
+        w2 = self.omega_squared
+        r = np.linalg.norm(K @ q - (M @ q) * w2, axis=0)
+        scale = (spla.norm(K, 1) + np.abs(w2) * spla.norm(M, 1)) * np.linalg.norm(q, axis=0)
+        return r / scale
+
+    def table(self) -> pd.DataFrame:
+        """The frequencies as a table: mode (1-based), omega (rad/s), f (Hz)."""
+        return pd.DataFrame(
+            {"mode": np.arange(1, self.n_modes + 1), "omega_rad_s": self.omega, "freq_hz": self.hz}
+        ).set_index("mode")
+
+    def _matrices(self):
+        if self.K is None:
+            return global_matrices(self.mesh, self.element)
+        return self.K, self.M
+
+    def _checked_modes(self, mode) -> np.ndarray:
+        if self.modes is None:
+            raise ValueError(f"method {self.method!r} gives frequencies only, no mode shapes")
+        if isinstance(mode, bool) or not isinstance(mode, int | np.integer):
+            raise ValueError(f"mode must be an int (0-based), got {mode!r}")
+        if not 0 <= mode < self.n_modes:
+            raise ValueError(f"mode must be in [0, {self.n_modes - 1}] (0-based), got {mode}")
+        return self.modes
+
+
+@dataclass(frozen=True)
+class RawEigen:
+    """What a solver returns: omega^2 (any order, possibly more than asked for) and, if it
+    has them, the vectors in global DOF order (n_dof, n), zeros at the supports."""
+
+    omega_squared: np.ndarray
+    modes: np.ndarray | None = None
+    shift: float = 0.0
+    K: Any = None
+    M: Any = None
+
+
+@dataclass(frozen=True)
+class AccuracyCheck:
+    """An accuracy check: ``estimate(result)`` gives each omega's estimated relative error,
+    and :func:`finalize` warns where it exceeds ``rtol``."""
+
+    name: str
+    estimate: Callable[[ModalResult], np.ndarray]
+    rtol: float = ACCURACY_RTOL
+
+
+def finalize(
+    raw: RawEigen,
+    mesh: Mesh,
+    n_modes: int,
+    method: str,
+    element: str,
+    check: AccuracyCheck | None = None,
+) -> ModalResult:
+    """Turn a solver's raw eigenpairs into a :class:`ModalResult`: sort, verify the rigid-body
+    modes, normalise signs, keep the ``n_modes`` lowest and run the accuracy ``check``
+    (default :data:`RAYLEIGH`, for solvers of the FEM's own K and M)."""
+    w2 = np.asarray(raw.omega_squared, dtype=float)
+    order = np.argsort(w2, kind="stable")
+    w2 = w2[order]
+    modes = None if raw.modes is None else normalize_signs(np.asarray(raw.modes)[:, order])
+    if len(w2) < n_modes or not np.all(np.isfinite(w2)):
+        raise SolverCheckError(
+            f"method {method!r} returned {len(w2)} eigenvalues for the {n_modes} requested, "
+            f"{int((~np.isfinite(w2)).sum())} of them not finite; try method 'cholesky'"
+        )
+    K, M = (raw.K, raw.M) if raw.K is not None else global_matrices(mesh, element)
+    n_rigid = verify_rigid_modes(w2, modes, mesh, M, method)
+    result = ModalResult(
+        w2[:n_modes],
+        None if modes is None else modes[:, :n_modes],
+        mesh,
+        method,
+        element,
+        min(n_rigid, n_modes),
+        raw.shift,
+        K,
+        M,
+    )
+    check = RAYLEIGH if check is None else check
+    estimate = np.asarray(check.estimate(result), dtype=float)
+    _warn_if_inaccurate(result, estimate, check)
+    return dataclasses.replace(result, error_estimate=estimate)
+
+
+def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, method: str):
+    """Check sorted eigenpairs against the rigid-body count of the supports; return the count.
+
+    The first ``n_rigid`` eigenvalues must be zero on the problem's scale (below
+    :data:`ZERO_RTOL` times the first elastic one, or times the mesh's largest diagonal
+    ``K_ii / M_ii`` if all are rigid) and the next one must not; where vectors exist, the
+    rigid ones must be rigid motions and the elastic ones free of them (:data:`RIGID_SHARE`).
+    """
+    n_rigid = rigid_body_count(mesh)
+    n = len(w2)
+    scale = w2[n_rigid] if n > n_rigid else _stiffness_scale(mesh, M)
+    zero = np.abs(w2) <= ZERO_RTOL * abs(scale)
+    bad = [k for k in range(min(n_rigid, n)) if not zero[k]]
+    extra = n > n_rigid and (w2[n_rigid] <= 0 or zero[n_rigid])
+    share = _rigid_share(modes, mesh, M) if modes is not None else None
+    if share is not None:
+        bad += [k for k in range(min(n_rigid, n)) if share[k] < RIGID_SHARE and k not in bad]
+        extra = extra or bool(n > n_rigid and share[n_rigid] > 1.0 - RIGID_SHARE)
+    if bad or extra:
+        found = int(zero[: n_rigid + 1].sum())
+        raise SolverCheckError(
+            f"method {method!r} found {found} zero eigenvalue(s) among its lowest "
+            f"{min(n, n_rigid + 1)} where the supports leave {n_rigid} rigid-body mode(s) "
+            f"(omega^2 = {', '.join(f'{v:.4g}' for v in w2[: n_rigid + 1])}); "
+            f"its frequencies would be wrong: use {_other_method(method)}"
+        )
+    return n_rigid
+
+
+def _rigid_share(modes: np.ndarray, mesh: Mesh, M) -> np.ndarray:
+    """Share of each mode's kinetic energy ``q^T M q`` in the rigid motions of the supports."""
+    R = rigid_body_modes(mesh)
+    if R.shape[1] == 0:
+        return np.zeros(modes.shape[1])
+    MR = M @ R
+    coef = np.linalg.lstsq(R.T @ MR, MR.T @ modes, rcond=None)[0]
+    rigid = np.einsum("rm,rm->m", coef, MR.T @ modes)
+    total = np.einsum("im,im->m", modes, M @ modes)
+    return rigid / np.where(total > 0, total, 1.0)
+
+
+def _stiffness_scale(mesh: Mesh, M) -> float:
+    K, Mb = apply_boundary_conditions(*global_matrices(mesh), mesh)
+    return float(np.max(K.diagonal() / np.maximum(Mb.diagonal(), 1e-300), initial=1.0))
+
+
+def _other_method(method: str) -> str:
+    return "method 'eigh'" if method == "cholesky" else "method 'cholesky'"
+
+
+# --- accuracy checks -----------------------------------------------------------------------
+
+
+def energy_omega_squared(mesh: Mesh, element: str, modes: np.ndarray, M) -> np.ndarray:
+    """Rayleigh quotients ``2 U / (q^T M q)`` of the modes, the strain energy U summed over
+    elements in relative (cantilever) coordinates.
+
+    In local axes element e's far node moves by ``d = q2 - A q1`` relative to the rigid motion
+    ``A q1 = (u1, v1 + L theta1, theta1)`` of its near node, and its energy is exactly
+    ``d^T Ke[3:, 3:] d / 2`` (Ke annihilates rigid motion). Forming d first keeps the large
+    stiffness entries of a fine mesh from multiplying the nearly equal displacements of
+    neighbouring nodes, so the quotient keeps ~1e-12 accuracy where ``q^T K q`` and the
+    solvers' own eigenvalues lose many digits; and it is second-order accurate in the mode.
+    """
+    k, _ = local_element_matrices(mesh, element)
+    q = rotation(mesh.beta) @ modes[mesh.element_dofs]  # (n_el, 6, n_modes), local axes
+    d = q[:, 3:] - q[:, :3]
+    d[:, 1] -= mesh.length[:, None] * q[:, 2]
+    energy = np.einsum("eim,eij,ejm->m", d, k[:, 3:, 3:], d)
+    return energy / np.einsum("im,im->m", modes, M @ modes)
+
+
+def rayleigh_check(result: ModalResult) -> np.ndarray:
+    """Relative distance of each omega to the element-energy Rayleigh quotient of its own mode
+    (:func:`energy_omega_squared`): for solvers of the FEM's own K, M. Rigid modes get 0; a
+    quotient that cannot be formed counts as the whole frequency lost (1)."""
+    rq = energy_omega_squared(result.mesh, result.element, result.modes, result.M)
+    exact = np.sqrt(np.clip(rq, 0.0, None))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        err = np.abs(result.omega - exact) / exact
+    err[: result.n_rigid] = 0.0
+    return np.where(np.isfinite(err), err, 1.0)
+
+
+#: The check of the FEM's own solvers.
+RAYLEIGH = AccuracyCheck("the element-energy Rayleigh quotient of its mode", rayleigh_check)
+
+
+def _warn_if_inaccurate(result: ModalResult, estimate: np.ndarray, check: AccuracyCheck):
+    """Warn with an AccuracyWarning if any estimated relative error exceeds the check's rtol."""
+    worst = int(np.argmax(estimate)) if len(estimate) else 0
+    if not len(estimate) or estimate[worst] <= check.rtol:
+        return
+    mesh = result.mesh
+    other = "" if result.method == "cholesky" else ", method 'cholesky'"
+    warnings.warn(
+        AccuracyWarning(
+            f"omega{worst + 1} of this mesh ({mesh.n_elements} elements, "
+            f"{len(mesh.free_dofs)} free DOF, method {result.method!r}) fails its check "
+            f"({check.name}): estimated relative error {estimate[worst]:.1e} "
+            f"(omega = {result.omega[worst]:.6g} rad/s); use a coarser mesh (the elements "
+            f"converge as h^4){other}, or fa.sweep for a manipulator (accurate at any mesh "
+            "size)"
+        ),
+        stacklevel=4,
+    )
