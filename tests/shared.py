@@ -1,0 +1,18 @@
+"""Constants shared by the tests (`from shared import E, RHO, S, I, ARM, rel`): the Table I
+package's own copy of Table I (never retyped)."""
+
+import numpy as np
+
+import flexarm as fa
+
+TABLE1 = fa.read_table1()
+#: Young's modulus (Pa), density (kg/m^3), section (m^2) and second moment (m^4) of Table I.
+E, RHO, S, I = TABLE1["E"], TABLE1["rho"], TABLE1["S"], TABLE1["I"]
+#: One Table I arm (1 m).
+ARM = fa.Arm(TABLE1["L"], E, RHO, S, I)
+
+
+def rel(a, b):
+    """Relative difference |a - b| / |b|, elementwise."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return np.abs(a - b) / np.abs(b)
