@@ -1,5 +1,5 @@
-"""Constants shared by the tests (`from shared import E, RHO, S, I, ARM, rel`): the Table I
-package's own copy of Table I (never retyped)."""
+"""Constants shared by the tests (``from shared import E, RHO, S, I, ARM, rel``): the Table I
+robot's section and material, read once from the package's own copy of Table I."""
 
 import numpy as np
 
