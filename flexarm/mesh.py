@@ -90,7 +90,9 @@ def mesh_frame(frame: Frame) -> Mesh:
         raise ValueError("the frame has no members: add at least one with Frame.add_member")
     xy = np.asarray(frame.nodes, dtype=float)
     mesh_id = np.full(len(xy), -1)
-    coords, conn, member_of = [], [], []
+    coords: list[np.ndarray] = []
+    conn: list[tuple[int, int]] = []
+    member_list: list[int] = []
 
     def node(frame_node):
         if mesh_id[frame_node] < 0:
@@ -105,12 +107,12 @@ def mesh_frame(frame: Frame) -> Mesh:
         coords.extend((1 - t) * xy[m.start] + t * xy[m.end])
         chain = [first, *interior, node(m.end)]
         conn.extend(zip(chain[:-1], chain[1:], strict=True))
-        member_of.extend([k] * m.elements)
+        member_list.extend([k] * m.elements)
 
     for lonely in np.flatnonzero(mesh_id < 0):  # nodes no member touches still get DOF
         node(lonely)
 
-    member_of = np.array(member_of)
+    member_of = np.array(member_list)
 
     def prop(name):
         return np.array([getattr(frame.members[k], name) for k in member_of], dtype=float)
@@ -120,8 +122,8 @@ def mesh_frame(frame: Frame) -> Mesh:
     for fnode, dofs in frame.supports.items():
         fixed[3 * mesh_id[fnode] : 3 * mesh_id[fnode] + 3] = dofs
     masses = np.zeros((n_nodes, 2))
-    for fnode, (m, j) in frame.masses.items():
-        masses[mesh_id[fnode]] += (m, j)
+    for fnode, (mass, j) in frame.masses.items():
+        masses[mesh_id[fnode]] += (mass, j)
 
     return Mesh(
         coords=np.array(coords, dtype=float),
@@ -198,6 +200,7 @@ def rigid_body_modes(mesh: Mesh) -> np.ndarray:
             full[(3 * nodes[:, None] + np.arange(3)).ravel()] = (fields @ free).reshape(
                 -1, free.shape[1]
             )
+            full[mesh.fixed] = 0.0  # they vanish there; drop the null space's rounding
             basis.append(full)
     return np.hstack(basis) if basis else np.zeros((mesh.n_dof, 0))
 

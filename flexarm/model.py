@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -347,6 +348,6 @@ def paper_manipulator(**overrides) -> Manipulator:
     """
     t = read_table1()
     arm = Arm(t["L"], t["E"], t["rho"], t["S"], t["I"])
-    fields = dict(arms=(arm, arm), joint_angles_deg=(t["theta1"], t["theta2"]))
+    fields: dict[str, Any] = dict(arms=(arm, arm), joint_angles_deg=(t["theta1"], t["theta2"]))
     fields.update(overrides)
     return Manipulator(**fields)

@@ -122,7 +122,8 @@ class ModalResult:
         """
         if self.modes is None:
             raise ValueError(f"method {self.method!r} gives no mode shapes: no residual")
-        K, M = apply_boundary_conditions(*self._matrices(), self.mesh)
+        K_full, M_full = self._matrices()
+        K, M = apply_boundary_conditions(K_full, M_full, self.mesh)
         q = self.modes[self.mesh.free_dofs]
         w2 = self.omega_squared
         r = np.linalg.norm(K @ q - (M @ q) * w2, axis=0)
@@ -216,15 +217,19 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
 
     The first ``n_rigid`` eigenvalues must be zero on the problem's scale (below
     :data:`ZERO_RTOL` times the first elastic one, or times the mesh's largest diagonal
-    ``K_ii / M_ii`` if all are rigid) and the next one must not; where vectors exist, the
-    rigid ones must be rigid motions and the elastic ones free of them (:data:`RIGID_SHARE`).
+    ``K_ii / M_ii`` if all are rigid); the next one must be positive and not zero next to the
+    largest returned. Where vectors exist, the rigid ones must be rigid motions and the elastic
+    ones free of them (:data:`RIGID_SHARE`).
     """
     n_rigid = rigid_body_count(mesh)
     n = len(w2)
-    scale = w2[n_rigid] if n > n_rigid else _stiffness_scale(mesh, M)
-    zero = np.abs(w2) <= ZERO_RTOL * abs(scale)
+    scale = abs(w2[n_rigid]) if n > n_rigid else _stiffness_scale(mesh)
+    zero = np.abs(w2) <= ZERO_RTOL * scale
     bad = [k for k in range(min(n_rigid, n)) if not zero[k]]
-    extra = n > n_rigid and (w2[n_rigid] <= 0 or zero[n_rigid])
+    # the first elastic eigenvalue must be positive and not a zero on the scale of the others
+    extra = n > n_rigid and (
+        w2[n_rigid] <= 0 or (n > n_rigid + 1 and w2[n_rigid] <= ZERO_RTOL * np.abs(w2).max())
+    )
     share = _rigid_share(modes, mesh, M) if modes is not None else None
     if share is not None:
         bad += [k for k in range(min(n_rigid, n)) if share[k] < RIGID_SHARE and k not in bad]
@@ -252,8 +257,9 @@ def _rigid_share(modes: np.ndarray, mesh: Mesh, M) -> np.ndarray:
     return rigid / np.where(total > 0, total, 1.0)
 
 
-def _stiffness_scale(mesh: Mesh, M) -> float:
-    K, Mb = apply_boundary_conditions(*global_matrices(mesh), mesh)
+def _stiffness_scale(mesh: Mesh) -> float:
+    K_full, M_full = global_matrices(mesh)
+    K, Mb = apply_boundary_conditions(K_full, M_full, mesh)
     return float(np.max(K.diagonal() / np.maximum(Mb.diagonal(), 1e-300), initial=1.0))
 
 
@@ -287,6 +293,8 @@ def rayleigh_check(result: ModalResult) -> np.ndarray:
     """Relative distance of each omega to the element-energy Rayleigh quotient of its own mode
     (:func:`energy_omega_squared`): for solvers of the FEM's own K, M. Rigid modes get 0; a
     quotient that cannot be formed counts as the whole frequency lost (1)."""
+    if result.modes is None:
+        raise ValueError(f"method {result.method!r} gives no mode shapes: no Rayleigh quotient")
     rq = energy_omega_squared(result.mesh, result.element, result.modes, result.M)
     exact = np.sqrt(np.clip(rq, 0.0, None))
     with np.errstate(divide="ignore", invalid="ignore"):

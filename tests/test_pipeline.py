@@ -1,0 +1,131 @@
+"""The one eigen pipeline (flexarm.results.finalize): rigid-body modes counted from the
+supports and verified against every method's eigenpairs, never written over a computed value."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from shared import ARM
+
+import flexarm as fa
+from flexarm.analysis import METHOD_REGISTRY
+from flexarm.assembly import apply_boundary_conditions, global_matrices
+from flexarm.mesh import mesh_model, rigid_body_count, rigid_body_modes
+from flexarm.results import RawEigen, SolverCheckError, finalize
+
+
+def raw_cholesky(robot, nodes=9, n_modes=8):
+    """Correct raw eigenpairs of the Cholesky solver, before finalize."""
+    mesh = mesh_model(robot, nodes=nodes)
+    return mesh, METHOD_REGISTRY["cholesky"].solve(mesh, n_modes, "euler-bernoulli", None)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.lists(st.floats(-170, 170), min_size=1, max_size=4),
+    st.sampled_from(["clamped", "pinned", "free"]),
+    st.floats(0.0, 5.0),
+)
+def test_rigid_body_modes_are_strain_free_and_counted_by_the_supports(angles, base, tip):
+    """K R = 0 (no strain energy) for the basis built from the geometry, and its size is the
+    number of rigid motions the base leaves (0, 1, 3) for any chain of arms."""
+    robot = fa.Manipulator((ARM,) * len(angles), tuple(angles), base=base, tip_mass=tip)
+    mesh = mesh_model(robot, elements_per_arm=3)
+    R = rigid_body_modes(mesh)
+    assert R.shape[1] == rigid_body_count(mesh) == {"clamped": 0, "pinned": 1, "free": 3}[base]
+    K, M = global_matrices(mesh)
+    if R.shape[1]:
+        scale = abs(K).max() * np.abs(R).max()
+        assert np.abs(K @ R).max() < 1e-12 * scale
+        assert np.linalg.matrix_rank(R) == R.shape[1]
+        assert np.all(R[mesh.fixed] == 0.0)
+
+
+def test_unconnected_node_adds_three_rigid_motions():
+    frame = fa.Frame()
+    a, b, lone = frame.add_node(0, 0), frame.add_node(1, 0), frame.add_node(5, 5)
+    frame.add_member(a, b, E=71e9, rho=2710, area=0.0012, inertia=9e-8, elements=2)
+    frame.support(a)
+    frame.add_mass(lone, 1.0, 0.1)
+    assert rigid_body_count(mesh_model(frame)) == 3
+
+
+def test_a_solver_that_misses_a_zero_eigenvalue_is_caught():
+    """The sparse-solver failure of the reliability issue: 2 of the 3 zeros of a free base
+    returned. The old post-processing zeroed the first elastic mode; now it raises."""
+    mesh, raw = raw_cholesky(fa.paper_manipulator(base="free"))
+    keep = [0, 1, *range(3, 8)]  # drop one rigid-body pair
+    missing = RawEigen(raw.omega_squared[keep], raw.modes[:, keep], raw.shift, raw.K, raw.M)
+    with pytest.raises(SolverCheckError, match=r"found 2 zero eigenvalue.*leave 3 rigid"):
+        finalize(missing, mesh, 6, "sparse", "euler-bernoulli")
+
+
+def test_a_negative_eigenvalue_is_never_reported_as_a_rigid_mode():
+    """OpenSees once gave omega^2 = -3.9e9 for a rigid mode; it must not become 0."""
+    mesh, raw = raw_cholesky(fa.paper_manipulator(base="pinned"))
+    w2 = raw.omega_squared.copy()
+    w2[0] = -3.9e9
+    with pytest.raises(SolverCheckError, match=r"-3\.9e\+09"):
+        finalize(dataclasses.replace(raw, omega_squared=w2), mesh, 4, "opensees", "euler-bernoulli")
+
+
+def test_an_elastic_vector_in_a_rigid_slot_is_caught_by_its_shape():
+    """Even with a zero eigenvalue in place, a vector that is not a rigid motion is refused."""
+    mesh, raw = raw_cholesky(fa.paper_manipulator(base="pinned"))
+    modes = raw.modes.copy()
+    modes[:, 0] = raw.modes[:, 3]
+    with pytest.raises(SolverCheckError, match=r"'eigh'"):
+        finalize(dataclasses.replace(raw, modes=modes), mesh, 4, "cholesky", "euler-bernoulli")
+
+
+def test_a_spurious_zero_is_caught():
+    """A clamped robot has no rigid mode: a zero eigenvalue there is a solver failure."""
+    mesh, raw = raw_cholesky(fa.paper_manipulator())
+    w2 = raw.omega_squared.copy()
+    w2[0] = 1e-9
+    with pytest.raises(SolverCheckError, match=r"leave 0 rigid"):
+        finalize(dataclasses.replace(raw, omega_squared=w2), mesh, 4, "cholesky", "euler-bernoulli")
+
+
+def test_finalize_sorts_and_normalises_signs_for_any_order():
+    mesh, raw = raw_cholesky(fa.paper_manipulator(base="free"))
+    order = np.random.default_rng(1).permutation(8)
+    flipped = raw.modes[:, order] * np.where(order % 2, -1.0, 1.0)
+    shuffled = RawEigen(raw.omega_squared[order], flipped, raw.shift, raw.K, raw.M)
+    a = finalize(raw, mesh, 6, "cholesky", "euler-bernoulli")
+    b = finalize(shuffled, mesh, 6, "cholesky", "euler-bernoulli")
+    np.testing.assert_array_equal(a.omega, b.omega)
+    np.testing.assert_array_equal(a.modes[:, 3:], b.modes[:, 3:])
+
+
+@pytest.mark.parametrize("elements_per_arm", [200, 400])
+def test_sparse_on_a_free_base_never_drops_the_first_elastic_mode(elements_per_arm):
+    """The reproducer of the reliability issue: at 200 and 400 elements per arm ARPACK returns
+    2 of the 3 zeros. flexarm either gives the right 244.87 rad/s or refuses, naming a method
+    that works; never 684.26 as omega4."""
+    robot = fa.paper_manipulator(base="free")
+    try:
+        r = fa.modal(robot, elements_per_arm=elements_per_arm, method="sparse", n_modes=6)
+    except SolverCheckError as exc:
+        assert "use method 'cholesky'" in str(exc)
+    else:
+        assert r.omega[3] == pytest.approx(244.87, rel=1e-4)
+    ok = fa.modal(robot, elements_per_arm=elements_per_arm, n_modes=6)
+    assert ok.omega[:3].tolist() == [0.0, 0.0, 0.0]
+    assert ok.omega[3] == pytest.approx(244.87, rel=1e-4)
+
+
+@pytest.mark.parametrize("method", ["cholesky", "eigh", "sparse", "exact"])
+def test_every_method_goes_through_the_same_checks(method):
+    r = fa.modal(fa.paper_manipulator(base="pinned"), nodes=9, n_modes=4, method=method)
+    assert r.n_rigid == 1 and r.omega[0] == 0.0
+    assert r.error_estimate is not None and r.error_estimate.shape == (4,)
+    assert np.all(r.omega[1:] > 1.0)
+
+
+def test_reduced_matrices_of_a_result_are_the_supported_ones():
+    r = fa.modal(fa.paper_manipulator(), nodes=9, n_modes=2)
+    K, M = apply_boundary_conditions(r.K, r.M, r.mesh)
+    assert K.shape == (24, 24) == M.shape
