@@ -24,7 +24,8 @@ $(VENV)/.installed: environment.txt pyproject.toml
 reproduce: venv
 	$(PY) tools/reproduce.py
 
-## All tests: lint, unit/property tests with doctests, then the notebooks under nbval.
+## All tests: lint (ruff, import layers, mypy), unit/property tests with doctests, then the
+## notebooks under nbval.
 test: venv lint
 	$(PY) -m pytest -q
 	MPLBACKEND=$(INLINE) $(PY) -m pytest -q --nbval --nbval-current-env \
@@ -33,6 +34,8 @@ test: venv lint
 lint: venv
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
+	$(VENV)/bin/lint-imports
+	$(PY) -m mypy
 
 format: venv
 	$(PY) -m ruff check --fix .

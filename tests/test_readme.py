@@ -1,5 +1,7 @@
-"""The README's Python example runs as printed, and its Table II matches notebook 04's output."""
+"""The README's Python session runs as printed (its outputs are compared, so every number it
+shows is asserted), and its generated blocks equal the saved results."""
 
+import doctest
 import re
 from pathlib import Path
 
@@ -7,11 +9,16 @@ ROOT = Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text()
 
 
-def test_python_example_runs():
-    blocks = re.findall(r"```python\n(.*?)```", README, flags=re.S)
+def test_python_session_prints_what_the_readme_says():
+    blocks = re.findall(r"```pycon\n(.*?)```", README, flags=re.S)
     assert blocks
-    for block in blocks:
-        exec(compile(block, "README.md", "exec"), {})
+    parser, runner = doctest.DocTestParser(), doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
+    for k, block in enumerate(blocks):
+        test = parser.get_doctest(block, {}, f"README block {k + 1}", "README.md", 0)
+        assert test.examples
+        report: list[str] = []
+        result = runner.run(test, out=report.append)
+        assert result.failed == 0, "".join(report)
 
 
 def test_table2_in_readme_is_the_one_notebook_04_writes():
