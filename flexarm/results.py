@@ -35,6 +35,10 @@ from .mesh import Mesh, rigid_body_count, rigid_body_modes
 
 #: A rigid-body eigenvalue must be below this fraction of the first elastic one...
 ZERO_RTOL = 1e-6
+#: An elastic eigenvalue below this fraction of the largest returned is round-off (a zero the
+#: supports do not explain). Far below ZERO_RTOL: omega1^2 / omega_max^2 is ~1e-8 on a 21-node
+#: mesh with all its modes, and falls like h^4.
+SPURIOUS_RTOL = 1e-14
 #: ... and its vector at least this share (in kinetic energy) a rigid motion; an elastic mode at
 #: most ``1 - RIGID_SHARE``.
 RIGID_SHARE = 1.0 - 1e-6
@@ -217,8 +221,8 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
 
     The first ``n_rigid`` eigenvalues must be zero on the problem's scale (below
     :data:`ZERO_RTOL` times the first elastic one, or times the mesh's largest diagonal
-    ``K_ii / M_ii`` if all are rigid); the next one must be positive and not zero next to the
-    largest returned. Where vectors exist, the rigid ones must be rigid motions and the elastic
+    ``K_ii / M_ii`` if all are rigid); the next one must be positive and, for a method
+    without vectors, above :data:`SPURIOUS_RTOL` times the largest returned. Where vectors exist, the rigid ones must be rigid motions and the elastic
     ones free of them (:data:`RIGID_SHARE`).
     """
     n_rigid = rigid_body_count(mesh)
@@ -226,9 +230,15 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
     scale = abs(w2[n_rigid]) if n > n_rigid else _stiffness_scale(mesh)
     zero = np.abs(w2) <= ZERO_RTOL * scale
     bad = [k for k in range(min(n_rigid, n)) if not zero[k]]
-    # the first elastic eigenvalue must be positive and not a zero on the scale of the others
+    # the first elastic eigenvalue must be positive and (without vectors to tell) not
+    # round-off next to the largest
     extra = n > n_rigid and (
-        w2[n_rigid] <= 0 or (n > n_rigid + 1 and w2[n_rigid] <= ZERO_RTOL * np.abs(w2).max())
+        w2[n_rigid] <= 0
+        or (
+            modes is None
+            and n > n_rigid + 1
+            and w2[n_rigid] <= SPURIOUS_RTOL * np.abs(w2).max()
+        )
     )
     share = _rigid_share(modes, mesh, M) if modes is not None else None
     if share is not None:

@@ -10,7 +10,6 @@ Timoshenko beam. CalculiX must therefore lie ABOVE flexarm and within 0.6 % of i
 Bernoulli vs Timoshenko (0.02 % for mode 1) is below what this comparison can resolve.
 """
 
-import dataclasses
 import shutil
 
 import numpy as np
@@ -21,6 +20,7 @@ import flexarm as fa
 from flexarm.mesh import mesh_model
 from flexarm.paper import calculix_cache as cc
 from flexarm.references import calculix as cx
+from flexarm.verification.timoshenko_effects import with_arms
 
 needs_ccx = pytest.mark.skipif(
     not cx.available(), reason="CalculiX not on PATH: apt-get install calculix-ccx"
@@ -48,8 +48,7 @@ def flexarm_reference(robot, n_modes=4):
 def out_of_plane(robot):
     """The same robot with the out-of-plane inertia h b^3 / 12 in place of I."""
     h, b = cx.rectangle(robot.arms[0].area, robot.arms[0].inertia)
-    arms = tuple(dataclasses.replace(a, inertia=h * b**3 / 12) for a in robot.arms)
-    return dataclasses.replace(robot, arms=arms)
+    return with_arms(robot, inertia=h * b**3 / 12)
 
 
 # --- deck structure -------------------------------------------------------------------------

@@ -14,6 +14,7 @@ import scipy.linalg as la
 
 import flexarm as fa
 from flexarm.assembly import apply_boundary_conditions, global_matrices
+from flexarm.elements import ELEMENTS
 from flexarm.mesh import mesh_model
 from flexarm.references import opensees
 
@@ -22,7 +23,6 @@ pytestmark = pytest.mark.skipif(
     reason="no openseespy (pip install openseespy; apt-get install libblas3 liblapack3)",
 )
 
-ELEMENTS = ("euler-bernoulli", "timoshenko")
 ROBOTS = {
     "paper": {},
     "payload": dict(tip_mass=0.5, tip_inertia=0.01),

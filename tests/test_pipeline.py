@@ -13,7 +13,9 @@ import flexarm as fa
 from flexarm.analysis import METHOD_REGISTRY
 from flexarm.assembly import apply_boundary_conditions, global_matrices
 from flexarm.mesh import mesh_model, rigid_body_count, rigid_body_modes
-from flexarm.results import RawEigen, SolverCheckError, finalize
+from flexarm.results import AccuracyCheck, RawEigen, SolverCheckError, finalize
+
+CHECK_NONE = AccuracyCheck("none", lambda result: np.zeros(result.n_modes))
 
 
 def raw_cholesky(robot, nodes=9, n_modes=8):
@@ -81,12 +83,23 @@ def test_an_elastic_vector_in_a_rigid_slot_is_caught_by_its_shape():
 
 
 def test_a_spurious_zero_is_caught():
-    """A clamped robot has no rigid mode: a zero eigenvalue there is a solver failure."""
+    """A clamped robot has no rigid mode: a zero eigenvalue there is a solver failure, refused
+    from the value alone (no vectors), or flagged by the Rayleigh quotient of its vector."""
     mesh, raw = raw_cholesky(fa.paper_manipulator())
     w2 = raw.omega_squared.copy()
     w2[0] = 1e-9
+    values_only = RawEigen(w2)
     with pytest.raises(SolverCheckError, match=r"leave 0 rigid"):
-        finalize(dataclasses.replace(raw, omega_squared=w2), mesh, 4, "cholesky", "euler-bernoulli")
+        finalize(values_only, mesh, 4, "calculix", "euler-bernoulli", CHECK_NONE)
+    with_vectors = dataclasses.replace(raw, omega_squared=w2)  # its vector is elastic
+    with pytest.warns(fa.AccuracyWarning, match=r"omega1 .*estimated relative error 1\.0e\+00"):
+        finalize(with_vectors, mesh, 4, "cholesky", "euler-bernoulli")
+
+
+def test_all_modes_of_a_mesh_pass_the_checks():
+    """omega1^2 / omega_max^2 ~ 1e-8 with every mode of the 21-node mesh: not a zero."""
+    r = fa.modal(fa.paper_manipulator(), nodes=21, n_modes=60, method="eigh")
+    assert r.n_rigid == 0 and r.omega[0] == pytest.approx(39.2578, rel=1e-5)
 
 
 def test_finalize_sorts_and_normalises_signs_for_any_order():

@@ -83,6 +83,19 @@ def paper_results(recompute: bool | None = None, rtol: float = 1e-5) -> pd.DataF
     return fresh
 
 
+def run_frequencies(
+    results: pd.DataFrame, run: str, n_modes: int | None = None, kind: str = "in-plane"
+) -> np.ndarray:
+    """The lowest ``n_modes`` (all if None) frequencies (rad/s) of one ``run`` of
+    :func:`paper_results` (a label of :data:`PAPER_RUNS`) and one ``kind`` of mode.
+
+    >>> run_frequencies(paper_results(recompute=False), "fine_planar", 2).round(2).tolist()
+    [39.28, 236.55]
+    """
+    of_kind = results[results.kind == kind]
+    return of_kind[of_kind.run == run].omega_rad_s.to_numpy()[:n_modes]
+
+
 def summary(results: pd.DataFrame, n_modes: int = 3) -> pd.DataFrame:
     """The lowest ``n_modes`` in-plane and out-of-plane frequencies (rad/s) of every run of
     :func:`paper_results`, one row per run and kind."""

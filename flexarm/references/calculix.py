@@ -46,6 +46,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .. import _validate as check
+from ..elements import ELEMENTS
+from ..mesh import Mesh
+
 CCX = "ccx"
 INSTALL_HINT = "install CalculiX: apt-get install calculix-ccx (provides the ccx binary)"
 ELEMENT_TYPES = ("B32R", "B32", "B31")
@@ -87,7 +91,7 @@ def rectangle(area: float, inertia: float) -> tuple[float, float]:
 
 
 def write_deck(
-    mesh,
+    mesh: Mesh,
     n_modes: int,
     *,
     planar: bool = False,
@@ -115,13 +119,9 @@ def write_deck(
     >>> [line for line in deck.splitlines() if line.startswith("*")][:3]
     ['*HEADING', '*NODE, NSET=NALL', '*ELEMENT, TYPE=B32R, ELSET=E1']
     """
-    if not isinstance(n_modes, int | np.integer) or n_modes < 1:
-        raise ValueError(f"n_modes must be an integer >= 1, got {n_modes!r}")
-    if not isinstance(refine, int | np.integer) or refine < 1:
-        raise ValueError(f"refine must be an integer >= 1, got {refine!r}")
-    if element_type not in ELEMENT_TYPES:
-        allowed = ", ".join(repr(t) for t in ELEMENT_TYPES)
-        raise ValueError(f"element_type must be one of {allowed}, got {element_type!r}")
+    n_modes = check.positive_int("n_modes", n_modes)
+    refine = check.positive_int("refine", refine)
+    check.choice("element_type", element_type, ELEMENT_TYPES)
     if np.any(mesh.point_masses[:, 1] > 0):
         raise ValueError(
             "CalculiX 2.20 has no rotary inertia for point masses (no *ROTARY INERTIA): "
@@ -133,7 +133,7 @@ def write_deck(
             "boundary condition on a node with a MASS element; use planar=False and keep "
             "the modes labelled in-plane"
         )
-    coords, beams = _beam_nodes(mesh, int(refine), 2 if element_type == "B31" else 3)
+    coords, beams = _beam_nodes(mesh, refine, 2 if element_type == "B31" else 3)
     lines = ["*HEADING", f"{title}: {mesh.n_elements} flexarm elements x {refine} {element_type}"]
     lines.append("*NODE, NSET=NALL")
     lines += [f"{k + 1}, {x:.15g}, {y:.15g}, 0.0" for k, (x, y) in enumerate(coords)]
@@ -158,7 +158,7 @@ def write_deck(
         ]
     lines += _point_masses(mesh, first_element=mesh.n_elements * refine + 1)
     lines += _boundary(mesh, len(coords), planar)
-    lines += ["*STEP", "*FREQUENCY", f"{int(n_modes)}", "*NODE FILE", "U", "*END STEP"]
+    lines += ["*STEP", "*FREQUENCY", f"{n_modes}", "*NODE FILE", "U", "*END STEP"]
     return "\n".join(lines) + "\n"
 
 
@@ -167,8 +167,8 @@ def run(deck: str, *, timeout: float = TIMEOUT, jobname: str = "flexarm") -> Cal
     exe = shutil.which(CCX)
     if exe is None:
         raise FileNotFoundError(f"CalculiX executable {CCX!r} not found on PATH: {INSTALL_HINT}")
-    with tempfile.TemporaryDirectory(prefix="flexarm_ccx_") as tmp:
-        tmp = Path(tmp)
+    with tempfile.TemporaryDirectory(prefix="flexarm_ccx_") as tmp_name:
+        tmp = Path(tmp_name)
         (tmp / f"{jobname}.inp").write_text(deck)
         env = dict(os.environ, OMP_NUM_THREADS="1", CCX_NPROC_EQUATION_SOLVER="1")
         try:
@@ -229,7 +229,8 @@ def parse_eigenvalues(dat: str) -> pd.DataFrame:
 
 def parse_frd_displacements(frd: str) -> list[np.ndarray]:
     """Displacements (n_nodes, 3) of every mode in a CalculiX ``.frd`` file (DISP blocks)."""
-    modes, current = [], None
+    modes: list[np.ndarray] = []
+    current: list[list[float]] | None = None
     for line in frd.splitlines():
         if line.startswith(" -4  DISP"):
             current = []
@@ -248,7 +249,9 @@ def z_fractions(displacements: list[np.ndarray]) -> np.ndarray:
     return np.array([np.sum(u[:, 2] ** 2) / np.sum(u**2) for u in displacements])
 
 
-def modal_calculix(mesh, n_modes, element="euler-bernoulli", refine=1):
+def modal_calculix(
+    mesh: Mesh, n_modes: int, element: str = "euler-bernoulli", refine: int = 1
+) -> tuple[np.ndarray, None]:
     """The ``n_modes`` lowest in-plane eigenvalues of the 3-D CalculiX model of ``mesh``.
 
     Registered as method "calculix" of :func:`flexarm.modal`. ``element`` is accepted for the
@@ -258,7 +261,9 @@ def modal_calculix(mesh, n_modes, element="euler-bernoulli", refine=1):
     rigid-body modes at omega ~ 0 whose labels would be arbitrary (a degenerate subspace), so
     it is solved with the planar deck. Mode shapes: None.
     """
-    n_ask = 2 * int(n_modes) + 4
+    n_modes = check.positive_int("n_modes", n_modes)
+    check.choice("element", element, ELEMENTS)
+    n_ask = 2 * n_modes + 4
     planar = not mesh.fixed.any()
     result = run(write_deck(mesh, n_ask, refine=refine, planar=planar))
     w = result.omega("in-plane")

@@ -17,7 +17,11 @@ import os
 
 import numpy as np
 
+from .. import _validate as check
+from .._numerics import dense, normalize_signs, shear_modulus
+from ..assembly import global_matrices, point_mass_matrix
 from ..elements import ELEMENTS
+from ..mesh import Mesh
 
 #: The OpenSees eigen solver used by default: dense generalized LAPACK. It returns all
 #: eigenvalues of (K, M) without factorizing K, so a singular K (pinned or free base) is
@@ -53,7 +57,13 @@ def available() -> bool:
     return True
 
 
-def modal_opensees(mesh, n_modes, element="euler-bernoulli", solver=SOLVER, mass="consistent"):
+def modal_opensees(
+    mesh: Mesh,
+    n_modes: int,
+    element: str = "euler-bernoulli",
+    solver: str = SOLVER,
+    mass: str = "consistent",
+) -> tuple[np.ndarray, np.ndarray]:
     """Lowest ``n_modes`` eigenvalues of ``mesh`` computed by OpenSees.
 
     Parameters
@@ -84,17 +94,10 @@ def modal_opensees(mesh, n_modes, element="euler-bernoulli", solver=SOLVER, mass
     >>> np.sqrt(w2).round(1).tolist()
     [39.3, 236.5, 683.6]
     """
-    if element not in ELEMENTS:
-        allowed = ", ".join(repr(e) for e in ELEMENTS)
-        raise ValueError(f"element must be one of {allowed}, got {element!r}")
-    if solver not in SOLVERS:
-        allowed = ", ".join(repr(s) for s in SOLVERS)
-        raise ValueError(f"solver must be one of {allowed}, got {solver!r}")
-    if mass not in MASSES:
-        raise ValueError(f"mass must be 'consistent' or 'lumped', got {mass!r}")
-    n_free = len(mesh.free_dofs)
-    if not isinstance(n_modes, int | np.integer) or not 1 <= n_modes <= n_free:
-        raise ValueError(f"n_modes must be an integer in [1, {n_free}] here, got {n_modes!r}")
+    check.choice("element", element, ELEMENTS)
+    check.choice("solver", solver, SOLVERS)
+    check.choice("mass", mass, MASSES)
+    n_modes = check.n_modes(n_modes, len(mesh.free_dofs))
     ops = import_opensees()
     ops.wipe()
     try:
@@ -118,7 +121,9 @@ def modal_opensees(mesh, n_modes, element="euler-bernoulli", solver=SOLVER, mass
     return w2[order], _normalize(mesh, vectors[order].T, element, mass)
 
 
-def build_model(ops, mesh, element="euler-bernoulli", mass="consistent"):
+def build_model(
+    ops, mesh: Mesh, element: str = "euler-bernoulli", mass: str = "consistent"
+) -> None:
     """Define ``mesh`` in the (wiped) OpenSees domain ``ops``: tags are flexarm index + 1."""
     ops.model("basic", "-ndm", 2, "-ndf", 3)
     for k, (x, y) in enumerate(mesh.coords):
@@ -129,11 +134,12 @@ def build_model(ops, mesh, element="euler-bernoulli", mass="consistent"):
     for k, (m, j) in enumerate(mesh.point_masses):
         if m or j:
             ops.mass(k + 1, float(m), float(m), float(j))
-    G = mesh.E / (2.0 * (1.0 + mesh.poisson))
+    G = shear_modulus(mesh.E, mesh.poisson)
     for e, (i, j) in enumerate(mesh.connectivity):
         ops.geomTransf("Linear", e + 1)
-        line_mass = ("-mass", float(mesh.rho[e] * mesh.area[e]))
+        line_mass: tuple[str | float, ...] = ("-mass", float(mesh.rho[e] * mesh.area[e]))
         line_mass += ("-cMass",) if mass == "consistent" else ()
+        args: tuple[float, ...]
         if element == "euler-bernoulli":
             args = (mesh.area[e], mesh.E[e], mesh.inertia[e])
             ops.element(
@@ -160,19 +166,14 @@ def build_model(ops, mesh, element="euler-bernoulli", mass="consistent"):
 
 def _normalize(mesh, modes, element, mass):
     """Scale each column to unit modal mass and make its largest entry positive."""
-    from ..assembly import global_matrices, point_mass_matrix
-
     modes = np.where(mesh.fixed[:, None], 0.0, modes)
     if mass == "consistent":
         _, M = global_matrices(mesh, element)
     else:
         half = 0.5 * mesh.rho * mesh.area * mesh.length
         nodal = np.bincount(mesh.connectivity.ravel(), np.repeat(half, 2), mesh.n_nodes)
-        M = (
-            np.diag(np.column_stack([nodal, nodal, 0 * nodal]).ravel())
-            + point_mass_matrix(mesh).toarray()
+        M = np.diag(np.column_stack([nodal, nodal, 0 * nodal]).ravel()) + dense(
+            point_mass_matrix(mesh)
         )
     modal_mass = np.einsum("ij,ij->j", modes, M @ modes)
-    modes = modes / np.sqrt(modal_mass)
-    idx = np.argmax(np.abs(modes), axis=0)
-    return modes * np.sign(modes[idx, np.arange(modes.shape[1])])
+    return normalize_signs(modes / np.sqrt(modal_mass))

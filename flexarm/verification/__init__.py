@@ -1,2 +1,4 @@
 """Checks of the FEM used by the tests and the notebooks: symbolic derivation of the element
-matrices, closed forms, convergence tables and mode-shape comparison (MAC)."""
+matrices (``symbolic``), closed forms (``closed_forms``), convergence tables against the exact
+solution (``convergence``), mode-shape comparison by the MAC (``modal_assurance``) and the
+shear and rotary-inertia studies of notebook 08 (``timoshenko_effects``)."""

@@ -1,0 +1,110 @@
+"""Convergence of the FEM to the exact solution, mesh by mesh, with its round-off level.
+
+The consistent-mass FEM is a Rayleigh-Ritz method: its frequencies lie above the exact ones
+(:func:`flexarm.references.wittrick_williams.exact_frequencies`) and fall with refinement, at
+the order of the shape functions (Hermite cubics: ``h^4``; the linear axial ones: ``h^2``)
+until the round-off of the solve, which grows like the condition number of K (``h^-4``), takes
+over. :func:`convergence_table` measures both; :func:`observed_order` and :func:`local_orders`
+read the order off it.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pandas as pd
+
+from ..analysis import modal
+from ..references.wittrick_williams import exact_frequencies
+from ..results import AccuracyWarning
+
+#: Shifts (rad^2/s^2) of the repeated solves whose spread measures the FEM's round-off.
+ROUNDOFF_SHIFTS = (1e4, 1e6)
+#: A FEM error is "round-off" when the shifted solves spread by more than this share of it.
+ROUNDOFF_SHARE = 0.1
+
+
+def convergence_table(
+    model,
+    elements_per_arm,
+    n_modes: int = 6,
+    method: str = "sparse",
+    element: str = "euler-bernoulli",
+    reference=None,
+) -> pd.DataFrame:
+    """FEM frequencies against the exact ones, mesh by mesh, with their round-off level.
+
+    For each mesh the FEM is solved three times, without shift and with the
+    :data:`ROUNDOFF_SHIFTS` of Eq. 24: in exact arithmetic the three agree, so their spread
+    measures the round-off of the solve. An error that the spread does not dwarf (spread above
+    :data:`ROUNDOFF_SHARE` of it) or that is negative (below the exact value, which Rayleigh-Ritz
+    forbids) is labelled "round-off", else "discretization". ``reference`` (rad/s) replaces
+    the exact Euler-Bernoulli values, e.g. for a Timoshenko element.
+
+    Returns one row per mesh and mode: elements_per_arm, mode (1-based), omega_exact,
+    omega_fem, rel_error, roundoff_spread, regime.
+
+    >>> t = convergence_table(paper_manipulator(), [4, 8], n_modes=2)
+    >>> t.regime.tolist(), bool((t.rel_error > 0).all())
+    (['discretization', 'discretization', 'discretization', 'discretization'], True)
+    """
+    exact = exact_frequencies(model, n_modes) if reference is None else np.asarray(reference)
+    rows = []
+    for n in elements_per_arm:
+        kw = dict(elements_per_arm=n, n_modes=n_modes, method=method, element=element)
+        # this table measures round-off on purpose: modal()'s accuracy warning would repeat it
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", AccuracyWarning)
+            runs = [modal(model, **kw)] + [modal(model, **kw, shift=s) for s in ROUNDOFF_SHIFTS]
+        # raw omega^2: ModalResult.omega reports |omega^2| below its rigid-body tolerance
+        # (~ 1e-12 tr K / tr M, which grows like h^-4) as 0, which past ~450 elements per arm
+        # would hide the first flexible mode of this study
+        w = np.sqrt(np.clip([r.omega_squared for r in runs], 0.0, None))
+        err = (w[0] - exact) / exact
+        spread = np.ptp(w, axis=0) / exact
+        ok = (err > 0) & (spread <= ROUNDOFF_SHARE * np.abs(err))
+        for k in range(n_modes):
+            rows.append(
+                dict(
+                    elements_per_arm=int(n),
+                    mode=k + 1,
+                    omega_exact=float(exact[k]),
+                    omega_fem=float(w[0, k]),
+                    rel_error=float(err[k]),
+                    roundoff_spread=float(spread[k]),
+                    regime="discretization" if ok[k] else "round-off",
+                )
+            )
+    return pd.DataFrame(rows)
+
+
+def observed_order(table: pd.DataFrame, elements_range=None) -> pd.Series:
+    """Least-squares slope of log(rel_error) on log(elements_per_arm), per mode, over the
+    "discretization" rows of :func:`convergence_table` within ``elements_range`` (lo, hi):
+    the observed order p of ``error ~ h^p``."""
+    t = table[table.regime == "discretization"]
+    if elements_range is not None:
+        lo, hi = elements_range
+        t = t[(t.elements_per_arm >= lo) & (t.elements_per_arm <= hi)]
+    return t.groupby("mode").apply(
+        lambda g: (
+            -np.polyfit(np.log(g.elements_per_arm), np.log(g.rel_error), 1)[0]
+            if len(g) >= 2
+            else np.nan
+        ),
+        include_groups=False,
+    )
+
+
+def local_orders(table: pd.DataFrame) -> pd.DataFrame:
+    """Order between successive meshes, ``log(e_a / e_b) / log(n_b / n_a)``, per mode (columns);
+    NaN where either error is in the "round-off" regime."""
+    e = table.pivot(index="elements_per_arm", columns="mode", values="rel_error")
+    ok = table.pivot(index="elements_per_arm", columns="mode", values="regime") == "discretization"
+    n = e.index.to_numpy(dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        p = np.log(e.to_numpy()[:-1] / e.to_numpy()[1:]) / np.log(n[1:] / n[:-1])[:, None]
+    p[~(ok.to_numpy()[:-1] & ok.to_numpy()[1:])] = np.nan
+    labels = [f"{a}->{b}" for a, b in zip(e.index[:-1], e.index[1:], strict=True)]
+    return pd.DataFrame(p, index=pd.Index(labels, name="elements_per_arm"), columns=e.columns)

@@ -1,0 +1,32 @@
+"""Mode-shape comparison: the modal assurance criterion (MAC) and the nodal difference.
+
+The MAC of two mode vectors ``a``, ``b`` in the mass inner product,
+``(a^T M b)^2 / ((a^T M a)(b^T M b))``, is 1 when they are the same shape whatever their
+scaling and sign (Allemang and Brown, 1982, with the mass matrix as weight).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def mac(a: np.ndarray, b: np.ndarray, mass) -> np.ndarray:
+    """MAC of the paired columns of ``a`` and ``b`` (n_dof, n_modes), weighted by ``mass``
+    (dense or sparse, n_dof x n_dof): one value in [0, 1] per mode.
+
+    >>> M = np.diag([1.0, 2.0])
+    >>> mac(np.array([[1.0], [0.0]]), np.array([[-3.0], [0.0]]), M).tolist()
+    [1.0]
+    """
+    return np.array(
+        [
+            float((x @ mass @ y) ** 2 / ((x @ mass @ x) * (y @ mass @ y)))
+            for x, y in zip(np.asarray(a).T, np.asarray(b).T, strict=True)
+        ]
+    )
+
+
+def max_nodal_difference(reference: np.ndarray, other: np.ndarray) -> np.ndarray:
+    """Largest nodal difference of the paired columns, relative to each reference column's
+    largest entry: ``max |ref - other| / max |ref|`` per mode (same scaling and signs)."""
+    return np.abs(reference - other).max(axis=0) / np.abs(reference).max(axis=0)
