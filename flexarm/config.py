@@ -10,7 +10,9 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
+from typing import Any
 
 from .model import Arm, Manipulator
 
@@ -23,7 +25,7 @@ class ConfigError(ValueError):
     """A robot file that is missing, not JSON, or has a missing or invalid field."""
 
 
-def load_config(path) -> tuple[Manipulator, int | None]:
+def load_config(path: str | os.PathLike) -> tuple[Manipulator, int | None]:
     """Read ``path`` and return the Manipulator it describes and its ``elements_per_arm``."""
     path = Path(path)
     try:
@@ -40,7 +42,7 @@ def load_config(path) -> tuple[Manipulator, int | None]:
         raise ConfigError(f"{path}: {exc}") from None
 
 
-def manipulator_from_dict(data) -> tuple[Manipulator, int | None]:
+def manipulator_from_dict(data: Any) -> tuple[Manipulator, int | None]:
     """Build a Manipulator from a parsed robot description (see the module docstring)."""
     if not isinstance(data, dict):
         raise ValueError("the top level must be a JSON object with 'arms' and 'joint_angles_deg'")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import matplotlib as mpl
 import matplotlib.pyplot as plt
@@ -10,7 +11,7 @@ import numpy as np
 
 from .shapes import deformed_shape, element_points, mode_scale
 
-STYLE = {
+STYLE: dict[Any, Any] = {  # matplotlib types rcParams keys as literals
     "figure.figsize": (6.4, 4.4),
     "figure.dpi": 100,
     "savefig.dpi": 110,
@@ -164,16 +165,3 @@ def animate_mode(result, mode: int, path, frames: int = 24, fps: int = 12, scale
     anim.save(path, writer=PillowWriter(fps=fps))
     plt.close(fig)
     return Path(path)
-
-
-def explorer_view(theta1=45.0, theta2=-15.0, nodes=21, mode=1, n_modes=6, base="clamped"):
-    """The explorer notebook's view: mode ``mode`` (1-based) of the Table I robot at the given
-    joint angles and mesh, and its frequency table. Returns ``(fig, table)``."""
-    from .analysis import modal
-    from .model import paper_manipulator
-
-    robot = paper_manipulator(joint_angles_deg=(theta1, theta2), base=base)
-    result = modal(robot, nodes=nodes, n_modes=max(n_modes, mode))
-    fig, _, _ = mode_figure(result, mode - 1, figsize=(5.5, 4.2))
-    table = result.table().round(4)
-    return fig, table

@@ -44,6 +44,33 @@ def test_table_names_every_section(tiny):
         assert words in text
 
 
+def test_accuracy_tables_of_notebook_11(tiny):
+    """On 4 and 8 elements per arm round-off is far below the mesh error: every solver reads
+    "as mesh" and fa.sweep's column is the h^4 discretization error itself."""
+    scaling = bench.scaling_accuracy(tiny)
+    assert list(scaling.index) == list(bench.TINY["scaling"])
+    assert list(scaling.columns) == ["DOF", "fa.sweep", "fa.modal sparse", "OpenSees band ARPACK"]
+    assert (scaling["fa.modal sparse"] == "as mesh").all()
+    errors = [r["sweep_error"] for r in tiny["scaling"]["rows"]]
+    assert list(scaling["fa.sweep"]) == [f"{e:.1e}" for e in errors]
+    forms = bench.formulation_accuracy(tiny)
+    assert list(forms.index) == list(bench.TINY["fine"])
+    assert forms.shape[1] == 4 and (forms.iloc[:, 1:] == "as mesh").all().all()
+
+
+def test_error_formatters():
+    assert bench.discretization(2.4e-10) == "2.4e-10"
+    assert bench.discretization(9e-11) == "< 1e-10"
+    assert bench.roundoff(5.4e-8 * (1 + 1e-4), 5.4e-8) == "as mesh"
+    assert bench.roundoff(3e-8, 1e-12) == "< 1e-7"
+    assert bench.roundoff(float("nan"), 1e-8) == "NaN"
+
+
+def test_unknown_mode_is_refused():
+    with pytest.raises(ValueError, match="mode must be one of"):
+        bench.run("medium")
+
+
 def test_fitted_slope_of_a_linear_and_a_quadratic_cost():
     rows = [{"n_dof": n, "t": 1e-6 * n, "q": 1e-9 * n**2} for n in (10, 100, 1000)]
     assert bench.fitted_slope(rows, "t") == pytest.approx(1.0)
@@ -52,7 +79,7 @@ def test_fitted_slope_of_a_linear_and_a_quadratic_cost():
 
 
 def test_cli_bench_json(monkeypatch, capsys, tmp_path):
-    monkeypatch.setattr(bench, "QUICK", bench.TINY)
+    monkeypatch.setitem(bench.MODES, "quick", bench.TINY)
     out = tmp_path / "bench.json"
     assert cli.main(["bench", "--quick", "--json", "--output", str(out)]) == 0
     printed = json.loads(capsys.readouterr().out)

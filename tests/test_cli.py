@@ -1,4 +1,5 @@
-"""The CLI: output formats, Table I default, and a one-line error for every bad input."""
+"""The CLI: output formats, Table I default, ``--config`` in every model-building subcommand,
+and a one-line error for every bad input."""
 
 import json
 import subprocess
@@ -6,13 +7,28 @@ import sys
 
 import pytest
 
+from flexarm import paper_manipulator
 from flexarm.cli import main
+from flexarm.config import load_config
+from flexarm.motion import simulate
 
 ROBOT = {
     "arms": [{"length": 1.0, "E": 71e9, "rho": 2710, "area": 0.0012, "inertia": 9e-8}] * 2,
     "joint_angles_deg": [45, -15],
     "base": "clamped",
     "tip_mass": 0.0,
+    "tip_inertia": 0.0,
+    "elements_per_arm": 10,
+}
+#: The README's robot.json: a shorter, thinner second arm and a 0.5 kg payload.
+README_ROBOT = {
+    "arms": [
+        {"length": 1.0, "E": 71e9, "rho": 2710, "area": 0.0012, "inertia": 9e-8},
+        {"length": 0.8, "E": 71e9, "rho": 2710, "area": 0.0008, "inertia": 4e-8},
+    ],
+    "joint_angles_deg": [45, -15],
+    "base": "clamped",
+    "tip_mass": 0.5,
     "tip_inertia": 0.0,
     "elements_per_arm": 10,
 }
@@ -101,13 +117,50 @@ BAD_CONFIGS = [
 ]
 
 
+@pytest.mark.parametrize("command", [["modal"], ["simulate", "--time", "1"]])
 @pytest.mark.parametrize(("text", "message"), BAD_CONFIGS)
-def test_bad_config_names_the_file_and_the_field(capsys, tmp_path, text, message):
+def test_bad_config_names_the_file_and_the_field(capsys, tmp_path, text, message, command):
     path = tmp_path / "robot.json"
     path.write_text(text)
-    code, _, err = run(capsys, "modal", "--config", str(path))
-    assert code == 2 and len(err.strip().splitlines()) == 1
+    code, out, err = run(capsys, *command, "--config", str(path))
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
     assert str(path) in err and message in err
+
+
+def test_simulate_reads_the_same_robot_json_as_modal(capsys, tmp_path):
+    """Table I's robot.json in ``simulate``: the straight-at-the-hub robot with theta2 = -15 deg
+    from the file, the same end-of-arm figures as the library and as ``--theta2 -15``."""
+    path = tmp_path / "robot.json"
+    path.write_text(json.dumps(ROBOT))
+    code, out, err = run(capsys, "simulate", "--config", str(path), "--time", "1", "--json")
+    assert code == 0 and err == ""
+    data = json.loads(out)
+    _, same, _ = run(capsys, "simulate", "--theta2", "-15", "--time", "1", "--json")
+    assert json.loads(same) == data
+    r = simulate(paper_manipulator(joint_angles_deg=(0, -15)), move_time=1.0)
+    assert data["omega1_rad_s"] == pytest.approx(r.arm.omega1, rel=1e-12)
+    assert data["residual_amplitude_m"] == pytest.approx(r.residual_amplitude, rel=1e-12)
+    _, straight, _ = run(capsys, "simulate", "--time", "1", "--json")  # default theta2 = 0
+    assert json.loads(straight)["omega1_rad_s"] != data["omega1_rad_s"]
+
+
+def test_readme_robot_json_in_modal_and_simulate(capsys, tmp_path):
+    """Another robot (README): both subcommands solve the file's robot, not Table I's, and the
+    command-line overrides apply on top of it."""
+    path = tmp_path / "robot.json"
+    path.write_text(json.dumps(README_ROBOT))
+    robot, n = load_config(path)
+    _, a, _ = run(capsys, "modal", "--config", str(path), "--json")
+    _, b, _ = run(capsys, "modal", "--json")
+    assert json.loads(a)["omega_rad_s"] != json.loads(b)["omega_rad_s"]
+    code, out, _ = run(capsys, "simulate", "--config", str(path), "--time", "1", "--json")
+    r = simulate(robot, move_time=1.0, elements_per_arm=n)
+    assert code == 0
+    assert json.loads(out)["peak_error_m"] == pytest.approx(r.peak_error, rel=1e-12)
+    _, light, _ = run(
+        capsys, "simulate", "--config", str(path), "--time", "1", "--json", "--tip-mass", "0"
+    )
+    assert json.loads(light)["omega1_rad_s"] > json.loads(out)["omega1_rad_s"]  # less payload
 
 
 def test_python_dash_m_entry_point():
@@ -125,3 +178,21 @@ def test_python_dash_m_entry_point():
         check=False,
     )
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+
+
+def test_python_dash_m_simulate_with_the_modal_robot_json(tmp_path):
+    path = tmp_path / "robot.json"
+    path.write_text(json.dumps(ROBOT))
+    outputs = []
+    for argv in (["modal", "--json"], ["simulate", "--time", "1", "--nodes", "9", "--json"]):
+        proc = subprocess.run(
+            [sys.executable, "-m", "flexarm", *argv, "--config", str(path)],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert proc.returncode == 0 and proc.stderr == ""
+        outputs.append(json.loads(proc.stdout))
+    assert outputs[0]["n_nodes"] == 21  # the file's elements_per_arm
+    # the same clamped robot turned to theta1 = 0: the same omega1 up to the 9-node mesh error
+    assert outputs[1]["omega1_rad_s"] == pytest.approx(outputs[0]["omega_rad_s"][0], rel=1e-3)

@@ -6,7 +6,7 @@ import pytest
 
 from flexarm import paper_manipulator
 from flexarm.cli import main
-from flexarm.motion import rotating as dyn
+from flexarm.motion import simulate
 
 
 def run(capsys, *argv):
@@ -20,9 +20,7 @@ def test_json_matches_the_library(capsys):
     data = json.loads(out)
     assert code == 0 and err == ""
     assert set(data) == {"omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper"}
-    r = dyn.simulate(
-        paper_manipulator(joint_angles_deg=(0, 0)), move_time=1.0, shaper="zv", nodes=9
-    )
+    r = simulate(paper_manipulator(joint_angles_deg=(0, 0)), move_time=1.0, shaper="zv", nodes=9)
     assert data["shaper"] == "zv"
     assert data["omega1_rad_s"] == pytest.approx(r.arm.omega1, rel=1e-12)
     assert data["peak_error_m"] == pytest.approx(r.peak_error, rel=1e-12)
@@ -63,6 +61,12 @@ def test_text_output_of_a_turn(capsys):
         (["--time", "1", "--dt", "0"], "dt"),
         (["--time", "5000"], "larger dt"),
         ([], "--time"),
+        (["--time", "1", "--theta1", "10"], "--theta1"),
+        (["--time", "1", "--base", "pinned"], "--base"),
+        (["--time", "1", "--theta2", "nan"], "joint_angles_deg[1]"),
+        (["--time", "1", "--tip-mass", "-1"], "tip_mass"),
+        (["--time", "1", "--nodes", "9", "--elements-per-arm", "4"], "not allowed with"),
+        (["--time", "1", "--config", "missing.json"], "missing.json: no such file"),
     ],
 )
 def test_bad_values_give_one_line_and_exit_2(capsys, argv, needle):
@@ -70,6 +74,22 @@ def test_bad_values_give_one_line_and_exit_2(capsys, argv, needle):
     assert code == 2 and out == ""
     assert err.startswith("flexarm: error: ") and err.count("\n") == 1
     assert needle in err
+
+
+def test_theta2_and_payload_options_change_the_robot(capsys):
+    """The model options shared with ``modal``: bending the second arm stiffens the chain
+    (omega1 rises as the arms fold), a payload lowers omega1."""
+    base = ["--time", "1", "--nodes", "9", "--json"]
+    omega1 = {}
+    for name, extra in (
+        ("straight", []),
+        ("bent", ["--theta2", "-90"]),
+        ("tip", ["--tip-mass", "1"]),
+    ):
+        code, out, _ = run(capsys, *base, *extra)
+        assert code == 0
+        omega1[name] = json.loads(out)["omega1_rad_s"]
+    assert omega1["bent"] > omega1["straight"] > omega1["tip"]
 
 
 def test_a_long_slow_move_runs_with_a_coarse_step(capsys):

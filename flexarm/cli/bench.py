@@ -1,0 +1,32 @@
+"""``python -m flexarm bench``: the command line of :mod:`flexarm.bench`.
+
+python -m flexarm bench --quick --json --output data/results/bench_quick.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from ..bench import format_table
+from ..bench import run as run_benchmark
+
+
+def add_parser(sub) -> None:
+    """Register the ``bench`` subcommand on the CLI's subparsers."""
+    p = sub.add_parser("bench", help="benchmark against OpenSeesPy and scipy (timings vary)")
+    p.add_argument("--quick", action="store_true", help="a shorter run (under ~20 s)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    p.add_argument("--output", help="also write the JSON to this file")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the benchmark (full, or ``--quick``); print a table or the JSON, and save it."""
+    result = run_benchmark("quick" if args.quick else "full", progress=not args.json)
+    text = json.dumps(result, indent=1)
+    if args.output:
+        with open(args.output, "w") as fh:
+            fh.write(text + "\n")
+    print(text if args.json else format_table(result))
+    return 0

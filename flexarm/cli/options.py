@@ -1,0 +1,76 @@
+"""The options every model-building subcommand shares, and the robot they describe.
+
+``--config robot.json`` (see :mod:`flexarm.config`) gives the arms, joint angles, base, payload
+and mesh; ``--theta1``, ``--theta2``, ``--base`` and ``--tip-mass`` override it (or the Table I
+robot), and ``--nodes`` or ``--elements-per-arm`` the mesh.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from collections.abc import Callable
+
+from ..config import load_config
+from ..model import BASES, Manipulator, paper_manipulator
+
+
+class CLIError(Exception):
+    """A bad command line: reported as one line, exit status 2."""
+
+
+#: The help text of each shared option (a subcommand may word its own).
+MODEL_HELP = {
+    "config": "robot.json describing the arms (default: Table I)",
+    "nodes": "total nodes, n_arms * n + 1 (9, 21, ...)",
+    "elements_per_arm": "elements per arm",
+    "theta1": "joint angle theta1 (deg)",
+    "theta2": "joint angle theta2 (deg)",
+    "base": f"base support: {', '.join(BASES)}",
+    "tip_mass": "payload mass at the tip (kg)",
+}
+
+
+def add_model_options(p: argparse.ArgumentParser, **helps: str) -> None:
+    """Add ``--config``, the mesh, joint angle, base and payload options to ``p``.
+
+    ``helps`` rewords the help of some of them, by destination (``theta2="..."``).
+    """
+    text = {**MODEL_HELP, **helps}
+    p.add_argument("--config", help=text["config"])
+    size = p.add_mutually_exclusive_group()
+    size.add_argument("--nodes", type=int, help=text["nodes"])
+    size.add_argument("--elements-per-arm", type=int, help=text["elements_per_arm"])
+    p.add_argument("--theta1", type=float, help=text["theta1"])
+    p.add_argument("--theta2", type=float, help=text["theta2"])
+    p.add_argument("--base", help=text["base"])
+    p.add_argument("--tip-mass", type=float, help=text["tip_mass"])
+
+
+def robot_from_args(
+    args: argparse.Namespace, default: Callable[[], Manipulator] = paper_manipulator
+) -> tuple[Manipulator, int]:
+    """The Manipulator and elements per arm that the :func:`add_model_options` options give.
+
+    The robot is ``--config``'s or ``default()``, with the angles, base and tip mass given on
+    the command line; the mesh is ``--nodes`` or ``--elements-per-arm``, else the config's
+    ``elements_per_arm``, else 10 (the paper's 21 nodes).
+    """
+    robot, n_config = load_config(args.config) if args.config else (default(), None)
+    angles = list(robot.joint_angles_deg)
+    for k, value in enumerate((args.theta1, args.theta2)):
+        if value is None:
+            continue
+        if k >= robot.n_arms:
+            raise CLIError(f"--theta{k + 1} given, but the robot has {robot.n_arms} arm(s)")
+        angles[k] = value
+    changes: dict = {"joint_angles_deg": tuple(angles)}
+    if args.base is not None:
+        changes["base"] = args.base
+    if args.tip_mass is not None:
+        changes["tip_mass"] = args.tip_mass
+    robot = dataclasses.replace(robot, **changes)  # validates again
+    n = args.elements_per_arm
+    if n is None and args.nodes is None:
+        n = n_config
+    return robot, robot.elements_per_arm(n, args.nodes)
