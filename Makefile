@@ -28,7 +28,7 @@ reproduce: venv
 ## notebooks under nbval.
 test: venv lint
 	$(PY) -m pytest -q
-	MPLBACKEND=$(INLINE) $(PY) -m pytest -q --nbval --nbval-current-env \
+	MPLBACKEND=$(INLINE) $(PY) -m pytest -q -p nbval --nbval --nbval-current-env \
 		--nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
 
 lint: venv

@@ -16,13 +16,13 @@ from .assembly import apply_boundary_conditions, assemble, assemble_boolean, glo
 from .elements import consistent_mass, rotation, stiffness
 from .mesh import Mesh, boolean_matrix, mesh_frame, mesh_model
 from .model import Arm, Frame, Manipulator, paper_manipulator, read_table1
-from .motion.rotating import RotatingArm, simulate, zv_shaper, zvd_shaper
+from .motion import RotatingArm, simulate, zv_shaper, zvd_shaper
 from .results import AccuracyWarning, ModalResult, SolverCheckError
 from .sweeping import sweep
 
 #: Submodules imported on first use: they load matplotlib (plotting) or pandas tables only
 #: notebooks need. ``fa.plotting`` works as if imported.
-_LAZY_SUBMODULES = ("plotting", "report")
+_LAZY_SUBMODULES = ("explorer", "plotting", "report")
 
 
 def __getattr__(name: str):

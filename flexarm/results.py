@@ -222,8 +222,9 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
     The first ``n_rigid`` eigenvalues must be zero on the problem's scale (below
     :data:`ZERO_RTOL` times the first elastic one, or times the mesh's largest diagonal
     ``K_ii / M_ii`` if all are rigid); the next one must be positive and, for a method
-    without vectors, above :data:`SPURIOUS_RTOL` times the largest returned. Where vectors exist, the rigid ones must be rigid motions and the elastic
-    ones free of them (:data:`RIGID_SHARE`).
+    without vectors, above :data:`SPURIOUS_RTOL` times the largest returned. Where vectors
+    exist, the rigid ones must be rigid motions and the elastic ones free of them
+    (:data:`RIGID_SHARE`).
     """
     n_rigid = rigid_body_count(mesh)
     n = len(w2)
@@ -234,11 +235,7 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
     # round-off next to the largest
     extra = n > n_rigid and (
         w2[n_rigid] <= 0
-        or (
-            modes is None
-            and n > n_rigid + 1
-            and w2[n_rigid] <= SPURIOUS_RTOL * np.abs(w2).max()
-        )
+        or (modes is None and n > n_rigid + 1 and w2[n_rigid] <= SPURIOUS_RTOL * np.abs(w2).max())
     )
     share = _rigid_share(modes, mesh, M) if modes is not None else None
     if share is not None:

@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from shared import RHO, E, I, S
 
 import flexarm as fa
-from flexarm.motion import rotating as dyn
+from flexarm import motion as dyn
 from flexarm.statics import gravity_deflection
 
 
@@ -77,8 +78,8 @@ def test_start_at_rest_in_static_sag_and_rigid_path_is_a_circle(paper_arm):
     np.testing.assert_allclose(np.linalg.norm(r.rigid, axis=1), 2.0, rtol=1e-12)
     np.testing.assert_allclose(r.rigid[-1], r.rigid[0], atol=1e-12)
     # cantilever of 2 m under its weight: tip sag q L^4 / (8 EI) (beam tables)
-    w = 2710 * 0.0012 * 9.81
-    assert r.error[0, 1] == pytest.approx(-w * 2.0**4 / (8 * 71e9 * 9e-8), rel=1e-9)
+    w = RHO * S * 9.81
+    assert r.error[0, 1] == pytest.approx(-w * 2.0**4 / (8 * E * I), rel=1e-9)
 
 
 # ------------------------------------------------------------- direct integration check
@@ -144,24 +145,32 @@ def test_damped_free_vibration_loses_energy_at_the_modal_rate(robot):
 
 # ------------------------------------------------------------ modal truncation
 def test_modal_truncation_converges_in_k(paper_arm):
+    """modal_convergence: each added mode brings the end of the arm closer to the all-modes
+    reference (its own last row, 60 free DOF), and one mode is already within 1 %."""
     robot = fa.paper_manipulator(joint_angles_deg=(0.0, 0.0))
     command = dyn.command_for("rest-to-rest", 1.0, 90.0)
+    table = dyn.modal_convergence(robot, command, (1, 2, 3, 6, 10, 20), nodes=21)
+    assert table.index.tolist() == [1, 2, 3, 6, 10, 20, paper_arm.n_free]
+    np.testing.assert_array_equal(table.omega_k_rad_s, paper_arm.omega[table.index - 1])
+    errors = table.max_diff_m.to_numpy()
     ref = paper_arm.simulate(command)
-    errors = []
-    for k in (1, 2, 3, 6, 10, 20):
-        r = dyn.RotatingArm(robot, nodes=21, n_modes=k).simulate(command)
-        errors.append(np.abs(r.tip_deflection - ref.tip_deflection).max())
-    assert np.all(np.diff(errors) < 0)
+    assert errors[-1] <= 1e-12 * np.abs(ref.tip_deflection).max()  # the reference itself
+    assert np.all(np.diff(errors[:-1]) < 0)
     assert errors[0] < 0.01 * np.abs(ref.tip_deflection).max()  # one mode is within 1 %
+    assert table.residual_m.iloc[-1] == ref.residual_amplitude
 
 
-def test_first_frequency_does_not_depend_on_theta1():
-    """Rotating the clamped robot rigidly changes nothing in the linear eigenproblem."""
-    w = [
-        fa.modal(fa.paper_manipulator(joint_angles_deg=(t, 0.0)), nodes=9, n_modes=1).omega[0]
-        for t in (0.0, 37.0, 90.0, 200.0)
-    ]
-    np.testing.assert_allclose(w, w[0], rtol=1e-10)
+def test_rotating_arm_is_the_clamped_robot_whatever_theta1_and_base():
+    """The body frame: RotatingArm draws the robot at theta1 = 0 with its base clamped to the
+    turning hub, so its frequencies are those of the clamped robot at the given theta1 (which
+    fa.modal's own theta1 invariance, tests/test_modal.py, makes the same for every theta1)."""
+    for theta1, base in ((37.0, "clamped"), (200.0, "pinned"), (-90.0, "free")):
+        robot = fa.paper_manipulator(joint_angles_deg=(theta1, -30.0), base=base)
+        arm = dyn.RotatingArm(robot, nodes=9, n_modes=4)
+        assert arm.body.base == "clamped" and arm.body.joint_angles_deg == (0.0, -30.0)
+        clamped = fa.paper_manipulator(joint_angles_deg=(theta1, -30.0), base="clamped")
+        want = fa.modal(clamped, nodes=9, n_modes=4).omega
+        np.testing.assert_allclose(arm.omega, want, rtol=1e-9)
 
 
 # ------------------------------------------------------ the exact oscillator integrator

@@ -1,63 +1,21 @@
-"""Element matrices (Eq. 1-3, 9) against their derivation from the shape functions."""
+"""Element matrices (Eq. 1-3, 9) against their derivation from the shape functions.
+
+The sympy derivations (flexarm.verification.symbolic) are integrated on first use, inside the
+tests, and cached: collecting this module costs no integration.
+"""
 
 import numpy as np
 import pytest
-import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from shared import ARM, RHO, E, I, S
 
 from flexarm import elements as el
+from flexarm._numerics import AXIAL, BENDING, shear_modulus
+from flexarm.verification import symbolic
 
-x, L, E, A, I, rho, G, k = sp.symbols("x L E A I rho G kappa", positive=True)
-
-
-def _euler_bernoulli_symbolic():
-    """Ke, Me from linear axial and Hermite cubic bending shape functions, exact integration."""
-    xi = x / L
-    axial = [1 - xi, 0, 0, xi, 0, 0]
-    bend = [
-        0,
-        1 - 3 * xi**2 + 2 * xi**3,
-        L * (xi - 2 * xi**2 + xi**3),
-        0,
-        3 * xi**2 - 2 * xi**3,
-        L * (xi**3 - xi**2),
-    ]
-    Nu, Nv = sp.Matrix([axial]), sp.Matrix([bend])
-    Ke = sp.integrate(
-        E * A * Nu.diff(x).T * Nu.diff(x) + E * I * Nv.diff(x, 2).T * Nv.diff(x, 2), (x, 0, L)
-    )
-    Me = sp.integrate(rho * A * (Nu.T * Nu + Nv.T * Nv), (x, 0, L))
-    return sp.lambdify((E, A, I, L), Ke), sp.lambdify((rho, A, L), Me)
-
-
-def _timoshenko_symbolic():
-    """Timoshenko element from the exact homogeneous solution (v cubic, psi quadratic).
-
-    With no distributed load, kappa G A (v'' - psi') = 0 and E I psi'' + kappa G A (v' - psi) = 0
-    give psi = v' + 6 E I a3 / (kappa G A) for v = a0 + a1 x + a2 x^2 + a3 x^3; the four
-    coefficients follow from the nodal values (v1, psi1, v2, psi2).
-    """
-    a = sp.symbols("a0:4")
-    v = a[0] + a[1] * x + a[2] * x**2 + a[3] * x**3
-    psi = v.diff(x) + 6 * E * I * a[3] / (k * G * A)
-    nodal = sp.Matrix([v.subs(x, 0), psi.subs(x, 0), v.subs(x, L), psi.subs(x, L)])
-    C = nodal.jacobian(a)
-    basis = sp.Matrix([[f.diff(ai) for ai in a] for f in (v, psi)]) * C.inv()  # rows: v, psi
-    Nv, Npsi = basis[0, :], basis[1, :]
-    gamma = Nv.diff(x) - Npsi
-    Kb = sp.integrate(
-        E * I * Npsi.diff(x).T * Npsi.diff(x) + k * G * A * gamma.T * gamma, (x, 0, L)
-    )
-    Mb = sp.integrate(rho * A * Nv.T * Nv + rho * I * Npsi.T * Npsi, (x, 0, L))
-    Kb, Mb = sp.simplify(Kb), sp.simplify(Mb)
-    args = (E, G, A, I, L, k, rho)
-    return sp.lambdify(args, Kb), sp.lambdify(args, Mb)
-
-
-EB_K, EB_M = _euler_bernoulli_symbolic()
-TIMO_K, TIMO_M = _timoshenko_symbolic()
-BENDING = np.ix_([1, 2, 4, 5], [1, 2, 4, 5])
+BENDING_BLOCK = np.ix_(BENDING, BENDING)
+AXIAL_BLOCK = np.ix_(AXIAL, AXIAL)
 
 props = st.fixed_dictionaries(
     {
@@ -77,50 +35,62 @@ def _rel(a, b):
 @settings(max_examples=25, deadline=None)
 @given(props)
 def test_euler_bernoulli_matrices_equal_shape_function_derivation(p):
+    eb_k, eb_m = symbolic.euler_bernoulli_functions()
     K = el.stiffness(p["E"], p["area"], p["inertia"], p["length"])
     M = el.consistent_mass(p["rho"], p["area"], p["length"])
-    assert _rel(K, EB_K(p["E"], p["area"], p["inertia"], p["length"])) < 1e-12
-    assert _rel(M, EB_M(p["rho"], p["area"], p["length"])) < 1e-12
+    assert _rel(K, eb_k(p["E"], p["area"], p["inertia"], p["length"])) < 1e-12
+    assert _rel(M, eb_m(p["rho"], p["area"], p["length"])) < 1e-12
 
 
 @settings(max_examples=25, deadline=None)
 @given(props, st.floats(0.1, 1.0), st.floats(0.5, 1.0))
 def test_timoshenko_matrices_equal_shape_function_derivation(p, g_ratio, kappa):
+    timo_k, timo_m = symbolic.timoshenko_functions()
+    eb_k, _ = symbolic.euler_bernoulli_functions()
     G_ = g_ratio * p["E"]
     args = (p["E"], G_, p["area"], p["inertia"], p["length"], kappa, p["rho"])
     K = el.timoshenko_stiffness(p["E"], G_, p["area"], p["inertia"], p["length"], kappa)
     phi = el.shear_parameter(p["E"], G_, p["area"], p["inertia"], p["length"], kappa)
     M = el.timoshenko_mass(p["rho"], p["area"], p["inertia"], p["length"], phi)
-    assert _rel(K[BENDING], TIMO_K(*args)) < 1e-10
-    assert _rel(M[BENDING], TIMO_M(*args)) < 1e-10
-    axial = np.ix_([0, 3], [0, 3])
-    eb = EB_K(p["E"], p["area"], p["inertia"], p["length"])
-    assert _rel(K[axial], eb[axial]) < 1e-12
+    assert _rel(K[BENDING_BLOCK], timo_k(*args)) < 1e-10
+    assert _rel(M[BENDING_BLOCK], timo_m(*args)) < 1e-10
+    eb = np.asarray(eb_k(p["E"], p["area"], p["inertia"], p["length"]))
+    assert _rel(K[AXIAL_BLOCK], eb[AXIAL_BLOCK]) < 1e-12
 
 
 def test_timoshenko_tends_to_euler_bernoulli_for_slender_elements():
-    E_, A_, I_, rho_ = 71e9, 0.0012, 9e-8, 2710.0
-    G_ = E_ / 2.66
+    G_ = shear_modulus(E, ARM.poisson)  # Table I aluminium, nu = 0.33
     diffs = []
     for length in (0.1, 1.0, 10.0):
-        phi = el.shear_parameter(E_, G_, A_, I_, length)
-        kt = el.timoshenko_stiffness(E_, G_, A_, I_, length)
-        mt = el.timoshenko_mass(rho_, A_, 0.0, length, phi)
-        diffs.append(_rel(kt, el.stiffness(E_, A_, I_, length)))
-        assert _rel(mt, el.consistent_mass(rho_, A_, length)) < 10 * phi
+        phi = el.shear_parameter(E, G_, S, I, length)
+        kt = el.timoshenko_stiffness(E, G_, S, I, length)
+        mt = el.timoshenko_mass(RHO, S, 0.0, length, phi)
+        diffs.append(_rel(kt, el.stiffness(E, S, I, length)))
+        assert _rel(mt, el.consistent_mass(RHO, S, length)) < 10 * phi
     assert diffs[0] > diffs[1] > diffs[2]
-    assert diffs[2] < 1e-5  # phi = 12 E I / (kappa G A L^2) ~ 3e-6 at L = 10 m
+    assert diffs[2] < 1e-5  # phi = 12 E I / (kappa G S L^2) ~ 3e-6 at L = 10 m
 
 
 def test_printed_misprints_are_corrected():
     """Eq. 2 prints Ke[5, 1] = 6L (not 6aL); Eq. 3 loses Me[5, 1] = -13L; both are symmetric."""
-    K = el.stiffness(71e9, 0.0012, 9e-8, 0.25)
-    M = el.consistent_mass(2710.0, 0.0012, 0.25)
-    a, Lh = 71e9 * 9e-8 / 0.25**3, 0.25
+    Lh = 0.25  # one element of the 9-node mesh
+    K = el.stiffness(E, S, I, Lh)
+    M = el.consistent_mass(RHO, S, Lh)
+    a = E * I / Lh**3
     assert K[5, 1] == pytest.approx(6 * a * Lh)
-    assert M[5, 1] == pytest.approx(-13 * Lh * 2710.0 * 0.0012 * Lh / 420)
+    assert M[5, 1] == pytest.approx(-13 * Lh * RHO * S * Lh / 420)
     np.testing.assert_array_equal(K, K.T)
     np.testing.assert_array_equal(M, M.T)
+
+
+def test_symbolic_derivation_finds_the_printed_misprints():
+    """The paper's printed Eq. 2 differs from the derivation in Ke[5, 1] only; the printed
+    row 6 of Eq. 3 from column 2 on."""
+    K = symbolic.in_paper_notation(symbolic.derived_stiffness())
+    assert [e[0] for e in symbolic.misprints(symbolic.printed_stiffness(), K)] == [(5, 1)]
+    M = symbolic.derived_mass() / (symbolic.rho * symbolic.S * symbolic.L / 420)
+    wrong = [e[0] for e in symbolic.misprints(symbolic.printed_mass(), M)]
+    assert wrong == [(5, j) for j in range(1, 6)]
 
 
 @settings(max_examples=30, deadline=None)
@@ -154,7 +124,7 @@ def test_rotation_is_equation_9_on_both_nodes():
 
 def test_vectorized_stack_equals_one_by_one():
     lengths = np.array([0.1, 0.5, 2.0])
-    stack = el.stiffness(71e9, 0.0012, 9e-8, lengths)
+    stack = el.stiffness(E, S, I, lengths)
     assert stack.shape == (3, 6, 6)
     for k_, Lh in enumerate(lengths):
-        np.testing.assert_array_equal(stack[k_], el.stiffness(71e9, 0.0012, 9e-8, Lh))
+        np.testing.assert_array_equal(stack[k_], el.stiffness(E, S, I, Lh))

@@ -70,7 +70,9 @@ def test_a_negative_eigenvalue_is_never_reported_as_a_rigid_mode():
     w2 = raw.omega_squared.copy()
     w2[0] = -3.9e9
     with pytest.raises(SolverCheckError, match=r"-3\.9e\+09"):
-        finalize(dataclasses.replace(raw, omega_squared=w2), mesh, 4, "opensees", "euler-bernoulli")
+        finalize(
+            dataclasses.replace(raw, omega_squared=w2), mesh, 4, "opensees", "euler-bernoulli"
+        )
 
 
 def test_an_elastic_vector_in_a_rigid_slot_is_caught_by_its_shape():

@@ -1,18 +1,23 @@
-"""The readings of Table II (flexarm/references/readings.py): each variant builder does what
-its name says, the general QZ solve reproduces flexarm on the correct model, and no reading
-reproduces a column of the paper's Table II."""
+"""The readings of Table II (flexarm/paper/readings.py) and the errata checks
+(flexarm/paper/errata.py): each variant builder does what its name says, the general QZ solve
+reproduces flexarm on the correct model (point masses included), no reading reproduces a
+column of the paper's Table II, and every erratum check measures something that could fail."""
+
+import dataclasses
 
 import numpy as np
 import pytest
 import scipy.linalg as la
+from shared import RHO, E, I, S
 
 import flexarm as fa
 from flexarm import elements as el
 from flexarm.mesh import mesh_model
+from flexarm.paper import errata as er
 from flexarm.paper import readings as rd
 from flexarm.paper.table2 import read_paper_table2
 
-E, RHO, S, I, L = 71e9, 2710.0, 0.0012, 9e-8, 0.25
+L = 0.25  # one element of the 9-node mesh (m)
 
 
 def by_name():
@@ -58,13 +63,46 @@ def test_general_qz_solve_reproduces_flexarm_on_the_correct_model():
         assert spec.n_discarded == 0
 
 
+def test_readings_keep_the_point_masses_of_the_mesh():
+    """A payload and a hub inertia (pinned base) are in every reading's M: the general solve
+    reproduces fa.modal of the loaded robot, and the mass variants differ from the consistent
+    one by the element matrices only."""
+    robot = dataclasses.replace(
+        fa.paper_manipulator(base="pinned"), tip_mass=0.5, tip_inertia=1e-3, hub_inertia=2e-3
+    )
+    mesh = mesh_model(robot, nodes=9)
+    ours = fa.modal(robot, nodes=9, n_modes=4, method="eigh").omega
+    np.testing.assert_allclose(rd.solve(mesh, n_modes=4).omega[1:], ours[1:], rtol=1e-7)
+    assert rd.solve(mesh, n_modes=4).omega[0] == ours[0] == 0.0
+    np.testing.assert_allclose(rd.solve_model(robot, 9, 4).omega, rd.solve(mesh, n_modes=4).omega)
+    free = mesh.free_dofs
+    K, M = rd.pencil(mesh, mass="lumped")
+    K0, _ = fa.apply_boundary_conditions(*fa.global_matrices(mesh), mesh)
+    payload = fa.assembly.point_mass_matrix(mesh).tocsr()[free][:, free].toarray()
+    assert np.trace(payload) == pytest.approx(2 * 0.5 + 1e-3 + 2e-3)
+    lumped = rd.lumped_mass(mesh.rho, mesh.area, mesh.length)
+    bare = fa.assemble(mesh, el.to_global(lumped, mesh.beta))[free][:, free]
+    np.testing.assert_allclose((M - bare).toarray(), payload, atol=1e-15)
+    assert (K != K0).nnz == 0
+
+
+def test_frequencies_checks_the_rigid_count_of_the_supports():
+    """Given the supports' count, that many least eigenvalues are 0 only if they are zeros."""
+    K, M = np.diag([0.0, 4.0, 9.0]), np.eye(3)
+    spec = rd.frequencies(K, M, 3, n_rigid=1)
+    assert spec.omega.tolist() == [0.0, 2.0, 3.0] and spec.n_zero == 1
+    with pytest.raises(fa.SolverCheckError, match="2 rigid-body mode"):
+        rd.frequencies(K, M, 3, n_rigid=2)
+
+
 def test_frequencies_keeps_rigid_modes_as_zero_and_drops_complex_and_infinite_ones():
     rot = np.array([[0.0, -1.0], [1.0, 0.0]])  # eigenvalues +-i
     K = la.block_diag(rot, np.diag([0.0, 4.0, 9.0]))
     M = np.diag([1.0, 1.0, 1.0, 1.0, 0.0])  # the last eigenvalue is infinite
-    spec = rd.frequencies(K, M, 5)
+    spec = rd.frequencies(K, M, 5)  # no rigid count: the round-off zero is reported as 0
     np.testing.assert_allclose(spec.omega, [0.0, 2.0])
     assert spec.n_discarded == 3
+    assert rd.frequencies(K, M, 5, n_rigid=1).omega.tolist() == spec.omega.tolist()
 
 
 def test_element_length_equal_to_arm_length_is_a_robot_of_longer_arms():
@@ -99,6 +137,16 @@ def test_inertia_slip_scales_the_bending_modes_with_sqrt_of_inertia():
     """The low modes are bending modes: omega ~ sqrt(E I), the axial stiffness barely enters."""
     ref = by_name()["as described"].compute(21, 3).omega
     np.testing.assert_allclose(by_name()["I = 9e-10"].compute(21, 3).omega, 0.1 * ref, rtol=1e-4)
+
+
+def test_clamped_reading_has_no_rigid_mode_even_below_round_off():
+    """I = 9e-16 m^4 puts omega_1^2 ~ 1.5e-5 next to an axial 3e10: below 1e-13 of the largest
+    eigenvalue, yet not a rigid-body mode of the clamped robot (the supports leave none), so it
+    is reported as computed (QZ round-off ~1e-3 here) and never as 0."""
+    ref = by_name()["as described"].compute(21, 3).omega
+    spec = by_name()["I in cm^4"].compute(21, 3)
+    assert spec.n_zero == 0
+    np.testing.assert_allclose(spec.omega, 1e-4 * ref, rtol=1e-2)
 
 
 def test_eq11_without_mass_gives_the_eigenvalues_of_k():
@@ -140,7 +188,11 @@ def test_no_reading_reproduces_a_column_of_table2():
 
 @pytest.mark.parametrize(
     ("kwargs", "match"),
-    [(dict(stiffness="wrong"), "stiffness must be"), (dict(mass="heavy"), "mass must be")],
+    [
+        (dict(stiffness="wrong"), "stiffness must be"),
+        (dict(mass="heavy"), "mass must be"),
+        (dict(element_length="node"), "element_length must be"),
+    ],
 )
 def test_solve_rejects_unknown_options(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -148,8 +200,8 @@ def test_solve_rejects_unknown_options(kwargs, match):
 
 
 def test_every_erratum_check_holds_for_flexarm():
-    table = rd.errata_table()
-    assert len(table) == len(rd.ERRATA) >= 12
+    table = er.errata_table()
+    assert len(table) == len(er.ERRATA) >= 12
     assert set(table["flexarm corrected"]) == {True, "n/a"}
     assert (table["flexarm corrected"] == "n/a").sum() == 1  # the equation numbering
 
@@ -157,12 +209,44 @@ def test_every_erratum_check_holds_for_flexarm():
 def test_erratum_checks_measure_the_printed_form_too():
     """The Eq. 7 check would fail with T instead of T^T (nodes 1.41 m off), and Eq. 11
     without M gives another first frequency (14.47 instead of 39.26 rad/s)."""
-    eq7 = rd.ERRATA[[e.key for e in rd.ERRATA].index("eq7")].check()
+    eq7 = er.ERRATA[[e.key for e in er.ERRATA].index("eq7")].check()
     assert eq7["max |node - (r_1 + T R)| (m)"] == pytest.approx(np.sqrt(2))
-    eq11 = rd.check_erratum("eq11")
+    eq11 = er.check_erratum("eq11")
     assert eq11["omega_1 of q'' + K q = 0 (rad/s)"] == "14.475"
     with pytest.raises(ValueError, match="key must be one of"):
-        rd.check_erratum("eq99")
+        er.check_erratum("eq99")
+
+
+def _check(key):
+    return er.ERRATA[[e.key for e in er.ERRATA].index(key)].check()
+
+
+def test_eq10_check_measures_the_mesh_geometry():
+    """The element angles come from the node coordinates; with Eq. 10 misread as
+    beta_2 = theta_2 (-15 deg instead of 30 deg) the tip would be 2 sin(22.5 deg) m away."""
+    eq10 = _check("eq10")
+    assert eq10["max |beta - (theta_1, theta_1 + theta_2)| (rad)"] < 1e-15
+    assert eq10["|tip - (r_2 + L (cos b_2, sin b_2))| (m)"] < 1e-15
+    misread = eq10["|tip - (r_2 + L (cos th_2, sin th_2))| (m)"]
+    assert misread == pytest.approx(2 * np.sin(np.radians(22.5)))
+
+
+def test_modes_ordered_by_frequency_have_ever_more_sign_changes():
+    """Modes 1..4 of both Table II meshes: 0, 1, 2, 3 sign changes of the bending deflection;
+    a mode swapped out of frequency order would break the sequence."""
+    for nodes in (9, 21):
+        r = fa.modal(fa.paper_manipulator(), nodes=nodes, n_modes=4)
+        changes = [er.bending_sign_changes(r.mesh, r.modes[:, k]) for k in range(4)]
+        assert changes == [0, 1, 2, 3]
+    assert er.check_erratum("table2")["sign changes of v, flexarm modes 1-3"] == "0, 1, 2"
+    flags = [v for k, v in _check("table2").items() if k.startswith("paper")]
+    assert flags == [False, False, False]  # no column of Table II is ascending
+
+
+def test_twenty_node_mesh_of_two_arms_is_refused():
+    twenty = _check("twenty")
+    assert "2*n + 1" in twenty["mesh_model(nodes=20) refused"]
+    assert twenty["elements of the 21-node mesh"] == twenty["nodes the clamp leaves free"] == 20
 
 
 def test_nearest_values_and_the_chance_yardstick():

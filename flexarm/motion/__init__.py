@@ -1,2 +1,73 @@
 """The arm in motion: joint commands and input shapers, integrators, the rotating arm and its
-studies (Section VI of the paper as a time response)."""
+studies (Section VI of the paper as a time response).
+
+Modules, bottom up: :mod:`~flexarm.motion.integrators` (exact modal oscillators, Newmark),
+:mod:`~flexarm.motion.shapers` (ZV, ZVD and closed-form residuals),
+:mod:`~flexarm.motion.commands` (cycloidal and shaped base commands),
+:mod:`~flexarm.motion.response` (the time response), :mod:`~flexarm.motion.rotating` (the
+robot in the turning frame, :func:`simulate`) and :mod:`~flexarm.motion.studies` (tables).
+"""
+
+from .commands import MOVES, Command, Cycloidal, ShapedCommand, command_for, shape
+from .integrators import (
+    SMALL_STEP,
+    damping_ratio,
+    integrate_modal,
+    newmark,
+    oscillator_step,
+    transition,
+)
+from .response import Response
+from .rotating import RotatingArm, load_coefficients, load_fields, simulate
+from .shapers import (
+    SHAPERS,
+    Shaper,
+    cycloidal_residual,
+    make_shaper,
+    shaper_residual,
+    tolerance_band,
+    zv_shaper,
+    zvd_shaper,
+)
+from .studies import (
+    compare_newmark,
+    design_sensitivity,
+    dominant_frequency,
+    modal_convergence,
+    residual_sweep,
+    spectrum,
+)
+
+__all__ = [
+    "MOVES",
+    "SHAPERS",
+    "SMALL_STEP",
+    "Command",
+    "Cycloidal",
+    "Response",
+    "RotatingArm",
+    "ShapedCommand",
+    "Shaper",
+    "command_for",
+    "compare_newmark",
+    "cycloidal_residual",
+    "damping_ratio",
+    "design_sensitivity",
+    "dominant_frequency",
+    "integrate_modal",
+    "load_coefficients",
+    "load_fields",
+    "make_shaper",
+    "modal_convergence",
+    "newmark",
+    "oscillator_step",
+    "residual_sweep",
+    "shape",
+    "shaper_residual",
+    "simulate",
+    "spectrum",
+    "tolerance_band",
+    "transition",
+    "zv_shaper",
+    "zvd_shaper",
+]

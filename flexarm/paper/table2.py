@@ -13,6 +13,7 @@ import pandas as pd
 from ..analysis import modal
 from ..model import paper_manipulator
 from ..sweeping import sweep
+from .calculix_cache import paper_results
 
 PAPER_TABLE2_CSV = "paper_table2.csv"
 PAPER_COLUMNS = {
@@ -59,8 +60,6 @@ def flexarm_table2(
 def calculix_columns(n_modes: int = 3) -> pd.DataFrame:
     """The cached CalculiX in-plane frequencies of the paper's robot (data/reference/), our
     stand-in for the paper's "Abaqus Software" column: 21-node mesh and the fine mesh."""
-    from .calculix_cache import paper_results
-
     df = paper_results(recompute=False)
     planar = df[df.planar & (df.kind == "in-plane")]
     cols = {}

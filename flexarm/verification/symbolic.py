@@ -1,6 +1,10 @@
 """Symbolic element matrices (sympy): the derivation from the shape functions, and the paper's
 Eq. 2, 3 and 9 transcribed literally, misprints included, to show what was corrected.
 
+The integrations are done once, on first use (:func:`functools.cache`), never at import:
+importing this module costs only the import of sympy. The derived matrices are returned as
+fresh copies, so a caller may change them freely.
+
 >>> K = derived_stiffness()
 >>> K[5, 1]
 6*E*I/L**2
@@ -10,10 +14,17 @@ Eq. 2, 3 and 9 transcribed literally, misprints included, to show what was corre
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
+
+import numpy as np
+import pandas as pd
 import sympy as sp
 
 x, L, E, I, S, rho, beta = sp.symbols("x L E I S rho beta", positive=True)
 a, b = sp.symbols("a b", positive=True)
+#: Shear modulus and Timoshenko shear coefficient kappa (:func:`derived_timoshenko`).
+G, kappa = sp.symbols("G kappa", positive=True)
 
 
 def shape_functions():
@@ -36,17 +47,75 @@ def shape_functions():
     return Nu, Nv
 
 
-def derived_stiffness() -> sp.Matrix:
-    """Ke = integral of E S N_u'^T N_u' + E I N_v''^T N_v'' over the element (Eq. 2, derived)."""
+@functools.cache
+def _derived_stiffness() -> sp.Matrix:
     Nu, Nv = shape_functions()
     integrand = E * S * Nu.diff(x).T * Nu.diff(x) + E * I * Nv.diff(x, 2).T * Nv.diff(x, 2)
     return sp.simplify(sp.integrate(integrand, (x, 0, L)))
 
 
-def derived_mass() -> sp.Matrix:
-    """Me = integral of rho S (N_u^T N_u + N_v^T N_v) over the element (Eq. 3, derived)."""
+@functools.cache
+def _derived_mass() -> sp.Matrix:
     Nu, Nv = shape_functions()
     return sp.simplify(sp.integrate(rho * S * (Nu.T * Nu + Nv.T * Nv), (x, 0, L)))
+
+
+def derived_stiffness() -> sp.Matrix:
+    """Ke = integral of E S N_u'^T N_u' + E I N_v''^T N_v'' over the element (Eq. 2, derived)."""
+    return _derived_stiffness().copy()
+
+
+def derived_mass() -> sp.Matrix:
+    """Me = integral of rho S (N_u^T N_u + N_v^T N_v) over the element (Eq. 3, derived)."""
+    return _derived_mass().copy()
+
+
+@functools.cache
+def _derived_timoshenko() -> tuple[sp.Matrix, sp.Matrix]:
+    c = sp.symbols("c0:4")
+    v = c[0] + c[1] * x + c[2] * x**2 + c[3] * x**3
+    psi = v.diff(x) + 6 * E * I * c[3] / (kappa * G * S)
+    nodal = sp.Matrix([v.subs(x, 0), psi.subs(x, 0), v.subs(x, L), psi.subs(x, L)])
+    basis = sp.Matrix([[f.diff(ci) for ci in c] for f in (v, psi)]) * nodal.jacobian(c).inv()
+    Nv, Npsi = basis[0, :], basis[1, :]
+    gamma = Nv.diff(x) - Npsi
+    Kb = sp.integrate(
+        E * I * Npsi.diff(x).T * Npsi.diff(x) + kappa * G * S * gamma.T * gamma, (x, 0, L)
+    )
+    Mb = sp.integrate(rho * S * Nv.T * Nv + rho * I * Npsi.T * Npsi, (x, 0, L))
+    return sp.simplify(Kb), sp.simplify(Mb)
+
+
+def derived_timoshenko() -> tuple[sp.Matrix, sp.Matrix]:
+    """Bending stiffness and mass (4 x 4, DOF v1, psi1, v2, psi2) of the Timoshenko element,
+    from the exact homogeneous solution (v cubic, psi quadratic).
+
+    With no distributed load, kappa G S (v'' - psi') = 0 and E I psi'' + kappa G S (v' - psi)
+    = 0 give psi = v' + 6 E I c3 / (kappa G S) for v = c0 + c1 x + c2 x^2 + c3 x^3; the four
+    coefficients follow from the nodal values. K integrates bending and shear energy, M the
+    translational and rotary inertia.
+    """
+    Kb, Mb = _derived_timoshenko()
+    return Kb.copy(), Mb.copy()
+
+
+@functools.cache
+def euler_bernoulli_functions() -> tuple[Callable, Callable]:
+    """The derived Ke and Me as numeric functions ``Ke(E, S, I, L)`` and ``Me(rho, S, L)``
+    (sympy's lambdify of :func:`derived_stiffness` and :func:`derived_mass`)."""
+    return (
+        sp.lambdify((E, S, I, L), _derived_stiffness(), "numpy"),
+        sp.lambdify((rho, S, L), _derived_mass(), "numpy"),
+    )
+
+
+@functools.cache
+def timoshenko_functions() -> tuple[Callable, Callable]:
+    """The derived Timoshenko bending K and M (:func:`derived_timoshenko`) as numeric
+    functions of ``(E, G, S, I, L, kappa, rho)``."""
+    args = (E, G, S, I, L, kappa, rho)
+    Kb, Mb = _derived_timoshenko()
+    return sp.lambdify(args, Kb, "numpy"), sp.lambdify(args, Mb, "numpy")
 
 
 def derived_rotation() -> sp.Matrix:
@@ -113,3 +182,25 @@ def misprints(printed: sp.Matrix, derived: sp.Matrix):
         for j in range(cols)
         if sp.simplify(printed[i, j] - derived[i, j]) != 0
     ]
+
+
+def misprint_table(printed: sp.Matrix, derived: sp.Matrix) -> pd.DataFrame:
+    """:func:`misprints` as a table indexed by ``"[row, col]"`` (0-based), with the printed
+    and the correct entry as strings.
+
+    >>> misprint_table(printed_rotation(), derived_rotation()).loc["[1, 1]"].tolist()
+    ['0', 'cos(beta)']
+    """
+    rows = [(f"[{i}, {j}]", str(p), str(c)) for (i, j), p, c in misprints(printed, derived)]
+    return pd.DataFrame(rows, columns=["entry", "printed", "correct"]).set_index("entry")
+
+
+def max_relative_difference(numeric, symbolic: sp.Matrix, values: dict) -> float:
+    """``max |numeric - symbolic| / max |symbolic|`` with ``symbolic`` evaluated at ``values``
+    (a mapping symbol -> number): how far a numeric matrix is from its derivation.
+
+    >>> max_relative_difference(np.eye(3), derived_rotation(), {beta: 0.0})
+    0.0
+    """
+    exact = np.array(symbolic.subs(values).evalf(), dtype=float)
+    return float(np.abs(np.asarray(numeric) - exact).max() / np.abs(exact).max())
