@@ -11,6 +11,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from . import elements as el
+from ._numerics import shear_modulus
 from .mesh import Mesh, boolean_matrix
 
 
@@ -29,7 +30,7 @@ def local_element_matrices(mesh: Mesh, element: str = "euler-bernoulli"):
         k = el.stiffness(mesh.E, mesh.area, mesh.inertia, mesh.length)
         m = el.consistent_mass(mesh.rho, mesh.area, mesh.length)
     elif element == "timoshenko":
-        G = mesh.E / (2.0 * (1.0 + mesh.poisson))
+        G = shear_modulus(mesh.E, mesh.poisson)
         k = el.timoshenko_stiffness(mesh.E, G, mesh.area, mesh.inertia, mesh.length, mesh.kappa)
         phi = el.shear_parameter(mesh.E, G, mesh.area, mesh.inertia, mesh.length, mesh.kappa)
         m = el.timoshenko_mass(mesh.rho, mesh.area, mesh.inertia, mesh.length, phi)

@@ -12,10 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-ELEMENTS = ("euler-bernoulli", "timoshenko")
+from ._numerics import BENDING
 
-_AXIAL = np.array([0, 3])
-_BENDING = np.array([1, 2, 4, 5])
+ELEMENTS = ("euler-bernoulli", "timoshenko")
 
 
 def stiffness(E, area, inertia, length):
@@ -55,7 +54,7 @@ def consistent_mass(rho, area, length):
             [-13 * L * c, -3 * L**2 * c, -22 * L * c, 4 * L**2 * c],
         ]
     )
-    m[..., _BENDING[:, None], _BENDING[None, :]] = np.moveaxis(bend, (0, 1), (-2, -1))
+    m[..., BENDING[:, None], BENDING[None, :]] = np.moveaxis(bend, (0, 1), (-2, -1))
     return m
 
 
@@ -87,7 +86,7 @@ def _frame_stiffness(b, a, L, phi):
             [6 * a * L, (2 - phi) * a * L**2, -6 * a * L, (4 + phi) * a * L**2],
         ]
     )
-    k[..., _BENDING[:, None], _BENDING[None, :]] = np.moveaxis(bend, (0, 1), (-2, -1))
+    k[..., BENDING[:, None], BENDING[None, :]] = np.moveaxis(bend, (0, 1), (-2, -1))
     return k
 
 
@@ -124,7 +123,7 @@ def timoshenko_mass(rho, area, inertia, length, phi):
     m = _zeros(c.shape)
     m[..., 0, 0] = m[..., 3, 3] = 2 * c
     m[..., 0, 3] = m[..., 3, 0] = c
-    m[..., _BENDING[:, None], _BENDING[None, :]] = np.moveaxis(trans + rot, (0, 1), (-2, -1))
+    m[..., BENDING[:, None], BENDING[None, :]] = np.moveaxis(trans + rot, (0, 1), (-2, -1))
     return m
 
 

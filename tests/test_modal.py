@@ -4,34 +4,19 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.optimize import brentq
+from shared import RHO, E, I, S
 
 import flexarm as fa
 from flexarm.eigen import SingularStiffnessError
-
-E, RHO, S, I = 71e9, 2710.0, 0.0012, 9e-8
-
-
-def cantilever_roots(n):
-    """beta_n L of the clamped-free Euler-Bernoulli beam: roots of 1 + cos(x) cosh(x) = 0
-    (e.g. Blevins, Formulas for Natural Frequency and Mode Shape, Table 8-1: 1.87510, 4.69409,
-    7.85476)."""
-    f = lambda z: 1.0 + np.cos(z) * np.cosh(z)  # noqa: E731
-    return np.array(
-        [brentq(f, (k + 0.5) * np.pi - 1.2, (k + 0.5) * np.pi + 1.2) for k in range(n)]
-    )
+from flexarm.verification import closed_forms
 
 
 def cantilever_omega(length, n=3):
-    return cantilever_roots(n) ** 2 * np.sqrt(E * I / (RHO * S * length**4))
+    return closed_forms.cantilever_omega(n, E, I, RHO, S, length)
 
 
 def straight_robot(**kw):
     return fa.paper_manipulator(joint_angles_deg=(0.0, 0.0), **kw)
-
-
-def test_cantilever_roots_match_the_tabulated_values():
-    np.testing.assert_allclose(cantilever_roots(3), [1.8751, 4.6941, 7.8548], atol=5e-5)
 
 
 def test_straight_clamped_2m_arm_converges_to_euler_bernoulli_cantilever():
