@@ -103,10 +103,6 @@ METHOD_REGISTRY: dict[str, Method] = {
         "CalculiX 3-D beam model (in-plane modes)",
     ),
 }
-#: Finite-element solvers of the assembled K, M.
-FEM_METHODS = ("cholesky", "eigh", "sparse")
-#: Independent reference solutions.
-REFERENCE_METHODS = ("exact", "opensees", "calculix")
 METHODS = tuple(METHOD_REGISTRY)
 
 
