@@ -231,7 +231,7 @@ class Manipulator:
                 f"got {self.joint_angles_deg!r}"
             )
         angles = tuple(
-            check.finite(f"Manipulator.joint_angles_deg[{k}]", a, "deg")
+            check.angle(f"Manipulator.joint_angles_deg[{k}]", a)
             for k, a in enumerate(angles)
         )
         object.__setattr__(self, "arms", arms)
