@@ -7,6 +7,7 @@ rigid-body modes, sorts, normalises signs and runs the method's accuracy check.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -14,11 +15,27 @@ import numpy as np
 
 from . import _validate as check
 from . import eigen
+from ._memory import MEMORY_FRACTION, available_bytes, human
 from .assembly import apply_boundary_conditions, global_matrices
 from .elements import ELEMENTS
-from .mesh import Mesh, mesh_model, rigid_body_count
+from .mesh import (
+    Mesh,
+    element_count,
+    free_motion_summary,
+    massless_free_dofs,
+    mesh_model,
+    rigid_body_count,
+)
 from .references import calculix, exact, opensees
-from .results import RAYLEIGH, AccuracyCheck, ModalResult, RawEigen, finalize
+from .results import (
+    RAYLEIGH,
+    AccuracyCheck,
+    AccuracyWarning,
+    ModalResult,
+    RawEigen,
+    SolverCheckError,
+    finalize,
+)
 
 #: CalculiX's 3-D shear-flexible model may differ from flexarm's Timoshenko FEM by this much
 #: (relative) before modal() warns: it is another discretization, not round-off.
@@ -28,33 +45,70 @@ CALCULIX_RTOL = 0.05
 EXACT_BOUND_RTOL = 1e-7
 
 
+#: Bytes per element of meshing and assembly (element matrices, COO triplets, CSR, the mesh).
+MESH_BYTES_PER_ELEMENT = 8_000
+
+
+def dense_bytes(n_free: int, n_modes: int) -> float:
+    """Memory of a dense solve: K, M, the factor and H (Eq. 18-20) and LAPACK's work, ~6 n^2."""
+    return 6.0 * 8 * n_free**2
+
+
+def sparse_bytes(n_free: int, n_modes: int) -> float:
+    """Memory of shift-invert Lanczos: the banded LU (~60 entries a row) and the Lanczos
+    vectors (2 k + 1 of them)."""
+    return 8.0 * n_free * (60 + 2 * n_modes + 8)
+
+
 @dataclass(frozen=True)
 class Method:
     """A way to solve the eigenproblem of a mesh: ``solve(mesh, n_modes, element, shift)``
-    returns raw eigenpairs; ``check`` is the accuracy check :func:`finalize` runs."""
+    returns raw eigenpairs; ``check`` is the accuracy check :func:`finalize` runs;
+    ``memory(n_free, n_modes)`` estimates the bytes it needs beyond the mesh."""
 
     solve: Callable[[Mesh, int, str, float | None], RawEigen]
     check: AccuracyCheck
     description: str
+    memory: Callable[[int, int], float] = sparse_bytes
 
 
 def _fem(solver: str):
     def solve(mesh: Mesh, n_modes: int, element: str, shift: float | None) -> RawEigen:
         K_full, M_full = global_matrices(mesh, element)
         K, M = apply_boundary_conditions(K_full, M_full, mesh)
-        alpha = _shift_for(solver, K, M, shift)
-        if solver == "cholesky":
-            w2, q = eigen.solve_cholesky_reduction(K, M, n_modes, alpha)
-        elif solver == "eigh":
-            w2, q = eigen.solve_eigh(K, M, n_modes)
-        else:  # ask for the rigid-body modes on top: a missed zero then shows in finalize
-            k = min(n_modes + rigid_body_count(mesh), K.shape[0])
-            w2, q = eigen.solve_sparse(K, M, k, alpha)
+        alpha = _shift_for(solver, K, M, shift, mesh)
+        try:
+            w2, q = _solve_fem(solver, K, M, n_modes, alpha, mesh)
+        except eigen.SingularStiffnessError:
+            if rigid_body_count(mesh):
+                raise
+            raise SolverCheckError(_precision_message(mesh)) from None
         modes = np.zeros((mesh.n_dof, q.shape[1]))
         modes[mesh.free_dofs] = q
         return RawEigen(w2, modes, alpha, K_full, M_full)
 
     return solve
+
+
+def _solve_fem(solver: str, K, M, n_modes: int, alpha: float, mesh: Mesh):
+    if solver == "cholesky":
+        return eigen.solve_cholesky_reduction(K, M, n_modes, alpha)
+    if solver == "eigh":
+        return eigen.solve_eigh(K, M, n_modes)
+    # ask for the rigid-body modes on top: a missed zero then shows in finalize
+    k = min(n_modes + rigid_body_count(mesh), K.shape[0])
+    return eigen.solve_sparse(K, M, k, alpha)
+
+
+def _precision_message(mesh: Mesh) -> str:
+    """Why K of a fully supported model can still be singular in floating point."""
+    spread = float(np.max(mesh.area * mesh.length**2 / mesh.inertia))
+    return (
+        "K is singular to working precision although the supports hold every rigid motion: "
+        f"the elements' axial to bending stiffness ratio S L^2 / I reaches {spread:.1e}, "
+        "beyond what double precision resolves (about 1e13); use fewer, longer elements or "
+        "check the section's units"
+    )
 
 
 def _reference(solver: Callable) -> Callable[[Mesh, int, str, float | None], RawEigen]:
@@ -68,7 +122,9 @@ def _reference(solver: Callable) -> Callable[[Mesh, int, str, float | None], Raw
 def fem_omega(result: ModalResult, element: str | None = None) -> np.ndarray:
     """flexarm's FEM frequencies (Cholesky reduction) on the result's own mesh."""
     element = result.element if element is None else element
-    return modal(result.mesh, n_modes=result.n_modes, element=element).omega
+    with warnings.catch_warnings():  # the FEM is the yardstick here, not the result checked
+        warnings.simplefilter("ignore", AccuracyWarning)
+        return modal(result.mesh, n_modes=result.n_modes, element=element).omega
 
 
 def _exact_bound(result: ModalResult) -> np.ndarray:
@@ -88,15 +144,19 @@ def _calculix_agreement(result: ModalResult) -> np.ndarray:
 
 #: Every method of :func:`modal`, by name.
 METHOD_REGISTRY: dict[str, Method] = {
-    "cholesky": Method(_fem("cholesky"), RAYLEIGH, "the paper's Cholesky reduction, Eq. 16-24"),
-    "eigh": Method(_fem("eigh"), RAYLEIGH, "LAPACK's dense generalized eigensolver"),
+    "cholesky": Method(
+        _fem("cholesky"), RAYLEIGH, "the paper's Cholesky reduction, Eq. 16-24", dense_bytes
+    ),
+    "eigh": Method(_fem("eigh"), RAYLEIGH, "LAPACK's dense generalized eigensolver", dense_bytes),
     "sparse": Method(_fem("sparse"), RAYLEIGH, "shift-invert Lanczos (ARPACK)"),
     "exact": Method(
         _reference(exact.modal_exact),
         AccuracyCheck("the FEM upper bound on the same mesh", _exact_bound, 0.0),
         "dynamic stiffness and the Wittrick-Williams count",
     ),
-    "opensees": Method(_reference(opensees.modal_opensees), RAYLEIGH, "OpenSeesPy, same mesh"),
+    "opensees": Method(
+        _reference(opensees.modal_opensees), RAYLEIGH, "OpenSeesPy, same mesh", dense_bytes
+    ),
     "calculix": Method(
         _reference(calculix.modal_calculix),
         AccuracyCheck("agreement with the Timoshenko FEM", _calculix_agreement, CALCULIX_RTOL),
@@ -139,21 +199,51 @@ def modal(
     """
     check.choice("method", method, METHODS)
     check.choice("element", element, ELEMENTS)
+    solver = METHOD_REGISTRY[method]
+    n_elements = element_count(model, elements_per_arm, nodes)
+    guard_memory("meshing", MESH_BYTES_PER_ELEMENT * n_elements, n_elements)
     mesh = mesh_model(model, elements_per_arm, nodes)
     n_modes = check.n_modes(n_modes, len(mesh.free_dofs))
     if shift is not None:
         shift = check.non_negative("shift", shift, "rad^2/s^2")
-    solver = METHOD_REGISTRY[method]
+    lone = massless_free_dofs(mesh)
+    if lone:
+        raise ValueError(
+            f"model: {lone} carry neither stiffness nor mass (no element reaches them): "
+            "support them, give them a point mass, or remove them"
+        )
+    need = solver.memory(len(mesh.free_dofs), n_modes)
+    guard_memory(f"method {method!r}", need, n_elements, len(mesh.free_dofs))
     raw = solver.solve(mesh, n_modes, element, shift)
     return finalize(raw, mesh, n_modes, method, element, solver.check)
 
 
-def _shift_for(method, K, M, shift):
-    """The alpha of Eq. 24 to use: the user's, else automatic where K is singular."""
+def guard_memory(what: str, need: float, n_elements: int, n_free: int | None = None) -> None:
+    """Refuse, before allocating, a solve that needs more than :data:`MEMORY_FRACTION` of the
+    memory still available, naming what would fit."""
+    have = available_bytes()
+    if need <= MEMORY_FRACTION * have:
+        return
+    size = f"{n_elements} elements" + (f", {n_free} free DOF" if n_free is not None else "")
+    hint = "a coarser mesh"
+    if n_free is not None and sparse_bytes(n_free, 6) <= MEMORY_FRACTION * have:
+        hint = f"method 'sparse' (about {human(sparse_bytes(n_free, 6))}), fa.sweep, or {hint}"
+    raise MemoryError(
+        f"{what} on this mesh ({size}) needs about {human(need)}, more than "
+        f"{MEMORY_FRACTION:.0%} of the {human(have)} available: use {hint}"
+    )
+
+
+def _shift_for(method: str, K, M, shift: float | None, mesh: Mesh) -> float:
+    """The alpha of Eq. 24 to use: the user's, else automatic where the supports leave K
+    singular (rigid-body modes, counted from the geometry: no pivot threshold decides it)."""
     if method == "eigh":
         return 0.0
+    singular = rigid_body_count(mesh) > 0
     if shift is None:
-        return eigen.auto_shift(K, M) if eigen.is_singular(K) else 0.0
-    if shift == 0.0 and eigen.is_singular(K):
-        raise eigen.SingularStiffnessError(eigen.SINGULAR_MESSAGE + "; pass shift=None for one")
+        return eigen.auto_shift(K, M) if singular else 0.0
+    if shift == 0.0 and singular:
+        raise eigen.SingularStiffnessError(
+            f"{eigen.SINGULAR_MESSAGE}: {free_motion_summary(mesh)}; pass shift=None for one"
+        )
     return shift

@@ -19,12 +19,9 @@ from scipy.linalg import lapack
 
 from ._numerics import dense
 
-#: A Cholesky pivot below this fraction of the largest diagonal entry of K means K is singular.
-#: (A regular clamped mesh has pivots down to ~n^-4: 1e-11 at 1000 elements per arm, which
-#: 1e-10 took for singular and shifted away its lowest frequency; round-off pivots are ~1e-16.)
+#: A Cholesky pivot below this fraction of its own diagonal entry means the matrix is singular
+#: to working precision (round-off pivots of a singular K are ~1e-16 of their diagonal).
 SINGULAR_PIVOT_RTOL = 1e-13
-#: is_singular checks sparse matrices up to this size by a dense Cholesky factorization.
-DENSE_SINGULARITY_CHECK = 600
 #: ARPACK's relative tolerance in :func:`solve_sparse`. 0 (machine precision) cannot be met on
 #: fine meshes, where ARPACK then iterates ~10 n times (27 s at 1000 elements per arm, against
 #: 0.15 s at 1e-10); the eigenvalue error is quadratic in the residual, so the frequencies come
@@ -90,33 +87,20 @@ def cholesky_reduction(K, M, shift: float = 0.0):
 
 
 def cholesky_factor(A) -> np.ndarray:
-    """Lower Cholesky factor C of ``A = C C^T``; raise SingularStiffnessError if A is singular."""
+    """Lower Cholesky factor C of ``A = C C^T``; raise SingularStiffnessError if A is singular.
+
+    A pivot ``C_ii^2`` below :data:`SINGULAR_PIVOT_RTOL` times its own diagonal entry ``A_ii``
+    means A is singular to working precision. The ratio is that of the diagonally scaled
+    ``D^-1/2 A D^-1/2``, so the test does not depend on the units or the size of the robot.
+    """
     try:
         C = la.cholesky(A, lower=True)
     except la.LinAlgError:
         raise SingularStiffnessError(SINGULAR_MESSAGE) from None
-    pivots = np.diag(C) ** 2
-    if pivots.min() <= SINGULAR_PIVOT_RTOL * np.abs(np.diag(A)).max():
+    diag = np.abs(np.diag(A))
+    if np.any(np.diag(C) ** 2 <= SINGULAR_PIVOT_RTOL * diag) or not np.all(diag > 0):
         raise SingularStiffnessError(SINGULAR_MESSAGE)
     return C
-
-
-def is_singular(K) -> bool:
-    """True if the (reduced) stiffness matrix K is singular: the structure can move rigidly."""
-    if sp.issparse(K) and K.shape[0] <= DENSE_SINGULARITY_CHECK:
-        K = K.toarray()  # a dense Cholesky is ~10x faster than splu on small matrices
-    if sp.issparse(K):
-        try:
-            lu = spla.splu(sp.csc_matrix(K))
-        except RuntimeError:  # "Factor is exactly singular"
-            return True
-        d = np.abs(lu.U.diagonal())
-        return bool(d.min() <= SINGULAR_PIVOT_RTOL * np.abs(K.diagonal()).max())
-    try:
-        cholesky_factor(dense(K))
-    except SingularStiffnessError:
-        return True
-    return False
 
 
 def auto_shift(K, M) -> float:

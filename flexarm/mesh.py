@@ -230,3 +230,66 @@ def _null_space(rows: np.ndarray) -> np.ndarray:
     _, s, vt = np.linalg.svd(a)
     rank = int((s > 1e-9).sum())
     return scale[:, None] * vt[rank:].T
+
+
+def element_count(model, elements_per_arm=None, nodes=None) -> int:
+    """Number of elements :func:`mesh_model` would make, computed without meshing."""
+    if isinstance(model, Manipulator):
+        return model.n_arms * model.elements_per_arm(elements_per_arm, nodes)
+    if isinstance(model, Frame):
+        return sum(m.elements for m in model.members)
+    if isinstance(model, Mesh):
+        return model.n_elements
+    raise TypeError(f"model must be a flexarm Manipulator or Frame, got {type(model).__name__}")
+
+
+def free_motion_summary(mesh: Mesh) -> str:
+    """Which parts of the frame the supports leave free to move rigidly, in words.
+
+    >>> from flexarm import paper_manipulator
+    >>> free_motion_summary(mesh_model(paper_manipulator(base="pinned"), nodes=9))
+    'nodes 0-8 keep 1 of their 3 rigid motions (support more DOF there)'
+    """
+    from scipy.sparse.csgraph import connected_components
+
+    n = mesh.n_nodes
+    edges = sp.coo_matrix(
+        (np.ones(mesh.n_elements), (mesh.connectivity[:, 0], mesh.connectivity[:, 1])),
+        shape=(n, n),
+    )
+    n_pieces, piece = connected_components(edges, directed=False)
+    R = rigid_body_modes(mesh)
+    moving = np.abs(R).reshape(n, 3, -1).sum(axis=1) > 0  # (n_nodes, n_rigid)
+    parts = []
+    for p in range(n_pieces):
+        nodes = np.flatnonzero(piece == p)
+        k = int(np.linalg.matrix_rank(R[(3 * nodes[:, None] + np.arange(3)).ravel()]))
+        if k and moving[nodes].any():
+            span = f"node {nodes[0]}" if len(nodes) == 1 else f"nodes {nodes[0]}-{nodes[-1]}"
+            parts.append(f"{span} keep {k} of their 3 rigid motions")
+    return "; ".join(parts) + " (support more DOF there)" if parts else "nothing moves rigidly"
+
+
+def massless_free_dofs(mesh: Mesh) -> str:
+    """The free DOF with neither stiffness nor mass, in words ("" if none): DOF of nodes that
+    no element touches and whose point mass (u, v) or rotary inertia (theta) is zero. They have
+    no equation of motion, and every solver would fail on them in its own way.
+
+    >>> from flexarm import Frame
+    >>> f = Frame(); a, b, c = f.add_node(0, 0), f.add_node(1, 0), f.add_node(3, 0)
+    >>> f.add_member(a, b, E=71e9, rho=2710, area=0.0012, inertia=9e-8)
+    0
+    >>> f.support(a)
+    >>> massless_free_dofs(mesh_frame(f))
+    'node 2 u, node 2 v, node 2 theta'
+    """
+    names = ("u", "v", "theta")
+    touched = np.zeros(mesh.n_nodes, dtype=bool)
+    touched[mesh.connectivity.ravel()] = True
+    has_mass = np.column_stack([mesh.point_masses[:, [0, 0]], mesh.point_masses[:, 1]]) > 0
+    bad = np.flatnonzero(~mesh.fixed & ~np.repeat(touched, 3) & ~has_mass.ravel())
+    if not len(bad):
+        return ""
+    frame_id = {int(m): k for k, m in enumerate(mesh.frame_nodes)}  # lone nodes are frame nodes
+    shown = ", ".join(f"node {frame_id.get(d // 3, d // 3)} {names[d % 3]}" for d in bad[:6])
+    return shown + (f" and {len(bad) - 6} more" if len(bad) > 6 else "")

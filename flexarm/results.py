@@ -243,10 +243,12 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
         extra = extra or bool(n > n_rigid and share[n_rigid] > 1.0 - RIGID_SHARE)
     if bad or extra:
         found = int(zero[: n_rigid + 1].sum())
+        negative = bool(n > n_rigid and w2[n_rigid] < 0 and not zero[n_rigid])
+        why = "; a negative omega^2: round-off has made K indefinite" if negative else ""
         raise SolverCheckError(
             f"method {method!r} found {found} zero eigenvalue(s) among its lowest "
             f"{min(n, n_rigid + 1)} where the supports leave {n_rigid} rigid-body mode(s) "
-            f"(omega^2 = {', '.join(f'{v:.4g}' for v in w2[: n_rigid + 1])}); "
+            f"(omega^2 = {', '.join(f'{v:.4g}' for v in w2[: n_rigid + 1])}{why}); "
             f"its frequencies would be wrong: use {_other_method(method)}"
         )
     return n_rigid

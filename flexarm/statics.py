@@ -7,8 +7,8 @@ import scipy.sparse.linalg as spla
 
 from . import _validate as check
 from .assembly import apply_boundary_conditions, global_matrices, gravity_load
-from .eigen import SingularStiffnessError, is_singular
-from .mesh import mesh_model
+from .eigen import SingularStiffnessError
+from .mesh import free_motion_summary, mesh_model, rigid_body_count
 from .model import Manipulator
 from .shapes import end_of_arm_flexible
 
@@ -28,11 +28,12 @@ def gravity_deflection(
     g = check.finite("g", g, "m/s^2")
     mesh = mesh_model(model, elements_per_arm, nodes)
     K_full, M_full = global_matrices(mesh, element)
-    K, _ = apply_boundary_conditions(K_full, M_full, mesh)
-    if is_singular(K):
+    if rigid_body_count(mesh):
         raise SingularStiffnessError(
-            "a static deflection needs supports that stop rigid-body motion: use base='clamped'"
+            "a static deflection needs supports that stop rigid-body motion (use "
+            f"base='clamped'): {free_motion_summary(mesh)}"
         )
+    K, _ = apply_boundary_conditions(K_full, M_full, mesh)
     f = gravity_load(mesh, M_full, g)[mesh.free_dofs]
     q = np.zeros(mesh.n_dof)
     q[mesh.free_dofs] = spla.spsolve(K.tocsc(), f)

@@ -1,0 +1,65 @@
+"""How much memory this process may still use: the guard of :func:`flexarm.modal` against
+problems that would end in a MemoryError or the out-of-memory killer."""
+
+from __future__ import annotations
+
+import resource
+from pathlib import Path
+
+#: A solve may plan to use at most this fraction of the memory still available.
+MEMORY_FRACTION = 0.5
+
+
+def available_bytes() -> int:
+    """Bytes this process can still allocate: the least of the system's ``MemAvailable``, the
+    cgroup's ``memory.max`` less its usage, and the address-space limit (``ulimit -v``) less
+    what the process already maps."""
+    limits = [_meminfo_available(), _cgroup_available(), _rlimit_available()]
+    known = [x for x in limits if x is not None]
+    return min(known) if known else 2**40
+
+
+def _meminfo_available() -> int | None:
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemAvailable:"):
+                return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        return None
+    return None
+
+
+def _cgroup_available() -> int | None:
+    try:
+        limit = Path("/sys/fs/cgroup/memory.max").read_text().strip()
+        if limit == "max":
+            return None
+        used = int(Path("/sys/fs/cgroup/memory.current").read_text())
+        return max(int(limit) - used, 0)
+    except (OSError, ValueError):
+        return None
+
+
+def _rlimit_available() -> int | None:
+    soft, _ = resource.getrlimit(resource.RLIMIT_AS)
+    if soft == resource.RLIM_INFINITY:
+        return None
+    try:
+        pages = int(Path("/proc/self/statm").read_text().split()[0])
+        mapped = pages * resource.getpagesize()
+    except (OSError, ValueError, IndexError):
+        mapped = 0
+    return max(soft - mapped, 0)
+
+
+def human(n_bytes: float) -> str:
+    """``1.5 GiB``-style size.
+
+    >>> human(3 * 2**30)
+    '3.0 GiB'
+    """
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB"):
+        if n_bytes < 1024 or unit == "TiB":
+            return f"{n_bytes:.1f} {unit}" if unit != "B" else f"{int(n_bytes)} B"
+        n_bytes /= 1024
+    return f"{n_bytes:.1f} TiB"  # pragma: no cover
