@@ -42,6 +42,8 @@ SPURIOUS_RTOL = 1e-14
 #: ... and its vector at least this share (in kinetic energy) a rigid motion; an elastic mode at
 #: most ``1 - RIGID_SHARE``.
 RIGID_SHARE = 1.0 - 1e-6
+#: Advice names the dense 'cholesky' method only up to this many free DOF (time and memory).
+DENSE_ADVICE_DOF = 4000
 #: :func:`finalize` warns (AccuracyWarning) when an estimated relative error exceeds this.
 ACCURACY_RTOL = 1e-6
 
@@ -322,7 +324,8 @@ def _warn_if_inaccurate(result: ModalResult, estimate: np.ndarray, check: Accura
     if not len(estimate) or estimate[worst] <= check.rtol:
         return
     mesh = result.mesh
-    other = "" if result.method == "cholesky" else ", method 'cholesky'"
+    dense_ok = len(mesh.free_dofs) <= DENSE_ADVICE_DOF
+    other = "" if result.method == "cholesky" or not dense_ok else ", method 'cholesky'"
     warnings.warn(
         AccuracyWarning(
             f"omega{worst + 1} of this mesh ({mesh.n_elements} elements, "

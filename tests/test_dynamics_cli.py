@@ -50,16 +50,23 @@ def test_text_output_of_a_turn(capsys):
         (["--time", "0"], "--time"),
         (["--time", "1", "--damping", "1"], "zeta"),
         (["--time", "1", "--damping", "-0.2"], "zeta"),
-        (["--time", "1", "--nodes", "9", "--modes", "25"], "n_modes"),
+        (["--time", "1", "--nodes", "9", "--modes", "25"], "--modes must be at most"),
         (["--time", "1", "--modes", "0"], "--modes"),
         (["--time", "1", "--move", "spin"], "--move"),
         (["--time", "1", "--shaper", "zvdd"], "--shaper"),
         (["--time", "1", "--nodes", "10"], "nodes"),
-        (["--time", "1", "--move", "turn", "--angle", "90"], "angle"),
-        (["--time", "1", "--design-omega", "-3"], "design_omega"),
+        (["--time", "1", "--move", "turn", "--angle", "90"], "--angle applies to move"),
+        (["--time", "1", "--design-omega", "-3"], "--design-omega"),
+        (["--time", "1", "--design-omega", "30"], "shaper 'zv' or 'zvd'"),
         (["--time", "abc"], "--time"),
-        (["--time", "1", "--dt", "0"], "dt"),
-        (["--time", "5000"], "larger dt"),
+        (["--time", "1", "--dt", "0"], "--dt"),
+        (["--time", "1", "--dt", "0.5"], "--dt must be at most T1/8"),
+        (["--time", "5000"], "give --dt >= 0.0125 s"),
+        (["--time", "1e5"], "give a shorter --time"),
+        (["--time", "1e-321"], "--time must be long enough"),
+        (["--time", "1", "--angle", "1e300", "--json"], "--angle must be a finite angle"),
+        (["--time", "1", "--start", "1e100"], "--start must be a finite angle"),
+        (["--time", "1", "--method", "lu"], "--method"),
         ([], "--time"),
         (["--time", "1", "--theta1", "10"], "--theta1"),
         (["--time", "1", "--base", "pinned"], "--base"),
@@ -92,9 +99,10 @@ def test_theta2_and_payload_options_change_the_robot(capsys):
     assert omega1["bent"] > omega1["straight"] > omega1["tip"]
 
 
-def test_a_long_slow_move_runs_with_a_coarse_step(capsys):
-    """Exact integration: a 10^4 s move at dt = 0.5 s ends in the static sag, no vibration."""
-    code, out, _ = run(capsys, "--time", "1e4", "--dt", "0.5", "--nodes", "9", "--json")
+def test_a_long_slow_move_runs_with_the_coarsest_step(capsys):
+    """Exact integration: a 10^3 s move at dt = 0.02 s (just under T1/8, 50 000 samples) ends
+    in the static sag, no vibration."""
+    code, out, _ = run(capsys, "--time", "1e3", "--dt", "0.02", "--nodes", "9", "--json")
     data = json.loads(out)
     assert code == 0
     assert data["residual_amplitude_m"] < 1e-9

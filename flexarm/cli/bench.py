@@ -6,10 +6,11 @@ python -m flexarm bench --quick --json --output data/results/bench_quick.json
 from __future__ import annotations
 
 import argparse
-import json
+import sys
 
 from ..bench import format_table
 from ..bench import run as run_benchmark
+from .output import nan_to_null, to_json
 
 
 def add_parser(sub) -> None:
@@ -22,11 +23,15 @@ def add_parser(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the benchmark (full, or ``--quick``); print a table or the JSON, and save it."""
+    """Run the benchmark (full, or ``--quick``); print a table or the JSON, and save it.
+
+    The JSON is strict: a measurement that failed (NaN, e.g. a peer solver's omega1) is null.
+    """
+    out = getattr(args, "out", None) or sys.stdout
     result = run_benchmark("quick" if args.quick else "full", progress=not args.json)
-    text = json.dumps(result, indent=1)
+    text = to_json(nan_to_null(result), indent=1)
     if args.output:
         with open(args.output, "w") as fh:
             fh.write(text + "\n")
-    print(text if args.json else format_table(result))
+    print(text if args.json else format_table(result), file=out)
     return 0

@@ -6,12 +6,13 @@ python -m flexarm modal --nodes 21 --base pinned --modes 3 --json
 from __future__ import annotations
 
 import argparse
-import json
+import sys
 
 from ..analysis import METHODS, modal
 from ..elements import ELEMENTS
 from ..results import ModalResult
 from .options import add_model_options, robot_from_args
+from .output import check_finite, to_json
 
 
 def add_parser(sub) -> None:
@@ -27,25 +28,29 @@ def add_parser(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Solve the eigenproblem (Eq. 16-24) and print omega and f of the lowest modes."""
+    out = getattr(args, "out", None) or sys.stdout
     robot, n = robot_from_args(args)
     result = modal(
         robot, elements_per_arm=n, n_modes=args.modes, method=args.method, element=args.element
     )
+    data = check_finite(result_json(result))
     if args.json:
-        print(json.dumps(result_json(result)))
+        print(to_json(data), file=out)
         return 0
     print(
         f"flexarm modal: {result.n_nodes} nodes, {result.n_dof} DOF ({result.n_free_dof} free), "
-        f"base {robot.base}, method {result.method}, element {result.element}"
+        f"base {robot.base}, method {result.method}, element {result.element}",
+        file=out,
     )
     if result.shift:
         print(
             f"K is singular (base {robot.base!r}): solved with the shift of Eq. 24, "
-            f"alpha = {result.shift:.4g} rad^2/s^2"
+            f"alpha = {result.shift:.4g} rad^2/s^2",
+            file=out,
         )
-    print(f"{'mode':>4}  {'omega (rad/s)':>14}  {'f (Hz)':>12}")
-    for k, (w, f) in enumerate(zip(result.omega, result.hz, strict=True), start=1):
-        print(f"{k:>4}  {w:>14.4f}  {f:>12.4f}")
+    print(f"{'mode':>4}  {'omega (rad/s)':>14}  {'f (Hz)':>12}", file=out)
+    for k, (w, f) in enumerate(zip(data["omega_rad_s"], data["freq_hz"], strict=True), start=1):
+        print(f"{k:>4}  {w:>14.4f}  {f:>12.4f}", file=out)
     return 0
 
 

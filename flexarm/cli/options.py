@@ -56,7 +56,7 @@ def robot_from_args(
     the command line; the mesh is ``--nodes`` or ``--elements-per-arm``, else the config's
     ``elements_per_arm``, else 10 (the paper's 21 nodes).
     """
-    robot, n_config = load_config(args.config) if args.config else (default(), None)
+    robot, n_config = (default(), None) if args.config is None else load_config(args.config)
     angles = list(robot.joint_angles_deg)
     for k, value in enumerate((args.theta1, args.theta2)):
         if value is None:

@@ -6,17 +6,35 @@ python -m flexarm simulate --config robot.json --time 1.0
 The robot (Table I straight, theta2 = 0, as in Section VI, or ``--config``'s) turns about a
 base clamped to the hub, from ``--start``; its theta1 and base are the move's, so ``--theta1``
 and ``--base`` are refused here.
+
+Every value is checked by :func:`flexarm.motion.simulate` itself (the API and the CLI refuse
+the same things); this module only maps the option names, ``move_time`` to ``--time`` and so
+on (:data:`OPTION_NAMES`), in the messages too.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
+import re
+import sys
 
-from .. import _validate as check
 from ..model import Manipulator, paper_manipulator
-from ..motion import MOVES, SHAPERS, damping_ratio, simulate
+from ..motion import MOVES, SHAPERS, simulate
+from ..motion.rotating import EIGEN_METHODS
 from .options import CLIError, add_model_options, robot_from_args
+from .output import check_finite, to_json
+
+#: The keyword of :func:`flexarm.motion.simulate` behind each option of ``simulate``.
+OPTION_NAMES = {
+    "move_time": "--time",
+    "angle_deg": "--angle",
+    "start_deg": "--start",
+    "design_omega": "--design-omega",
+    "n_modes": "--modes",
+    "damping": "--damping",
+    "dt": "--dt",
+}
+_KEYWORD = re.compile(r"(?<![\w.-])(" + "|".join(OPTION_NAMES) + r")(?![\w-])")
 
 
 def straight_robot() -> Manipulator:
@@ -27,15 +45,24 @@ def straight_robot() -> Manipulator:
 def add_parser(sub) -> None:
     """Register the ``simulate`` subcommand on the CLI's subparsers."""
     p = sub.add_parser("simulate", help="end of the arm, rigid vs flexible, during a base move")
-    p.add_argument("--move", default="rest-to-rest", help=f"base move: {', '.join(MOVES)}")
+    p.add_argument("--move", default="rest-to-rest", choices=MOVES, help="base move")
     p.add_argument("--time", type=float, required=True, help="move time T (s)")
     p.add_argument("--angle", type=float, help="rest-to-rest angle (deg, default 90)")
     p.add_argument("--start", type=float, default=0.0, help="theta1 at the start (deg)")
-    p.add_argument("--shaper", default="none", help=f"input shaper: {', '.join(SHAPERS)}")
-    p.add_argument("--design-omega", type=float, help="shaper design frequency (rad/s)")
+    p.add_argument("--shaper", default="none", choices=SHAPERS, help="input shaper")
+    p.add_argument(
+        "--design-omega", type=float, help="shaper design frequency (rad/s; needs --shaper)"
+    )
     p.add_argument("--damping", type=float, default=0.0, help="modal damping ratio zeta")
     p.add_argument("--modes", type=int, help="modes kept, k (default all)")
-    p.add_argument("--dt", type=float, help="time step (s; default 1/64 of the first period)")
+    p.add_argument(
+        "--dt",
+        type=float,
+        help="time step (s; default 1/64 of the first period T1, at most T1/8)",
+    )
+    p.add_argument(
+        "--method", default="eigh", choices=EIGEN_METHODS, help="eigen solver of the modes"
+    )
     add_model_options(
         p,
         config="robot.json describing the arms (default: Table I, theta2 = 0)",
@@ -49,44 +76,61 @@ def add_parser(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run one simulation and print the peak and residual error of the end of the arm."""
-    check.choice("--move", args.move, MOVES)
-    check.choice("--shaper", args.shaper, SHAPERS)
-    check.positive("--time", args.time, "s")
-    damping_ratio(args.damping)
-    if args.modes is not None:
-        check.positive_int("--modes", args.modes)
+    out = getattr(args, "out", None) or sys.stdout
     if args.theta1 is not None:
         raise CLIError("--theta1: simulate turns theta1 from --start (deg) by the move")
     if args.base is not None:
         raise CLIError("--base: simulate clamps the base to the turning hub (Section VI)")
     robot, n = robot_from_args(args, default=straight_robot)
-    response = simulate(
-        robot,
-        move=args.move,
-        move_time=args.time,
-        angle_deg=args.angle,
-        shaper=args.shaper,
-        damping=args.damping,
-        n_modes=args.modes,
-        elements_per_arm=n,
-        start_deg=args.start,
-        design_omega=args.design_omega,
-        dt=args.dt,
-    )
-    out = response.summary()
+    try:
+        response = simulate(
+            robot,
+            move=args.move,
+            move_time=args.time,
+            angle_deg=args.angle,
+            shaper=args.shaper,
+            damping=args.damping,
+            n_modes=args.modes,
+            elements_per_arm=n,
+            start_deg=args.start,
+            design_omega=args.design_omega,
+            dt=args.dt,
+            method=args.method,
+        )
+    except ValueError as exc:
+        raise CLIError(option_names(str(exc))) from exc
+    summary = response.summary()
+    keys = ("omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper")
+    data = check_finite({k: summary[k] for k in keys})
     if args.json:
-        keys = ("omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper")
-        print(json.dumps({k: out[k] for k in keys}))
+        print(to_json(data), file=out)
         return 0
+    check_finite(summary)
     arm = response.arm
     print(
-        f"flexarm simulate: {args.move}, T = {args.time:g} s, shaper {out['shaper']}, "
-        f"zeta = {arm.zeta:g}, {arm.n_modes} of {arm.n_free} modes, {arm.mesh.n_nodes} nodes"
+        f"flexarm simulate: {args.move}, T = {args.time:g} s, shaper {summary['shaper']}, "
+        f"zeta = {arm.zeta:g}, {arm.n_modes} of {arm.n_free} modes, {arm.mesh.n_nodes} nodes",
+        file=out,
     )
     angles = robot.joint_angles_deg[1:]
     bends = "".join(f", theta{k} = {a:g}" for k, a in enumerate(angles, start=2))
-    print(f"omega1 = {out['omega1_rad_s']:.4f} rad/s (clamped at the hub{bends})")
-    print(f"move ends at t = {out['move_end_s']:.4f} s")
-    print(f"peak end-of-arm error     = {out['peak_error_m']:.6e} m (static sag included)")
-    print(f"residual vibration (peak) = {out['residual_amplitude_m']:.6e} m after the move")
+    print(f"omega1 = {summary['omega1_rad_s']:.4f} rad/s (clamped at the hub{bends})", file=out)
+    print(f"move ends at t = {summary['move_end_s']:.4f} s", file=out)
+    print(
+        f"peak end-of-arm error     = {summary['peak_error_m']:.6e} m (static sag included)",
+        file=out,
+    )
+    print(
+        f"residual vibration (peak) = {summary['residual_amplitude_m']:.6e} m after the move",
+        file=out,
+    )
     return 0
+
+
+def option_names(message: str) -> str:
+    """``message`` of :func:`flexarm.motion.simulate` with its keywords as options.
+
+    >>> option_names("move_time must be a positive finite number (s), got 0.0")
+    '--time must be a positive finite number (s), got 0.0'
+    """
+    return _KEYWORD.sub(lambda m: OPTION_NAMES[m.group(1)], message)

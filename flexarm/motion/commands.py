@@ -3,6 +3,7 @@ and the named moves of the CLI ("turn", "rest-to-rest")."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +35,12 @@ class Cycloidal:
         object.__setattr__(self, "angle", check.finite("angle", self.angle, "rad"))
         object.__setattr__(self, "duration", check.positive("move_time", self.duration, "s"))
         object.__setattr__(self, "start", check.finite("start", self.start, "rad"))
+        square = self.duration**2  # 0 for a subnormal duration
+        if not (square > 0 and math.isfinite(2 * math.pi * abs(self.angle) / square)):
+            raise ValueError(
+                "move_time must be long enough for a finite peak acceleration "
+                f"(2 pi angle / T^2), got {check.shown(self.duration)} s"
+            )
 
     @property
     def end_time(self) -> float:
@@ -106,20 +113,24 @@ def command_for(
     move: str, move_time: float, angle_deg: float | None = None, start_deg: float = 0.0
 ) -> Cycloidal:
     """The cycloidal base command: a full 360 deg ``"turn"`` or a ``"rest-to-rest"`` move
-    through ``angle_deg`` (default 90 deg), starting at ``start_deg``.
+    through ``angle_deg`` (default 90 deg), starting at ``start_deg``; both angles within
+    +-3600 deg (:func:`flexarm._validate.angle`).
 
     >>> command_for("turn", 2.0).angle == 2 * np.pi
     True
     """
     check.choice("move", move, MOVES)
+    if angle_deg is not None:
+        angle_deg = check.angle("angle_deg", angle_deg)
     if move == "turn":
-        if angle_deg is not None and float(angle_deg) != 360.0:
+        if angle_deg is not None and angle_deg != 360.0:
             raise ValueError(
-                f"angle applies to move 'rest-to-rest' (a turn is 360 deg), got {angle_deg!r}"
+                f"angle_deg applies to move 'rest-to-rest' (a turn is 360 deg), "
+                f"got {check.shown(angle_deg)}"
             )
         angle_deg = 360.0
     elif angle_deg is None:
         angle_deg = 90.0
-    angle = np.radians(check.finite("angle_deg", angle_deg, "deg"))
-    start = np.radians(check.finite("start_deg", start_deg, "deg"))
+    angle = np.radians(angle_deg)
+    start = np.radians(check.angle("start_deg", start_deg))
     return Cycloidal(angle, check.positive("move_time", move_time, "s"), start)

@@ -24,7 +24,7 @@ def damping_ratio(zeta) -> float:
     """Validate a modal damping ratio: a finite number in [0, 1)."""
     z = check.finite("damping (zeta)", zeta)
     if not 0.0 <= z < 1.0:
-        raise ValueError(f"damping (zeta) must lie in [0, 1), got {zeta!r}")
+        raise ValueError(f"damping (zeta) must lie in [0, 1), got {check.shown(zeta)}")
     return z
 
 

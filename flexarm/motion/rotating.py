@@ -39,7 +39,7 @@ from ..assembly import apply_boundary_conditions, rigid_translation
 from ..mesh import Mesh, mesh_model
 from ..model import Manipulator
 from ..shapes import tip_node
-from .commands import Command, command_for, shape
+from .commands import Command, Cycloidal, ShapedCommand, command_for, shape
 from .integrators import damping_ratio, integrate_modal
 from .response import Response
 from .shapers import SHAPERS, cycloidal_residual, make_shaper
@@ -50,6 +50,13 @@ SAMPLES_PER_PERIOD = 64
 SETTLE_PERIODS = 4.0
 #: Largest number of time samples of one simulation (memory: 16 bytes per sample and mode).
 MAX_SAMPLES = 400_000
+#: Largest time step, as a fraction of the first period T1 = 2 pi / omega1. The integration is
+#: exact for a load linear between samples, but the load is sampled (a 1 s cycloidal move at
+#: dt = 0.5 s has zero acceleration at every sample) and so is the output whose peak is read
+#: (its peak is missed above T1 / 2); both alias above T1 / 8.
+MAX_DT_PERIODS = 1.0 / 8.0
+#: The eigen solvers a RotatingArm can use (they all return the mode shapes).
+EIGEN_METHODS = ("cholesky", "eigh", "sparse")
 
 
 def load_fields(mesh: Mesh) -> np.ndarray:
@@ -95,6 +102,9 @@ class RotatingArm:
         Modal damping ratio zeta of every mode, in [0, 1).
     g : float
         Gravity (m/s^2), along -Y of the fixed frame (the robot moves in a vertical plane).
+    element : {"euler-bernoulli", "timoshenko"}
+    method : {"eigh", "cholesky", "sparse"}
+        Eigen solver of :func:`flexarm.modal` for the modes (:data:`EIGEN_METHODS`).
 
     >>> import flexarm as fa
     >>> arm = RotatingArm(fa.paper_manipulator(joint_angles_deg=(0, 0)), nodes=21, n_modes=3)
@@ -111,9 +121,11 @@ class RotatingArm:
         damping: float = 0.0,
         g: float = 9.81,
         element: str = "euler-bernoulli",
+        method: str = "eigh",
     ) -> None:
         if not isinstance(manipulator, Manipulator):
             raise TypeError(f"manipulator must be a Manipulator, got {type(manipulator).__name__}")
+        check.choice("method", method, EIGEN_METHODS)
         self.body = manipulator.with_angles((0.0, *manipulator.joint_angles_deg[1:]))
         if manipulator.base != "clamped":
             self.body = Manipulator(
@@ -129,11 +141,11 @@ class RotatingArm:
         self.g = check.finite("g", g, "m/s^2")
         n_free = len(mesh_model(self.body, n).free_dofs)
         k = n_free if n_modes is None else check.n_modes(n_modes, n_free)
-        result = modal(self.body, elements_per_arm=n, n_modes=k, method="eigh", element=element)
+        result = modal(self.body, elements_per_arm=n, n_modes=k, method=method, element=element)
         self.modal = result
         self.mesh = result.mesh
         self.omega = result.omega
-        assert result.modes is not None  # method "eigh" returns the vectors
+        assert result.modes is not None  # every method of EIGEN_METHODS returns the vectors
         self.modes: np.ndarray = result.modes  # (n_dof, k), M-orthonormal
         self.n_free = n_free
         self.K, self.M = apply_boundary_conditions(result.K, result.M, self.mesh)
@@ -181,12 +193,26 @@ class RotatingArm:
         gain = abs(self.modal_fields[mode, 2]) * np.linalg.norm(self.modes[self.tip_dofs, mode])
         return gain * cycloidal_residual(self.omega[mode], move_time, np.radians(angle_deg))
 
+    @property
+    def period1(self) -> float:
+        """First period T1 = 2 pi / omega1 (s)."""
+        return 2 * np.pi / self.omega1
+
     def default_dt(self, command: Command) -> float:
         """``SAMPLES_PER_PERIOD`` samples per period of mode 1, and at least 200 per move."""
         return min(2 * np.pi / self.omega1 / SAMPLES_PER_PERIOD, command.end_time / 200)
 
+    def max_dt(self) -> float:
+        """Largest time step :meth:`simulate` accepts: :data:`MAX_DT_PERIODS` of T1 (s)."""
+        return MAX_DT_PERIODS * self.period1
+
     def simulate(
-        self, command: Command, dt: float | None = None, settle: float | None = None
+        self,
+        command: Command,
+        dt: float | None = None,
+        settle: float | None = None,
+        *,
+        check_dt: bool = True,
     ) -> Response:
         """Integrate the modal equations for the base command (from rest in static equilibrium)
         until ``settle`` s (default four periods of mode 1) after the end of the move.
@@ -194,28 +220,75 @@ class RotatingArm:
         The step is shortened so that the end of the move falls on a sample. The integration
         is exact for the load interpolated linearly between samples; its difference from the
         smooth load, ``O(dt^2 f'')``, is what remains, and a mode with ``omega dt`` near a
-        multiple of 2 pi can pick it up (aliasing). The default step resolves mode 1.
+        multiple of 2 pi can pick it up (aliasing). The default step resolves mode 1; a ``dt``
+        above T1 / 8 (:meth:`max_dt`) is refused unless ``check_dt=False`` (a quasi-static run
+        whose load is slow and whose samples are read one by one, not for a peak). The run
+        must fit in :data:`MAX_SAMPLES` samples.
         """
-        dt = self.default_dt(command) if dt is None else check.positive("dt", dt, "s")
+        if not isinstance(command, Cycloidal | ShapedCommand):
+            raise TypeError(
+                "command must be a Cycloidal or ShapedCommand (see command_for and shape), "
+                f"got {type(command).__name__}"
+            )
+        if dt is None:
+            dt = self.default_dt(command)
+        else:
+            dt = check.positive("dt", dt, "s")
+            if check_dt and dt > self.max_dt():
+                raise ValueError(
+                    f"dt must be at most T1/8 = {self.max_dt():.4g} s (T1 = 2 pi / omega1 = "
+                    f"{self.period1:.4g} s, the first period): the integration is exact for a "
+                    "load linear between samples, but above T1/8 the sampled load and the "
+                    f"sampled output alias; got {check.shown(dt)}"
+                )
         settle = (
             SETTLE_PERIODS * 2 * np.pi / self.omega1
             if settle is None
             else check.non_negative("settle", settle, "s")
         )
+        self._check_samples(command.end_time, settle, dt)
         n_move = max(int(np.ceil(command.end_time / dt - 1e-9)), 1)
         dt = command.end_time / n_move
+        self._check_samples(command.end_time, settle, dt)
         n_total = n_move + int(np.ceil(settle / dt - 1e-9))
         if n_total + 1 > MAX_SAMPLES:
-            raise ValueError(
-                f"the move needs {n_total + 1} samples at dt = {dt:.3g} s, more than "
-                f"{MAX_SAMPLES}: give a larger dt (the integration is exact for any dt; "
-                f"dt < {2 * np.pi / self.omega1 / 8:.3g} s resolves the first mode)"
-            )
+            raise self._samples_error(n_total + 1, command.end_time, settle, dt)
         t = dt * np.arange(n_total + 1)
         p = load_coefficients(command, t, self.g) @ self.modal_fields.T
         x0 = np.column_stack([p[0] / self.omega**2, np.zeros(self.n_modes)])
         eta, eta_dot = integrate_modal(self.omega, self.zeta, dt, p, x0)
+        if not (np.isfinite(eta).all() and np.isfinite(eta_dot).all()):
+            raise ValueError(
+                f"the response is not finite: move_time = {check.shown(command.end_time)} s is "
+                "too short for the move to stay within double precision"
+            )
         return Response(self, command, t, n_move, eta, eta_dot)
+
+    def _check_samples(self, end_time: float, settle: float, dt: float) -> None:
+        """Refuse, before any integer conversion, a run of more than MAX_SAMPLES samples."""
+        with np.errstate(over="ignore"):
+            n = float(np.float64(end_time) / dt + np.float64(settle) / dt)
+        if not n <= MAX_SAMPLES:  # inf and nan included; the exact count is checked after
+            raise self._samples_error(n, end_time, settle, dt)
+
+    def _samples_error(self, n: float, end_time: float, settle: float, dt: float) -> ValueError:
+        span = end_time + settle
+        need = span / (MAX_SAMPLES - 2)
+        if need <= min(end_time, self.max_dt()):
+            advice = f"give dt >= {need:.3g} s (and dt <= T1/8 = {self.max_dt():.3g} s)"
+        elif need > self.max_dt():
+            advice = (
+                f"give a shorter move_time: at dt = T1/8 = {self.max_dt():.3g} s the run may "
+                f"last {MAX_SAMPLES * self.max_dt():.4g} s"
+            )
+        else:
+            advice = f"give a longer move_time, at least {settle / (MAX_SAMPLES - 2):.3g} s"
+        count = f"{n:.3g}" if np.isfinite(n) else "more than 1e308"
+        return ValueError(
+            f"the run needs {count} samples at a time step of {dt:.3g} s (move and shaper "
+            f"{end_time:.4g} s, then {settle:.4g} s of free vibration), more than "
+            f"MAX_SAMPLES = {MAX_SAMPLES}: {advice}"
+        )
 
 
 def simulate(
@@ -233,11 +306,14 @@ def simulate(
     g: float = 9.81,
     dt: float | None = None,
     settle: float | None = None,
+    method: str = "eigh",
 ) -> Response:
     """Rigid vs flexible end of the arm for one base move, optionally input-shaped.
 
     The shaper ("zv" or "zvd") is designed for the computed first frequency and ``damping``,
-    unless ``design_omega`` (rad/s) is given. See :class:`RotatingArm` for the model.
+    unless ``design_omega`` (rad/s) is given (only with a shaper). ``dt`` is at most T1 / 8
+    (:meth:`RotatingArm.simulate`); ``method`` is the eigen solver of the modes
+    (:data:`EIGEN_METHODS`). See :class:`RotatingArm` for the model.
 
     >>> import flexarm as fa
     >>> r = simulate(fa.paper_manipulator(joint_angles_deg=(0, 0)), move_time=0.4, nodes=9)
@@ -245,7 +321,19 @@ def simulate(
     (38.96, True)
     """
     check.choice("shaper", shaper, SHAPERS)
+    if design_omega is not None:
+        design_omega = check.positive("design_omega", design_omega, "rad/s")
+        if shaper == "none":
+            raise ValueError(
+                f"design_omega ({design_omega:g} rad/s) is the design frequency of an input "
+                "shaper: give it with shaper 'zv' or 'zvd', not with shaper 'none'"
+            )
+    if dt is not None:
+        dt = check.positive("dt", dt, "s")
+    if settle is not None:
+        settle = check.non_negative("settle", settle, "s")
+    check.choice("method", method, EIGEN_METHODS)
     command = command_for(move, move_time, angle_deg, start_deg)
-    arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g)
-    w = arm.omega1 if design_omega is None else check.positive("design_omega", design_omega)
+    arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g, method=method)
+    w = arm.omega1 if design_omega is None else design_omega
     return arm.simulate(shape(command, make_shaper(shaper, w, arm.zeta)), dt, settle)

@@ -59,7 +59,7 @@ def mode_shapes(mesh: Mesh, omega, element: str = "euler-bernoulli") -> np.ndarr
         w = float(omega[k])
         frame = frame_at(w)
         z = _null_vectors(frame, w, len(group))
-        modes[:, group] = _mesh_displacements(mesh, frame, w, frame.scale[:, None] * z)
+        modes[:, group] = _mesh_displacements(mesh, frame, w, frame.scaling(w)[:, None] * z)
         k = group[-1] + 1
     return normalize_signs(modes)
 
@@ -77,13 +77,16 @@ def _null_vectors(frame: ExactFrame, omega: float, r: int) -> np.ndarray:
 
 
 def _scaled_mass(frame: ExactFrame, omega: float) -> np.ndarray:
-    """``-dK/d omega^2`` of the scaled K by central differences (one-sided at omega = 0)."""
+    """``-dK/d omega^2`` of the scaled K (S of :meth:`ExactFrame.scaling` at omega, held
+    fixed) by central differences (one-sided at omega = 0)."""
+    s = frame.scaling(omega)
     if omega > 0.0:
         d = 1e-4 * omega**2
-        hi, lo = frame.stiffness(np.sqrt(omega**2 + d)), frame.stiffness(np.sqrt(omega**2 - d))
+        hi = frame.stiffness(np.sqrt(omega**2 + d), s)
+        lo = frame.stiffness(np.sqrt(omega**2 - d), s)
         return -(hi - lo) / (2.0 * d)
     d = (1e-4 * frame.start_omega()) ** 2
-    return -(frame.stiffness(np.sqrt(d)) - frame.stiffness(0.0)) / d
+    return -(frame.stiffness(np.sqrt(d), s) - frame.stiffness(0.0, s)) / d
 
 
 def _mesh_displacements(mesh: Mesh, frame: ExactFrame, omega: float, q: np.ndarray):
@@ -108,6 +111,10 @@ def _mesh_displacements(mesh: Mesh, frame: ExactFrame, omega: float, q: np.ndarr
         out[chain, 0] = c * u - s * v
         out[chain, 1] = s * u + c * v
         out[chain, 2] = psi
+        # the member's end nodes are frame nodes: their motion is the null vector itself,
+        # not its transfer along the piece (whose round-off a heavy payload would magnify)
+        out[chain[0]] = ends[m * n_pieces, :3]
+        out[chain[-1]] = ends[(m + 1) * n_pieces - 1, 3:]
     if np.setdiff1d(np.arange(mesh.n_nodes), mesh.connectivity.ravel()).size:
         raise ValueError("mode shapes of nodes that no member touches are not supported")
     return out.reshape(mesh.n_dof, -1) * ~mesh.fixed[:, None]

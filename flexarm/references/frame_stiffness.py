@@ -19,6 +19,7 @@ from .. import _validate as check
 from .._numerics import AXIAL, BENDING, shear_modulus
 from ..elements import ELEMENTS, to_global
 from ..mesh import Mesh, rigid_body_count
+from .errors import ReferenceSolverError
 from .dynamic_stiffness import (
     CLAMPED_CLAMPED_LAMBDA,
     axial_dynamic_stiffness,
@@ -33,6 +34,9 @@ from .dynamic_stiffness import (
 #: so that no structural coincidence puts a root on a pole; see ``SPLIT_FRACTIONS`` of
 #: :mod:`flexarm.references.wittrick_williams` for the fallbacks).
 SPLIT = (2.0 - np.sqrt(2.0),)
+#: Floats above a pole at which :meth:`ExactFrame.count` retries before it calls a
+#: non-finite K an overflow (a pole is one point: the next float is finite).
+POLE_STEPS = 16
 
 
 @dataclass(frozen=True, eq=False)
@@ -51,7 +55,7 @@ class ExactFrame:
     beta: np.ndarray
     dofs: np.ndarray
     mass: np.ndarray  # (n_free,) point mass or rotary inertia on each free DOF
-    scale: np.ndarray  # (n_free,) 1 / sqrt(static diagonal): inertia-preserving scaling
+    static: np.ndarray  # (n_free,) diagonal of the static stiffness K(0)
     shear: np.ndarray | None = None  # kappa G S of each piece (Timoshenko), None: Euler-Bernoulli
     n_rigid: int = 0  # rigid-body modes the supports leave free (flexarm.mesh.rigid_body_count)
 
@@ -63,12 +67,20 @@ class ExactFrame:
     def n_members(self) -> int:
         return len(self.length)
 
-    def stiffness(self, omega: float) -> np.ndarray:
-        """The assembled, scaled dynamic stiffness ``S K(omega) S`` of the free DOF (dense).
+    def scaling(self, omega: float) -> np.ndarray:
+        """The diagonal S of the scaled ``S K(omega) S``: ``1 / sqrt(K_ii(0) + omega^2 m_i)``.
 
-        The constant positive diagonal scaling S changes no eigenvalue sign (Sylvester's law of
-        inertia) and balances translations against rotations.
+        The static stiffness balances translations against rotations; the point-mass term
+        keeps a heavy payload's ``-omega^2 m`` from dwarfing every other entry (its row then
+        has a diagonal near -1 and off-diagonal entries ~ sqrt(k / (omega^2 m))), so that
+        the eigenvalues that count the roots keep their accuracy at any payload. DOF with
+        neither stiffness nor mass (omega = 0) keep 1.
         """
+        d = self.static + omega**2 * self.mass
+        return np.where(d > 0.0, 1.0 / np.sqrt(np.where(d > 0.0, d, 1.0)), 1.0)
+
+    def assembled(self, omega: float) -> np.ndarray:
+        """The assembled, unscaled dynamic stiffness ``K(omega)`` of the free DOF (dense)."""
         if self.shear is None:
             local = member_dynamic_stiffness(
                 self.E, self.rho, self.area, self.inertia, self.length, omega
@@ -87,7 +99,16 @@ class ExactFrame:
         np.add.at(K, (idx[:, :, None], idx[:, None, :]), d)
         K = K[:-1, :-1]
         K[np.diag_indices(self.n_free)] -= omega**2 * self.mass
-        return self.scale[:, None] * K * self.scale[None, :]
+        return K
+
+    def stiffness(self, omega: float, s: np.ndarray | None = None) -> np.ndarray:
+        """The assembled, scaled dynamic stiffness ``S K(omega) S`` of the free DOF (dense).
+
+        The positive diagonal scaling S (``s``, by default :meth:`scaling` at omega) changes
+        no eigenvalue sign (Sylvester's law of inertia), so neither the count nor the roots.
+        """
+        s = self.scaling(omega) if s is None else s
+        return s[:, None] * self.assembled(omega) * s[None, :]
 
     def clamped_count(self, omega: float) -> int:
         """J0: natural frequencies below omega of all members with both ends clamped."""
@@ -105,9 +126,15 @@ class ExactFrame:
         return int(axial.sum() + bending.sum())
 
     def eigenvalues(self, omega: float) -> np.ndarray:
-        """Ascending eigenvalues of the scaled ``K(omega)``."""
+        """Ascending eigenvalues of the scaled ``K(omega)``.
+
+        Raises FloatingPointError at a pole of K (an entry not finite), and
+        :class:`~flexarm.references.errors.ReferenceSolverError` where ``omega^2`` times a
+        point mass overflows.
+        """
         if self.n_free == 0:
             return np.zeros(0)
+        self._check_inertia(omega)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             K = self.stiffness(omega)
         if not np.isfinite(K).all():
@@ -118,17 +145,40 @@ class ExactFrame:
         """Wittrick-Williams ``J(omega) = J0(omega) + s{K(omega)}``: frequencies below omega.
 
         At a pole of K (a clamped-member frequency, where ``K`` is not finite) both terms are
-        taken at the next representable omega above it.
+        taken at the next representable omega above it; if K is still not finite
+        :data:`POLE_STEPS` floats further, it overflows there and
+        :class:`~flexarm.references.errors.ReferenceSolverError` is raised.
         """
         if omega <= 0.0:
             return 0
-        while True:
+        trial = omega
+        for _ in range(POLE_STEPS):
             try:
-                negative = int((self.eigenvalues(omega) < 0.0).sum())
+                negative = int((self.eigenvalues(trial) < 0.0).sum())
             except FloatingPointError:
-                omega = np.nextafter(omega, np.inf)
+                trial = np.nextafter(trial, np.inf)
                 continue
-            return self.clamped_count(omega) + negative
+            return self.clamped_count(trial) + negative
+        raise ReferenceSolverError(
+            f"the exact dynamic stiffness K(omega) is not finite near omega = {omega:.6g} "
+            "rad/s (floating-point overflow: the frame's properties span too many orders of "
+            "magnitude for the exact solver); use method 'cholesky'"
+        )
+
+    def _check_inertia(self, omega: float) -> None:
+        """Refuse an omega at which ``omega^2`` or ``omega^2 m`` of a point mass overflows."""
+        with np.errstate(over="ignore"):
+            inertia = omega**2 * np.append(self.mass, 1.0)
+        if np.isfinite(inertia).all():
+            return
+        members = float(np.sum(self.rho * self.area * self.length))
+        heavy = float(self.mass.max(initial=0.0))
+        raise ReferenceSolverError(
+            f"omega^2 m overflows at omega = {omega:.3g} rad/s: the largest point mass or "
+            f"inertia ({heavy:.3g}) is {heavy / members:.3g} times the members' mass "
+            f"({members:.4g} kg): the problem is too ill-conditioned for the exact solver "
+            "(and for the FEM); reduce the point masses"
+        )
 
     def start_omega(self) -> float:
         """A first trial omega: a fraction of the lowest clamped-clamped bending frequency of
@@ -214,12 +264,10 @@ def exact_frame(mesh: Mesh, split=SPLIT, element: str = "euler-bernoulli") -> Ex
     if element == "timoshenko":
         G = shear_modulus(mesh.E[first], mesh.poisson[first])
         props["shear"] = each(mesh.kappa[first] * G * mesh.area[first])
-    unscaled = ExactFrame(**props, scale=np.ones(len(mass)))
-    diag = np.diag(unscaled.stiffness(0.0))
+    diag = np.diag(ExactFrame(**props, static=np.zeros(len(mass))).assembled(0.0))
     if ((diag <= 0.0) & (mass <= 0.0)).any():
         raise ValueError("a free DOF has neither stiffness nor mass: the frame is degenerate")
-    scale = np.where(diag > 0.0, 1.0 / np.sqrt(np.where(diag > 0.0, diag, 1.0)), 1.0)
-    return ExactFrame(**props, scale=scale, n_rigid=rigid_body_count(mesh))
+    return ExactFrame(**props, static=np.where(diag > 0.0, diag, 0.0), n_rigid=rigid_body_count(mesh))
 
 
 def _cuts(split) -> np.ndarray:

@@ -37,6 +37,7 @@ from .. import _validate as check
 from ..elements import ELEMENTS
 from ..mesh import Mesh, mesh_model
 from ..model import Manipulator
+from .errors import ReferenceSolverError
 from .frame_stiffness import SPLIT, exact_frame, pole_distance, timoshenko_pieces
 
 #: Relative tolerance of the converged frequencies. The problem itself is conditioned to about
@@ -50,6 +51,34 @@ SPLIT_FRACTIONS = (SPLIT, (1.0 / np.pi,), (np.sqrt(5.0) - 2.0,))
 #: A root whose lambda (or mu) lies within this relative distance of a piece's
 #: clamped-clamped value is re-solved with the next cut.
 NEAR_POLE = 1e-4
+#: Iteration cap of each root search: bisection steps on J per frequency (halving a bracket
+#: through the whole range of floats, 2^-1074 to 2^1024, takes 2098), of the doubling that
+#: brackets the highest frequency, and of Brent's method.
+MAX_BISECTIONS = 2200
+MAX_BRENT = 200
+#: Bound on the work of one :func:`natural_frequencies`: the sum over the evaluations of
+#: K(omega) of ``n^3`` (n its DOF, the cost of one dense eigenvalue count); about 30 s. The
+#: paper's robot needs 5e4 for 6 modes, 200 Timoshenko modes (fine pieces) 8e10.
+MAX_WORK = 3e11
+#: :func:`exact_count_check` counts at ``omega (1 -+ COUNT_CHECK_RTOL)``.
+COUNT_CHECK_RTOL = 1e-9
+
+
+class _Budget:
+    """Counts the work of a root search and raises once it exceeds :data:`MAX_WORK`."""
+
+    def __init__(self, n_modes: int):
+        self.n_modes, self.work, self.evaluations = n_modes, 0.0, 0
+
+    def spend(self, frame, k: int) -> None:
+        self.evaluations += 1
+        self.work += float(frame.n_free) ** 3
+        if self.work > MAX_WORK:
+            raise ReferenceSolverError(
+                f"the exact solver exceeded its work bound ({MAX_WORK:.0e}, "
+                f"{self.evaluations} evaluations of K(omega) with up to {frame.n_free} DOF) "
+                f"at mode {k} of {self.n_modes}: ask for fewer modes, or use method 'cholesky'"
+            )
 
 
 def natural_frequencies(frame, n_modes: int, rtol: float = RTOL) -> np.ndarray:
@@ -59,35 +88,47 @@ def natural_frequencies(frame, n_modes: int, rtol: float = RTOL) -> np.ndarray:
     ``omega -> ExactFrame`` giving a frame valid up to omega (the Timoshenko pieces).
     Rigid-body modes (``frame.n_rigid``) are returned as 0; every other frequency is bracketed
     by bisection on the Wittrick-Williams count J and converged with Brent's method to
-    ``rtol``.
+    ``rtol``. Every search is capped (:data:`MAX_BISECTIONS`, :data:`MAX_BRENT`) and the
+    whole bounded (:data:`MAX_WORK`); exceeding a bound, or an overflow in K(omega), raises
+    :class:`~flexarm.references.errors.ReferenceSolverError`.
     """
     frame_at = frame if callable(frame) else (lambda omega: frame)
     n_rigid = min(frame_at(0.0).n_rigid, n_modes)
     samples = {0.0: n_rigid}  # omega -> J(omega); J(0+) = number of rigid-body modes
+    budget = _Budget(n_modes)
 
-    def J(w):
+    def J(w, k):
         if w not in samples:
-            samples[w] = frame_at(w).count(w)
+            f = frame_at(w)
+            budget.spend(f, k)
+            samples[w] = f.count(w)
         return samples[w]
 
     hi = frame_at(0.0).start_omega()
-    while J(hi) < n_modes:
+    for _ in range(MAX_BISECTIONS):
+        if J(hi, n_modes) >= n_modes:
+            break
         hi *= 2.0
+    else:
+        raise ReferenceSolverError(
+            f"the exact solver found only {J(hi, n_modes)} natural frequencies below "
+            f"{hi:.3g} rad/s, fewer than the {n_modes} requested; use method 'cholesky'"
+        )
     omega = np.zeros(n_modes)
     for k in range(n_rigid + 1, n_modes + 1):
-        omega[k - 1] = _converge(frame_at, k, J, samples, rtol)
+        omega[k - 1] = _converge(frame_at, k, J, samples, rtol, budget)
     counts = [samples[w] for w in sorted(samples)]
     if np.any(np.diff(counts) < 0):  # J must not decrease: round-off beat a sign count
-        raise FloatingPointError(
-            "the Wittrick-Williams count is not monotone in omega here (round-off near a pole "
-            "of K); try another exact_frame(mesh, split=...)"
+        raise ReferenceSolverError(
+            "the Wittrick-Williams count is not monotone in omega here (round-off near a "
+            "pole of K): the exact solver cannot resolve this frame; use method 'cholesky'"
         )
     return omega
 
 
-def _converge(frame_at, k, J, samples, rtol):
+def _converge(frame_at, k, J, samples, rtol, budget):
     """The k-th frequency (1-based): bisection on J, then Brent's method where it is safe."""
-    while True:
+    for _ in range(MAX_BISECTIONS):
         lo = max(w for w, j in samples.items() if j < k)
         hi = min(w for w, j in samples.items() if j >= k)
         if hi - lo <= rtol * hi:
@@ -97,26 +138,48 @@ def _converge(frame_at, k, J, samples, rtol):
             j0 = frame.clamped_count(lo)
             m = k - j0  # the m-th eigenvalue of K(omega) crosses zero at omega_k
             if j0 == frame.clamped_count(hi) and 1 <= m <= frame.n_free:
-                root = _brent(frame, m, lo, hi, rtol)
+                root = _brent(frame, m, lo, hi, rtol, lambda: budget.spend(frame, k))
                 if root is not None:
                     return root
-        J(0.5 * (lo + hi))
+        mid = 0.5 * (lo + hi)
+        if not lo < mid < hi:  # the bracket is two adjacent floats
+            return mid
+        J(mid, k)
+    raise ReferenceSolverError(
+        f"the exact solver's root search for mode {k} did not converge in {MAX_BISECTIONS} "
+        f"bisection steps (bracket [{lo:.6g}, {hi:.6g}] rad/s); use method 'cholesky'"
+    )
 
 
-def _brent(frame, m, lo, hi, rtol):
-    """Root of the m-th eigenvalue of K(omega) in (lo, hi), or None if it has no sign change.
+def _brent(frame, m, lo, hi, rtol, spend=lambda: None):
+    """Root of the m-th eigenvalue of K(omega) in (lo, hi), or None if it has no sign change
+    or Brent's method does not converge in :data:`MAX_BRENT` steps (bisection goes on).
 
     Between poles the eigenvalues of K(omega) decrease with omega (dK/d omega^2 is minus a
     kinetic-energy matrix), so the sign change in the bracket is the k-th frequency.
     """
 
     def f(w):
+        spend()
         return frame.eigenvalues(w)[m - 1]
 
-    f_lo, f_hi = f(lo), f(hi)
-    if not (f_lo > 0.0 > f_hi):
+    try:
+        f_lo, f_hi = f(lo), f(hi)
+        if not (f_lo > 0.0 > f_hi):
+            return None
+        root, info = brentq(
+            f,
+            lo,
+            hi,
+            xtol=rtol * lo,
+            rtol=max(rtol, 4 * np.finfo(float).eps),
+            maxiter=MAX_BRENT,
+            full_output=True,
+            disp=False,
+        )
+    except FloatingPointError:  # Brent's step landed on a pole: bisection goes on
         return None
-    return brentq(f, lo, hi, xtol=rtol * lo, rtol=max(rtol, 4 * np.finfo(float).eps), maxiter=200)
+    return root if info.converged else None
 
 
 def exact_frequencies(
@@ -147,10 +210,57 @@ def exact_frequencies(
         todo &= np.array([pole_distance(frame, x) < NEAR_POLE for x in w])
         if not todo.any():
             return omega
-    raise FloatingPointError(
-        f"modes {np.flatnonzero(todo) + 1} lie within {NEAR_POLE} of a pole of the dynamic "
-        "stiffness for every cut in SPLIT_FRACTIONS: their values may be inaccurate"
+    raise ReferenceSolverError(
+        f"modes {(np.flatnonzero(todo) + 1).tolist()} lie within {NEAR_POLE} of a pole of the "
+        "dynamic stiffness for every cut in SPLIT_FRACTIONS: their values may be inaccurate; "
+        "use method 'cholesky'"
     )
+
+
+def exact_count_check(mesh: Mesh, omega, element: str = "euler-bernoulli") -> np.ndarray:
+    """For each computed exact omega (ascending, rigid zeros included): 0.0 if the
+    Wittrick-Williams count brackets it, else 1.0.
+
+    The frequency of index k (0-based) must have at most k frequencies below
+    ``omega_k (1 - COUNT_CHECK_RTOL)`` and at least k + 1 below ``omega_k (1 +
+    COUNT_CHECK_RTOL)``; a zero must be one of the rigid-body modes (k below the count at half
+    the lowest positive omega). J is counted independently of the root search, on the cut of
+    :data:`SPLIT_FRACTIONS` farthest from a pole of K.
+
+    >>> mesh = mesh_model(paper_manipulator(), nodes=9)
+    >>> w = exact_frequencies(mesh, 3)
+    >>> exact_count_check(mesh, w).tolist(), exact_count_check(mesh, w * 1.001).tolist()
+    ([0.0, 0.0, 0.0], [1.0, 1.0, 1.0])
+    """
+    check.choice("element", element, ELEMENTS)
+    omega = np.asarray(omega, dtype=float).ravel()
+    if element == "timoshenko":
+        pieces = timoshenko_pieces(mesh)
+
+        def J(w):
+            return pieces(w).count(w)
+    else:
+        frames = [exact_frame(mesh, split) for split in SPLIT_FRACTIONS]
+
+        def J(w):
+            return max(frames, key=lambda f: pole_distance(f, w)).count(w)
+
+    positive = omega[omega > 0.0]
+    if positive.size:  # below every computed frequency, where -omega^2 M beats round-off
+        probe = 0.5 * positive.min()
+    else:
+        probe = 1e-3 * exact_frame(mesh, 1).start_omega()
+    bad = np.zeros(len(omega))
+    for k, w in enumerate(omega):
+        if not np.isfinite(w) or w < 0.0:
+            bad[k] = 1.0
+        elif w == 0.0:
+            bad[k] = float(not k < J(probe))
+        else:
+            below = J(w * (1.0 - COUNT_CHECK_RTOL))
+            above = J(w * (1.0 + COUNT_CHECK_RTOL))
+            bad[k] = float(not (below <= k < above))
+    return bad
 
 
 def eigenvalue_count(model, omega: float, element: str = "euler-bernoulli") -> int:
