@@ -25,6 +25,7 @@ from .mesh import (
     massless_free_dofs,
     mesh_model,
     rigid_body_count,
+    rigid_body_modes,
 )
 from .references import calculix, exact, opensees
 from .results import (
@@ -34,6 +35,7 @@ from .results import (
     ModalResult,
     RawEigen,
     SolverCheckError,
+    energy_omega_squared,
     finalize,
 )
 
@@ -78,7 +80,7 @@ def _fem(solver: str):
         K, M = apply_boundary_conditions(K_full, M_full, mesh)
         alpha = _shift_for(solver, K, M, shift, mesh)
         try:
-            w2, q = _solve_fem(solver, K, M, n_modes, alpha, mesh)
+            w2, q = _solve_fem(solver, K, M, n_modes, alpha, mesh, element)
         except eigen.SingularStiffnessError:
             if rigid_body_count(mesh):
                 raise
@@ -90,14 +92,30 @@ def _fem(solver: str):
     return solve
 
 
-def _solve_fem(solver: str, K, M, n_modes: int, alpha: float, mesh: Mesh):
+def _solve_fem(solver: str, K, M, n_modes: int, alpha: float, mesh: Mesh, element: str):
     if solver == "cholesky":
         return eigen.solve_cholesky_reduction(K, M, n_modes, alpha)
     if solver == "eigh":
         return eigen.solve_eigh(K, M, n_modes)
-    # ask for the rigid-body modes on top: a missed zero then shows in finalize
-    k = min(n_modes + rigid_body_count(mesh), K.shape[0])
-    return eigen.solve_sparse(K, M, k, alpha)
+    # the rigid-body motions are deflated: Lanczos gets the elastic modes only, and the
+    # rigid ones are the geometric basis with their element-energy Rayleigh quotients
+    R = rigid_body_modes(mesh)
+    n_rigid = R.shape[1]
+    w2, q = eigen.solve_sparse(K, M, max(n_modes - n_rigid, 1), alpha, R[mesh.free_dofs])
+    if not n_rigid:
+        return w2, q
+    rigid = _m_orthonormal(R[mesh.free_dofs], M)
+    full = np.zeros((mesh.n_dof, n_rigid))
+    full[mesh.free_dofs] = rigid
+    _, M_full = global_matrices(mesh, element)
+    w2_rigid = energy_omega_squared(mesh, element, full, M_full)
+    return np.concatenate([w2_rigid, w2]), np.hstack([rigid, q])
+
+
+def _m_orthonormal(R: np.ndarray, M) -> np.ndarray:
+    """An M-orthonormal basis of the columns of R (Cholesky of R^T M R)."""
+    C = np.linalg.cholesky(R.T @ (M @ R))
+    return np.linalg.solve(C, R.T).T
 
 
 def _precision_message(mesh: Mesh) -> str:

@@ -124,17 +124,28 @@ def solve_eigh(K, M, n_modes: int):
     return w2, modes
 
 
-def solve_sparse(K, M, n_modes: int, shift: float = 0.0):
+def solve_sparse(K, M, n_modes: int, shift: float = 0.0, rigid: np.ndarray | None = None):
     """Shift-invert Lanczos about ``sigma = -shift`` (``scipy.sparse.linalg.eigsh``).
 
     The operator is ``(K + shift M)^-1 M``: with no shift, the paper's inverse formulation of
-    Eq. 17; with a shift, Eq. 24.
+    Eq. 17; with a shift, Eq. 24. ``rigid`` (n, r), a basis of the null space of K (the
+    rigid-body motions the supports leave), is deflated: the operator becomes
+    ``Q (K + shift M)^-1 Q^T M`` with ``Q = I - R (R^T M R)^-1 R^T M``, which maps the rigid
+    motions to 0 and keeps the elastic modes, so Lanczos, which finds one vector per
+    eigenspace of a repeated eigenvalue, no longer has to resolve the r-fold zero. Only the
+    ``n_modes`` elastic eigenpairs are then returned.
     """
     K, M = sp.csc_matrix(K), sp.csc_matrix(M)
     n = K.shape[0]
-    if n_modes >= n - 1:  # ARPACK needs k < n - 1: small problems go dense
-        return solve_cholesky_reduction(K, M, n_modes, shift)
+    r = 0 if rigid is None else rigid.shape[1]
+    if n_modes >= n - 1 - r:  # ARPACK needs k < n - 1: small problems go dense
+        w2, q = solve_cholesky_reduction(K, M, min(n_modes + r, n), shift)
+        return w2[r:], q[:, r:]
     v0 = np.ones(n)  # a fixed start vector keeps the result deterministic
+    opinv = None
+    if rigid is not None and r:
+        opinv = _deflated_inverse(K + shift * M, M, rigid)
+        v0 = opinv.project(v0)
     try:
         w2, modes = spla.eigsh(
             K,
@@ -145,6 +156,7 @@ def solve_sparse(K, M, n_modes: int, shift: float = 0.0):
             v0=v0,
             tol=SPARSE_TOL,
             maxiter=SPARSE_MAXITER,
+            OPinv=opinv,
         )
     except spla.ArpackNoConvergence as exc:
         raise np.linalg.LinAlgError(
@@ -156,6 +168,26 @@ def solve_sparse(K, M, n_modes: int, shift: float = 0.0):
     w2, modes = w2[order], modes[:, order]
     norms = np.sqrt(np.einsum("ij,ij->j", modes, M @ modes))
     return w2, modes / norms
+
+
+class _deflated_inverse(spla.LinearOperator):
+    """``Q A^-1 Q^T`` with ``Q = I - R (R^T M R)^-1 R^T M`` (see :func:`solve_sparse`)."""
+
+    def __init__(self, A, M, R: np.ndarray):
+        n = A.shape[0]
+        super().__init__(dtype=float, shape=(n, n))
+        self.lu = spla.splu(sp.csc_matrix(A))
+        self.R, self.MR = R, M @ R
+        self.C = np.linalg.inv(R.T @ self.MR)
+
+    def project(self, x: np.ndarray) -> np.ndarray:
+        """``Q x``: remove the M-projection on the rigid motions."""
+        return x - self.R @ (self.C @ (self.MR.T @ x))
+
+    def _matvec(self, x):
+        x = np.asarray(x, dtype=float).ravel()
+        y = x - self.MR @ (self.C @ (self.R.T @ x))  # Q^T x
+        return self.project(self.lu.solve(y))
 
 
 SINGULAR_MESSAGE = (

@@ -115,21 +115,30 @@ def test_finalize_sorts_and_normalises_signs_for_any_order():
     np.testing.assert_array_equal(a.modes[:, 3:], b.modes[:, 3:])
 
 
-@pytest.mark.parametrize("elements_per_arm", [200, 400])
-def test_sparse_on_a_free_base_never_drops_the_first_elastic_mode(elements_per_arm):
-    """The reproducer of the reliability issue: at 200 and 400 elements per arm ARPACK returns
-    2 of the 3 zeros. flexarm either gives the right 244.87 rad/s or refuses, naming a method
-    that works; never 684.26 as omega4."""
+@pytest.mark.parametrize("elements_per_arm", [200, 250, 300, 400])
+def test_sparse_on_a_free_base_finds_the_first_elastic_mode(elements_per_arm):
+    """The reproducer of the reliability issue: at 200 and 400 elements per arm ARPACK returned
+    2 of the 3 zeros and 684.26 rad/s became omega4. Lanczos finds one vector per eigenspace;
+    with the rigid motions deflated it no longer has to resolve the triple zero."""
     robot = fa.paper_manipulator(base="free")
-    try:
-        r = fa.modal(robot, elements_per_arm=elements_per_arm, method="sparse", n_modes=6)
-    except SolverCheckError as exc:
-        assert "use method 'cholesky'" in str(exc)
-    else:
-        assert r.omega[3] == pytest.approx(244.87, rel=1e-4)
+    r = fa.modal(robot, elements_per_arm=elements_per_arm, method="sparse", n_modes=6)
     ok = fa.modal(robot, elements_per_arm=elements_per_arm, n_modes=6)
-    assert ok.omega[:3].tolist() == [0.0, 0.0, 0.0]
-    assert ok.omega[3] == pytest.approx(244.87, rel=1e-4)
+    assert r.omega[:3].tolist() == ok.omega[:3].tolist() == [0.0, 0.0, 0.0]
+    assert r.omega[3] == pytest.approx(244.87, rel=1e-4)
+    np.testing.assert_allclose(r.omega[3:], ok.omega[3:], rtol=1e-6)  # ACCURACY_RTOL
+
+
+def test_deflated_lanczos_keeps_frames_with_a_loose_piece():
+    """A cantilever with a point mass on an unconnected node: 3 more rigid modes (the loose
+    node's), which the old sparse path also lost."""
+    frame = fa.Frame()
+    a, b, lone = frame.add_node(0, 0), frame.add_node(2, 0), frame.add_node(5, 5)
+    frame.add_member(a, b, E=71e9, rho=2710, area=0.0012, inertia=9e-8, elements=200)
+    frame.support(a)
+    frame.add_mass(lone, 1.0, 0.1)
+    r = fa.modal(frame, n_modes=5, method="sparse")
+    assert r.n_rigid == 3 and r.omega[:3].tolist() == [0.0, 0.0, 0.0]
+    assert r.omega[3] == pytest.approx(38.96, rel=1e-3)  # the 2 m cantilever
 
 
 @pytest.mark.parametrize("method", ["cholesky", "eigh", "sparse", "exact"])
