@@ -71,7 +71,9 @@ def read_config_text(path: str | os.PathLike) -> str:
     try:
         fspath = os.fspath(path)
     except TypeError:
-        raise ConfigError(f"config path must be a str or a path, got {check.shown(path)}") from None
+        raise ConfigError(
+            f"config path must be a str or a path, got {check.shown(path)}"
+        ) from None
     if isinstance(fspath, bytes):
         fspath = os.fsdecode(fspath)
     if fspath == "":
@@ -84,6 +86,8 @@ def read_config_text(path: str | os.PathLike) -> str:
         with os.fdopen(fd, "rb") as fh:
             _check_regular(os.fstat(fh.fileno()), name)
             raw = fh.read(MAX_CONFIG_BYTES + 1)
+    except ConfigError:
+        raise
     except FileNotFoundError:
         raise ConfigError(f"{name}: no such file") from None
     except (OSError, ValueError) as exc:  # ValueError: a NUL byte in the path
@@ -143,7 +147,8 @@ def manipulator_from_dict(data: Any) -> tuple[Manipulator, int | None]:
             raise ValueError(f"missing field '{key}'")
     if not isinstance(data["arms"], list) or not data["arms"]:
         raise ValueError(
-            f"field 'arms' must be a non-empty list of arm objects, got {check.shown(data['arms'])}"
+            "field 'arms' must be a non-empty list of arm objects, "
+            f"got {check.shown(data['arms'])}"
         )
     arms = tuple(_arm(k, a) for k, a in enumerate(data["arms"]))
     angles = data["joint_angles_deg"]
@@ -178,7 +183,8 @@ def _check_regular(st: os.stat_result, name: str) -> None:
     if stat.S_ISREG(st.st_mode):
         if st.st_size > MAX_CONFIG_BYTES:
             raise ConfigError(
-                f"{name}: {st.st_size} bytes, larger than {MAX_CONFIG_BYTES}; a robot file is small"
+                f"{name}: {st.st_size} bytes, larger than {MAX_CONFIG_BYTES}; "
+                "a robot file is small"
             )
         return
     kind = next((k for test, k in _KINDS if test(st.st_mode)), "not a file")
@@ -193,8 +199,10 @@ def _no_repeats(pairs: list[tuple[str, Any]]) -> dict:
     out = dict(pairs)
     if len(out) != len(pairs):
         seen: set[str] = set()
-        twice = next(k for k, _ in pairs if k in seen or seen.add(k))
-        raise ValueError(f"field {check.shown(twice)} given twice")
+        for key, _ in pairs:
+            if key in seen:
+                raise ValueError(f"field {check.shown(key)} given twice")
+            seen.add(key)
     return out
 
 

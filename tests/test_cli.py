@@ -1,7 +1,9 @@
 """The CLI: output formats, Table I default, ``--config`` in every model-building subcommand,
 and a one-line error for every bad input."""
 
+import importlib.util
 import json
+import os
 import subprocess
 import sys
 
@@ -196,3 +198,129 @@ def test_python_dash_m_simulate_with_the_modal_robot_json(tmp_path):
     assert outputs[0]["n_nodes"] == 21  # the file's elements_per_arm
     # the same clamped robot turned to theta1 = 0: the same omega1 up to the 9-node mesh error
     assert outputs[1]["omega1_rad_s"] == pytest.approx(outputs[0]["omega_rad_s"][0], rel=1e-3)
+
+
+# ------------------------------------------------------------- the one handler of main()
+def test_opensees_json_on_stdout_is_strict_json():
+    """OpenSees prints to the console (and "Process 0 Terminating" at exit): stdout stays the
+    JSON document alone."""
+    if importlib.util.find_spec("openseespy") is None:  # not imported here: it prints at exit
+        pytest.skip("openseespy is not installed")
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "flexarm",
+            "modal",
+            "--method",
+            "opensees",
+            "--nodes",
+            "9",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    if proc.returncode == 2 and "openseespy" in proc.stderr:  # installed, not importable
+        pytest.skip(proc.stderr)
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    assert data["method"] == "opensees" and round(data["omega_rad_s"][0], 1) == 39.3
+
+
+def chatty(monkeypatch):
+    """modal() as LAPACK's error handler makes it: a message written to file descriptor 1."""
+    import flexarm.cli.modal as command
+
+    real = command.modal
+
+    def modal(*args, **kwargs):
+        os.write(1, b" ** On entry to DLASCL parameter number  4 had an illegal value\n")
+        print("Python-level chatter")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(command, "modal", modal)
+
+
+def test_third_party_chatter_never_reaches_stdout(monkeypatch, capfd):
+    chatty(monkeypatch)
+    assert main(["modal", "--nodes", "9", "--json"]) == 0
+    out, err = capfd.readouterr()
+    assert json.loads(out)["n_nodes"] == 9 and "DLASCL" not in out + err
+    assert main(["modal", "--nodes", "9", "--debug"]) == 0  # --debug shows it, on stderr
+    out, err = capfd.readouterr()
+    assert out.startswith("flexarm modal: 9 nodes") and "DLASCL" not in out
+    assert "DLASCL" in err and "Python-level chatter" in err
+
+
+def failing(monkeypatch, exc):
+    import flexarm.cli.modal as command
+
+    def modal(*args, **kwargs):
+        raise exc
+
+    monkeypatch.setattr(command, "modal", modal)
+
+
+def test_an_internal_error_is_one_line_with_exit_1(monkeypatch, capsys):
+    failing(monkeypatch, ZeroDivisionError("float division by zero\nin the solver"))
+    code, out, err = run(capsys, "modal")
+    assert code == 1 and out == ""
+    assert err == (
+        "flexarm: internal error: ZeroDivisionError: float division by zero | in the solver "
+        "(please report; --debug shows the traceback)\n"
+    )
+    with pytest.raises(ZeroDivisionError):
+        main(["--debug", "modal"])
+    with pytest.raises(ZeroDivisionError):
+        main(["modal", "--debug"])
+
+
+def test_ctrl_c_exits_130_quietly(monkeypatch, capsys):
+    failing(monkeypatch, KeyboardInterrupt())
+    assert run(capsys, "modal") == (130, "", "")
+
+
+def test_an_expected_error_is_one_bounded_line(monkeypatch, capsys):
+    failing(monkeypatch, ValueError("x" * 10_000 + "\nsecond line"))
+    code, out, err = run(capsys, "modal")
+    assert code == 2 and out == "" and err.count("\n") == 1 and len(err) < 400
+
+
+def test_a_non_finite_result_is_an_error_not_nan_text(monkeypatch, capsys):
+    """``--json`` never prints NaN or Infinity (``allow_nan=False``), nor does the table."""
+    import flexarm.cli.modal as command
+
+    real = command.result_json
+    monkeypatch.setattr(
+        command, "result_json", lambda r: {**real(r), "omega_rad_s": [float("inf")]}
+    )
+    for extra in (["--json"], []):
+        code, out, err = run(capsys, "modal", "--nodes", "9", *extra)
+        assert code == 2 and out == ""
+        assert "flexarm: error: the result is not finite (omega_rad_s[0] = inf)" in err
+
+
+def test_bench_json_is_strict_a_failed_measurement_is_null(monkeypatch, capsys, tmp_path):
+    import flexarm.cli.bench as command
+
+    monkeypatch.setattr(command, "run_benchmark", lambda mode, progress: {"omega1": float("nan")})
+    path = tmp_path / "bench.json"
+    code, out, _ = run(capsys, "bench", "--quick", "--json", "--output", str(path))
+    assert code == 0 and json.loads(out) == {"omega1": None} == json.loads(path.read_text())
+
+
+def test_config_limits(tmp_path):
+    """Refused before parsing: over MAX_CONFIG_BYTES; parsed: 32 levels accepted, 33 not."""
+    from flexarm.config import MAX_CONFIG_BYTES, ConfigError, nesting_depth, parse_config
+
+    assert nesting_depth(parse_config("[" * 32 + "]" * 32)) == 32
+    with pytest.raises(ConfigError, match="nested too deep"):
+        parse_config("[" * 33 + "]" * 33)
+    path = tmp_path / "robot.json"
+    path.write_text(json.dumps(ROBOT) + " " * MAX_CONFIG_BYTES)
+    with pytest.raises(ConfigError, match="larger than"):
+        load_config(path)
+    path.write_text(json.dumps(ROBOT))
+    assert load_config(str(path))[0] == load_config(path)[0]

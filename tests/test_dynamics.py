@@ -48,12 +48,15 @@ def test_very_slow_turn_reproduces_the_static_gravity_deflection(tip_mass):
     robot = fa.paper_manipulator(joint_angles_deg=(0.0, -30.0), tip_mass=tip_mass)
     arm9 = dyn.RotatingArm(robot, nodes=9)
     T, n = 1e5, 7200
-    # dt = 14 s is far above the periods, which the exact integration allows, but the load is
-    # linear between samples: keep w dt away from multiples of 2 pi, where the interpolation
-    # error would alias onto a mode (1e-6 errors appear with n = 720 and a payload)
+    # dt = 14 s is far above the periods, which the exact integration allows (check_dt=False
+    # lifts the T1/8 rule, which is for peaks read off the samples), but the load is linear
+    # between samples: keep w dt away from multiples of 2 pi, where the interpolation error
+    # would alias onto a mode (1e-6 errors appear with n = 720 and a payload)
     phase = np.mod(arm9.omega[:3] * T / n, 2 * np.pi)
     assert np.all(np.minimum(phase, 2 * np.pi - phase) > 0.5)
-    r = arm9.simulate(dyn.command_for("turn", T), dt=T / n, settle=0.0)
+    with pytest.raises(ValueError, match="dt must be at most T1/8"):
+        arm9.simulate(dyn.command_for("turn", T), dt=T / n, settle=0.0)
+    r = arm9.simulate(dyn.command_for("turn", T), dt=T / n, settle=0.0, check_dt=False)
     q = r.displacements("fixed")
     for i in range(0, len(r.t), 450):  # 17 instants of the turn, ends included
         theta1 = np.degrees(r.theta[i])
@@ -361,6 +364,30 @@ def test_a_wrong_design_frequency_loses_the_reduction(paper_arm):
 def test_bad_arguments_are_rejected_with_their_name(robot, kwargs, message):
     with pytest.raises(ValueError, match=message):
         dyn.simulate(robot, nodes=5, **kwargs)
+
+
+def test_a_step_above_an_eighth_of_the_first_period_is_refused():
+    """The issue's ``--time 1 --dt 0.5``: the three samples of the 1 s cycloidal move fall where
+    its acceleration is zero, so the arm would hardly move (0.27 mm residual for 2.90 mm).
+    dt = T1/8 is the largest step accepted, and it keeps the residual within 10 %."""
+    robot = fa.paper_manipulator(joint_angles_deg=(0, 0))
+    with pytest.raises(ValueError, match=r"dt must be at most T1/8 = 0.0201\d s"):
+        dyn.simulate(robot, move_time=1.0, nodes=9, dt=0.5)
+    fine = dyn.simulate(robot, move_time=1.0, nodes=9)
+    assert fine.residual_amplitude == pytest.approx(2.90e-3, rel=0.01)
+    coarse = dyn.simulate(robot, move_time=1.0, nodes=9, dt=fine.arm.max_dt())
+    assert coarse.residual_amplitude == pytest.approx(fine.residual_amplitude, rel=0.1)
+
+
+@pytest.mark.parametrize("method", ["cholesky", "sparse"])
+def test_every_eigen_method_gives_the_same_response(method):
+    """``method`` picks the eigen solver of the modes; the response does not depend on it."""
+    robot = fa.paper_manipulator(joint_angles_deg=(0, -30))
+    ref = dyn.simulate(robot, move_time=0.5, nodes=9, n_modes=6)
+    r = dyn.simulate(robot, move_time=0.5, nodes=9, n_modes=6, method=method)
+    assert r.arm.modal.method == method
+    np.testing.assert_allclose(r.arm.omega, ref.arm.omega, rtol=1e-9)  # solver round-off
+    np.testing.assert_allclose(r.error, ref.error, rtol=0, atol=1e-8 * np.abs(ref.error).max())
 
 
 # ------------------------------------------- single-mode closed forms on the robot itself

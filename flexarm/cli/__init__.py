@@ -28,6 +28,7 @@ import sys
 import numpy as np
 
 from ..eigen import SingularStiffnessError
+from ..references.errors import ReferenceSolverError
 from ..results import SolverCheckError
 from . import bench, modal, simulate
 from .options import CLIError
@@ -36,8 +37,10 @@ from .output import NonFiniteResult, one_line, quiet_stdout
 SUBCOMMANDS = (modal, simulate, bench)
 #: Exceptions that are the user's input or environment, reported as ``flexarm: error:``
 #: with exit status 2 (ConfigError is a ValueError; SolverCheckError and
-#: SingularStiffnessError are LinAlgErrors; OSError: a file that cannot be read or written,
-#: a missing executable; ImportError: a missing optional dependency, with its install hint).
+#: SingularStiffnessError are LinAlgErrors; MemoryError: the memory guard of
+#: :func:`flexarm.modal`, which refuses before allocating; ReferenceSolverError: a reference
+#: solver that cannot answer this input; OSError: a file that cannot be read or written, a
+#: missing executable; ImportError: a missing optional dependency, with its install hint).
 EXPECTED: tuple[type[BaseException], ...] = (
     CLIError,
     ValueError,
@@ -46,6 +49,8 @@ EXPECTED: tuple[type[BaseException], ...] = (
     SingularStiffnessError,
     np.linalg.LinAlgError,
     NonFiniteResult,
+    MemoryError,
+    ReferenceSolverError,
     OSError,
     ImportError,
 )

@@ -64,13 +64,20 @@ def robot_from_args(
         if k >= robot.n_arms:
             raise CLIError(f"--theta{k + 1} given, but the robot has {robot.n_arms} arm(s)")
         angles[k] = value
-    changes: dict = {"joint_angles_deg": tuple(angles)}
+        robot = _replace(robot, f"--theta{k + 1}", joint_angles_deg=tuple(angles))
     if args.base is not None:
-        changes["base"] = args.base
+        robot = _replace(robot, "--base", base=args.base)
     if args.tip_mass is not None:
-        changes["tip_mass"] = args.tip_mass
-    robot = dataclasses.replace(robot, **changes)  # validates again
+        robot = _replace(robot, "--tip-mass", tip_mass=args.tip_mass)
     n = args.elements_per_arm
     if n is None and args.nodes is None:
         n = n_config
     return robot, robot.elements_per_arm(n, args.nodes)
+
+
+def _replace(robot: Manipulator, option: str, **change) -> Manipulator:
+    """``robot`` with ``change`` (validated again by Manipulator); a refusal names ``option``."""
+    try:
+        return dataclasses.replace(robot, **change)
+    except ValueError as exc:
+        raise CLIError(f"{option}: {exc}") from None

@@ -34,9 +34,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validate as check
-from ..analysis import modal
+from ..analysis import MESH_BYTES_PER_ELEMENT, guard_memory, modal
 from ..assembly import apply_boundary_conditions, rigid_translation
-from ..mesh import Mesh, mesh_model
+from ..mesh import Mesh, element_count, mesh_model
 from ..model import Manipulator
 from ..shapes import tip_node
 from .commands import Command, Cycloidal, ShapedCommand, command_for, shape
@@ -139,6 +139,8 @@ class RotatingArm:
         n = self.body.elements_per_arm(elements_per_arm, nodes)
         self.zeta = damping_ratio(damping)
         self.g = check.finite("g", g, "m/s^2")
+        n_elements = element_count(self.body, n)
+        guard_memory("meshing", MESH_BYTES_PER_ELEMENT * n_elements, n_elements)  # as modal()
         n_free = len(mesh_model(self.body, n).free_dofs)
         k = n_free if n_modes is None else check.n_modes(n_modes, n_free)
         result = modal(self.body, elements_per_arm=n, n_modes=k, method=method, element=element)

@@ -1,0 +1,438 @@
+"""Bad input, table-driven, through the CLI and the API: each case ends in one clean line.
+
+* CLI (``flexarm.cli.main`` in process): exit status 2, nothing on stdout, exactly one line on
+  stderr, ``flexarm: error: ...``, naming the option or field.
+* API: a ValueError or TypeError whose message is one line of at most :data:`MAX_CHARS`
+  characters and names the parameter.
+
+The reproducers of issue 10 about input are here: huge integers, strings, bools, NaN and
+infinities where numbers are meant, 1e17 deg joint angles, 4-million-entry angle lists (the
+message stays short), ``--config ""``, a FIFO, a directory or a device as ``--config``, JSON
+nested 100 000 deep, ``--design-omega`` without a shaper, ``simulate --time 1e-321`` /
+``--time 5e-324`` / ``--dt 5e-324`` and ``--dt`` coarser than T1/8 (``--time 1 --dt 0.5``
+gave a 0.27 mm residual for 2.90 mm). Memory and solver-accuracy cases are in other files.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+import flexarm as fa
+from flexarm.cli import main
+from flexarm.config import MAX_CONFIG_BYTES, manipulator_from_dict, parse_config
+
+#: Longest API message accepted (characters).
+MAX_CHARS = 300
+BIG = 10**400  # no float holds it
+ARM = {"length": 1.0, "E": 71e9, "rho": 2710, "area": 0.0012, "inertia": 9e-8}
+ROBOT = {"arms": [ARM, ARM], "joint_angles_deg": [45, -15]}
+SIM = ["simulate", "--time", "1", "--nodes", "5"]
+
+
+def robot_with(**fields):
+    return json.dumps({**ROBOT, **fields})
+
+
+def arm_with(**fields):
+    return json.dumps({**ROBOT, "arms": [{**ARM, **fields}, ARM]})
+
+
+# ------------------------------------------------------------------------------------ CLI
+CLI = [
+    # the command line itself
+    ([], "required: command"),
+    (["wobble"], "invalid choice"),
+    (["modal", "--colour", "red"], "--colour"),
+    # mesh and modes of modal
+    (["modal", "--nodes", "x"], "--nodes"),
+    (["modal", "--nodes", "1e3"], "--nodes"),
+    (["modal", "--nodes", "0"], "nodes must be an integer >= 1"),
+    (["modal", "--nodes", "-9"], "nodes must be an integer >= 1"),
+    (["modal", "--nodes", "20"], "nodes must be of the form"),
+    (["modal", "--nodes", "9" * 5000], "--nodes"),  # > 4300 digits: not even an int
+    pytest.param(
+        ["modal", "--nodes", "1" + "0" * 399 + "1"],
+        "nodes",
+        marks=pytest.mark.xfail(
+            reason="flexarm/_memory.py: human() of a 400-digit size raises OverflowError (exit 1)"
+        ),
+    ),
+    (["modal", "--elements-per-arm", "0"], "elements_per_arm"),
+    (["modal", "--elements-per-arm", "1.5"], "--elements-per-arm"),
+    (["modal", "--nodes", "9", "--elements-per-arm", "4"], "not allowed with"),
+    (["modal", "--modes", "0"], "n_modes"),
+    (["modal", "--modes", "-1"], "n_modes"),
+    (["modal", "--modes", "three"], "--modes"),
+    (["modal", "--modes", "100", "--nodes", "9"], "n_modes must be at most"),
+    (["modal", "--method", "magic"], "method must be one of"),
+    (["modal", "--method", ""], "method must be one of"),
+    (["modal", "--element", "shell"], "element must be one of"),
+    # the robot on the command line: NaN, infinities, 1e17 deg, huge, strings
+    (["modal", "--theta1", "nan"], "--theta1: Manipulator.joint_angles_deg[0]"),
+    (["modal", "--theta1", "inf"], "--theta1"),
+    (["modal", "--theta1=-inf"], "--theta1"),
+    (["modal", "--theta2", "1e17"], "--theta2: Manipulator.joint_angles_deg[1]"),
+    (["modal", "--theta2", "3601"], "--theta2"),
+    (["modal", "--theta2", "1e400"], "--theta2"),
+    (["modal", "--theta1", "45deg"], "--theta1"),
+    (["modal", "--tip-mass", "-1"], "--tip-mass: Manipulator.tip_mass"),
+    (["modal", "--tip-mass", "nan"], "--tip-mass"),
+    (["modal", "--tip-mass", "inf"], "--tip-mass"),
+    (["modal", "--tip-mass", "1" + "0" * 400], "--tip-mass"),  # float() of it is inf
+    (["modal", "--tip-mass", "heavy"], "--tip-mass"),
+    (["modal", "--base", "hinge"], "--base: Manipulator.base must be one of"),
+    (["modal", "--base", ""], "--base"),
+    (["modal", "--base", "CLAMPED"], "--base"),
+    # simulate: the move, its duration and time step
+    ([*SIM[:1], "--nodes", "5"], "--time"),
+    (["simulate", "--time", "abc"], "--time"),
+    ([*SIM[:1], "--time", "0"], "--time must be a positive"),
+    ([*SIM[:1], "--time", "-1"], "--time must be a positive"),
+    ([*SIM[:1], "--time", "nan"], "--time"),
+    ([*SIM[:1], "--time", "inf"], "--time"),
+    ([*SIM[:1], "--time", "1e-321"], "--time must be long enough"),
+    ([*SIM[:1], "--time", "5e-324"], "--time must be long enough"),
+    ([*SIM[:1], "--time", "1e-100", "--nodes", "5"], "--time"),
+    ([*SIM[:1], "--time", "1e-7", "--nodes", "5"], "--time"),
+    ([*SIM[:1], "--time", "1e5", "--nodes", "5"], "shorter --time"),
+    ([*SIM[:1], "--time", "5000", "--nodes", "5"], "--dt >= "),
+    ([*SIM, "--dt", "0"], "--dt must be a positive"),
+    ([*SIM, "--dt", "-0.01"], "--dt must be a positive"),
+    ([*SIM, "--dt", "nan"], "--dt"),
+    ([*SIM, "--dt", "inf"], "--dt"),
+    ([*SIM, "--dt", "5e-324"], "--dt >= "),
+    ([*SIM, "--dt", "1e-300"], "--dt >= "),
+    (["simulate", "--time", "1", "--dt", "0.5"], "--dt must be at most T1/8"),
+    ([*SIM, "--dt", "1"], "--dt must be at most T1/8"),
+    ([*SIM, "--angle", "1e300", "--json"], "--angle must be a finite angle"),
+    ([*SIM, "--angle", "1e100"], "--angle"),
+    ([*SIM, "--angle", "nan"], "--angle"),
+    ([*SIM, "--angle=-inf"], "--angle must be a finite angle"),
+    ([*SIM, "--angle", "-3601"], "--angle"),
+    ([*SIM, "--move", "turn", "--angle", "90"], "--angle applies to move"),
+    ([*SIM, "--start", "1e100"], "--start must be a finite angle"),
+    ([*SIM, "--start", "nan"], "--start"),
+    ([*SIM, "--move", "spin"], "--move"),
+    ([*SIM, "--shaper", "zvdd"], "--shaper"),
+    ([*SIM, "--design-omega", "30"], "--design-omega"),
+    ([*SIM, "--design-omega", "30", "--shaper", "none"], "shaper 'zv' or 'zvd'"),
+    ([*SIM, "--shaper", "zv", "--design-omega", "-3"], "--design-omega must be a positive"),
+    ([*SIM, "--shaper", "zv", "--design-omega", "0"], "--design-omega"),
+    ([*SIM, "--shaper", "zv", "--design-omega", "nan"], "--design-omega"),
+    ([*SIM, "--shaper", "zvd", "--design-omega", "inf"], "--design-omega"),
+    ([*SIM, "--damping", "1"], "--damping (zeta) must lie in [0, 1)"),
+    ([*SIM, "--damping", "-0.1"], "--damping"),
+    ([*SIM, "--damping", "nan"], "--damping"),
+    ([*SIM, "--damping", "inf"], "--damping"),
+    ([*SIM, "--modes", "0"], "--modes"),
+    ([*SIM, "--modes", "13"], "--modes must be at most"),
+    ([*SIM, "--method", "lu"], "--method"),
+    ([*SIM, "--theta1", "10"], "--theta1"),
+    ([*SIM, "--base", "pinned"], "--base"),
+    ([*SIM, "--theta2", "nan"], "--theta2"),
+    ([*SIM, "--theta2", "1e17"], "--theta2"),
+    ([*SIM, "--tip-mass", "-1"], "--tip-mass"),
+    (["simulate", "--time", "1", "--nodes", "10"], "nodes must be of the form"),
+    # --config paths refused before reading
+    (["modal", "--config", ""], "config path is empty"),
+    (["simulate", "--time", "1", "--config", ""], "config path is empty"),
+    (["modal", "--config", "missing.json"], "missing.json: no such file"),
+    (["modal", "--config", "/"], "not a regular file (a directory)"),
+    (["modal", "--config", "/dev/zero"], "not a regular file (a character device)"),
+    (["modal", "--config", "/dev/null"], "not a regular file (a character device)"),
+    (["modal", "--config", "x" * 5000], "cannot read"),
+    (["modal", "--config", "robot\x00.json"], "cannot read"),
+]
+
+#: Robot files (their text or bytes) and the words of the refusal, for modal and simulate.
+CONFIG_FILES = [
+    ("", "not valid JSON"),
+    ("{not json", "not valid JSON"),
+    (b"\xff\xfe{}", "not UTF-8"),
+    (b'{"arms": "\xe9"}', "not UTF-8"),
+    ("[" * 100_000 + "]" * 100_000, "nested too deep"),
+    ("[" * 40 + "]" * 40, "nested too deep (at most 32 levels)"),
+    (" " * (MAX_CONFIG_BYTES + 1), f"larger than {MAX_CONFIG_BYTES}"),
+    (robot_with(joint_angles_deg=[0] * 4_000_000), f"larger than {MAX_CONFIG_BYTES}"),
+    (robot_with(joint_angles_deg=[0] * 300_000), "one angle per arm (2), got a list of 300000"),
+    (arm_with(E=float("nan")), "NaN is not a JSON number"),
+    (arm_with(E=float("inf")), "Infinity is not a JSON number"),
+    (arm_with(E=BIG), "arms[0]': Arm.E must be a positive finite number"),
+    (arm_with(E=-(10**400)), "Arm.E"),
+    ('{"arms": [{"E": ' + "7" * 5000 + "}]}", "not valid JSON"),
+    (arm_with(E="71e9"), "Arm.E must be a positive finite number (Pa), got '71e9'"),
+    (arm_with(E=True), "Arm.E must be a positive finite number (Pa), got True"),
+    (arm_with(E=None), "Arm.E"),
+    (arm_with(E=[71e9]), "Arm.E"),
+    (arm_with(length=0), "Arm.length"),
+    (arm_with(rho=2710).replace("2710", "1e400", 1), "Arm.rho"),  # the float is inf
+    (arm_with(poisson=0.5), "Arm.poisson"),
+    (robot_with(joint_angles_deg=[1e17, 0]), "Manipulator.joint_angles_deg[0]"),
+    (robot_with(joint_angles_deg=[45, "-15"]), "Manipulator.joint_angles_deg[1]"),
+    (robot_with(joint_angles_deg=[True, 0]), "Manipulator.joint_angles_deg[0]"),
+    (robot_with(joint_angles_deg=[[45], 0]), "Manipulator.joint_angles_deg[0]"),
+    (robot_with(joint_angles_deg=45), "'joint_angles_deg' must be a list of numbers"),
+    (robot_with(tip_mass=-1), "Manipulator.tip_mass"),
+    (robot_with(tip_mass=BIG), "Manipulator.tip_mass"),
+    (robot_with(hub_inertia="heavy"), "Manipulator.hub_inertia"),
+    (robot_with(base="glued"), "Manipulator.base"),
+    (robot_with(base=None), "Manipulator.base"),
+    (robot_with(elements_per_arm=0), "elements_per_arm must be an integer >= 1"),
+    (robot_with(elements_per_arm=True), "elements_per_arm must be an integer >= 1"),
+    (robot_with(elements_per_arm=2.5), "elements_per_arm must be an integer >= 1"),
+    (robot_with(elements_per_arm="10"), "elements_per_arm must be an integer >= 1"),
+    (robot_with(arms=[]), "field 'arms' must be a non-empty list"),
+    (robot_with(arms={"a": ARM}), "field 'arms' must be a non-empty list"),
+    (robot_with(arms=[1, 2]), "field 'arms[0]' must be an object"),
+    (robot_with(arms=[{"length": 1.0}] * 2), "field 'arms[0]' is missing 'E'"),
+    (robot_with(**{f"extra{k}": k for k in range(100)}), "and 95 more in top level"),
+    ('{"arms": [], "arms": []}', "field 'arms' given twice"),
+    ("[1, 2]", "top level must be a JSON object"),
+    ("null", "top level must be a JSON object"),
+    (json.dumps({"arms": ROBOT["arms"]}), "missing field 'joint_angles_deg'"),
+]
+
+
+def run(capsys, argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def assert_one_clean_line(code, out, err, needle):
+    assert code == 2, err
+    assert out == ""
+    assert err.endswith("\n") and err.count("\n") == 1, err
+    assert err.startswith("flexarm: error: ")
+    assert len(err) <= 400, len(err)
+    assert needle in err, err
+
+
+def _values(case):
+    return case.values if hasattr(case, "values") else case
+
+
+@pytest.mark.parametrize(("argv", "needle"), CLI, ids=[" ".join(_values(c)[0])[:60] for c in CLI])
+def test_cli_refuses_in_one_line(capsys, argv, needle):
+    assert_one_clean_line(*run(capsys, argv), needle)
+
+
+@pytest.mark.parametrize("command", [["modal"], ["simulate", "--time", "1"]])
+@pytest.mark.parametrize(
+    ("content", "needle"), CONFIG_FILES, ids=[f"config{k}" for k in range(len(CONFIG_FILES))]
+)
+def test_cli_refuses_a_bad_robot_file_in_one_line(capsys, tmp_path, command, content, needle):
+    path = tmp_path / "robot.json"
+    if isinstance(content, bytes):
+        path.write_bytes(content)
+    else:
+        path.write_text(content)
+    code, out, err = run(capsys, [*command, "--config", str(path)])
+    assert_one_clean_line(code, out, err, needle)
+    assert str(path) in err
+
+
+@pytest.mark.parametrize("command", [["modal"], ["simulate", "--time", "1"]])
+def test_a_fifo_as_config_is_refused_without_blocking(capsys, tmp_path, command):
+    """A FIFO with no writer would block ``open()`` forever: it is refused before opening."""
+    fifo = tmp_path / "robot.json"
+    os.mkfifo(fifo)
+    code, out, err = run(capsys, [*command, "--config", str(fifo)])
+    assert_one_clean_line(code, out, err, "not a regular file (a FIFO (named pipe))")
+
+
+# ------------------------------------------------------------------------------------ API
+R = fa.paper_manipulator()
+A = R.arms[0]
+STRAIGHT = fa.paper_manipulator(joint_angles_deg=(0, 0))
+
+
+def frame(n_nodes=2):
+    f = fa.Frame()
+    for k in range(n_nodes):
+        f.add_node(float(k), 0.0)
+    return f
+
+
+def elsewhere(module: str, what: str):
+    """A case whose fix belongs to another module than this test's (reported, not yet done)."""
+    return pytest.mark.xfail(reason=f"flexarm/{module}: {what}", strict=False)
+
+
+def simulate(**kwargs):
+    return fa.simulate(STRAIGHT, **{"nodes": 5, **kwargs})
+
+
+API = [
+    # Arm: NaN, infinities, huge integers, strings, bools, None, complex, arrays
+    ("Arm.length", lambda: fa.Arm(0.0, 71e9, 2710, 0.0012, 9e-8)),
+    ("Arm.length", lambda: fa.Arm(-1.0, 71e9, 2710, 0.0012, 9e-8)),
+    ("Arm.length", lambda: fa.Arm(None, 71e9, 2710, 0.0012, 9e-8)),
+    ("Arm.length", lambda: fa.Arm(1j, 71e9, 2710, 0.0012, 9e-8)),
+    ("Arm.length", lambda: fa.Arm(np.array([1.0, 2.0]), 71e9, 2710, 0.0012, 9e-8)),
+    ("Arm.E", lambda: fa.Arm(1.0, BIG, 2710, 0.0012, 9e-8)),
+    ("Arm.E", lambda: fa.Arm(1.0, "71e9", 2710, 0.0012, 9e-8)),
+    ("Arm.E", lambda: fa.Arm(1.0, True, 2710, 0.0012, 9e-8)),
+    ("Arm.E", lambda: fa.Arm(1.0, float("nan"), 2710, 0.0012, 9e-8)),
+    ("Arm.rho", lambda: fa.Arm(1.0, 71e9, float("inf"), 0.0012, 9e-8)),
+    ("Arm.area", lambda: fa.Arm(1.0, 71e9, 2710, np.float32("nan"), 9e-8)),
+    ("Arm.inertia", lambda: fa.Arm(1.0, 71e9, 2710, 0.0012, -(10**400))),
+    ("Arm.poisson", lambda: fa.Arm(1.0, 71e9, 2710, 0.0012, 9e-8, poisson=0.5)),
+    ("Arm.poisson", lambda: fa.Arm(1.0, 71e9, 2710, 0.0012, 9e-8, poisson=BIG)),
+    ("Arm.shear_coefficient", lambda: fa.Arm(1, 71e9, 2710, 0.0012, 9e-8, shear_coefficient=0)),
+    # Manipulator and paper_manipulator
+    ("Manipulator.arms", lambda: fa.Manipulator((), ())),
+    ("Manipulator.joint_angles_deg", lambda: fa.Manipulator((A, A), (45.0,))),
+    pytest.param(
+        "Manipulator.joint_angles_deg",
+        lambda: fa.Manipulator((A, A), [0.0] * 4_000_000),
+        marks=elsewhere("model.py", "Manipulator echoes the whole list (20 MB)"),
+    ),
+    ("Manipulator.joint_angles_deg", lambda: fa.Manipulator((A, A), np.zeros(4_000_000))),
+    ("Manipulator.joint_angles_deg[0]", lambda: fa.Manipulator((A, A), (1e17, 0.0))),
+    ("Manipulator.joint_angles_deg[1]", lambda: fa.Manipulator((A, A), (0.0, float("nan")))),
+    ("Manipulator.joint_angles_deg[1]", lambda: fa.Manipulator((A, A), (0.0, "-15"))),
+    ("Manipulator.joint_angles_deg[0]", lambda: fa.Manipulator((A, A), (True, 0.0))),
+    ("Manipulator.joint_angles_deg[0]", lambda: fa.Manipulator((A, A), (BIG, 0.0))),
+    ("Manipulator.base", lambda: fa.Manipulator((A, A), (0, 0), base="hinge")),
+    ("Manipulator.base", lambda: fa.Manipulator((A, A), (0, 0), base=1)),
+    ("Manipulator.tip_mass", lambda: fa.Manipulator((A, A), (0, 0), tip_mass=-1.0)),
+    ("Manipulator.tip_mass", lambda: fa.Manipulator((A, A), (0, 0), tip_mass="1")),
+    ("Manipulator.tip_inertia", lambda: fa.Manipulator((A, A), (0, 0), tip_inertia=BIG)),
+    ("Manipulator.hub_inertia", lambda: fa.Manipulator((A, A), (0, 0), hub_inertia=np.inf)),
+    ("Manipulator.joint_angles_deg[0]", lambda: fa.paper_manipulator(joint_angles_deg=(1e17, 0))),
+    ("Manipulator.base", lambda: fa.paper_manipulator(base="glued")),
+    ("Manipulator.tip_mass", lambda: fa.paper_manipulator(tip_mass=float("nan"))),
+    ("colour", lambda: fa.paper_manipulator(colour="red")),
+    # modal
+    ("model", lambda: fa.modal("robot")),
+    ("n_modes", lambda: fa.modal(R, nodes=9, n_modes=0)),
+    ("n_modes", lambda: fa.modal(R, nodes=9, n_modes=True)),
+    ("n_modes", lambda: fa.modal(R, nodes=9, n_modes="3")),
+    ("n_modes", lambda: fa.modal(R, nodes=9, n_modes=2.0)),
+    ("n_modes", lambda: fa.modal(R, nodes=9, n_modes=100)),
+    pytest.param(
+        "nodes",
+        lambda: fa.modal(R, nodes=BIG + 1),
+        marks=elsewhere("_memory.py", "human() of a 400-digit size raises OverflowError"),
+    ),
+    pytest.param(
+        "n_modes",
+        lambda: fa.modal(R, nodes=9, n_modes=BIG),
+        marks=elsewhere("_validate.py", "n_modes echoes the 400-digit value unshortened"),
+    ),
+    ("method", lambda: fa.modal(R, nodes=9, method="magic")),
+    ("element", lambda: fa.modal(R, nodes=9, element="shell")),
+    ("nodes", lambda: fa.modal(R, nodes=20)),
+    ("nodes", lambda: fa.modal(R, nodes="9")),
+    ("elements_per_arm", lambda: fa.modal(R, elements_per_arm=0)),
+    ("elements_per_arm", lambda: fa.modal(R, elements_per_arm=1.5)),
+    ("elements_per_arm", lambda: fa.modal(R, elements_per_arm=True)),
+    ("shift", lambda: fa.modal(R, nodes=9, shift=-1.0)),
+    ("shift", lambda: fa.modal(R, nodes=9, shift=float("nan"))),
+    # sweep: strings, bools, NaN, 1e17 deg, shapes, huge lists
+    ("manipulator", lambda: fa.sweep("robot", [[45, -15]])),
+    ("joint_angles_deg", lambda: fa.sweep(R, "x")),
+    ("joint_angles_deg", lambda: fa.sweep(R, True)),
+    pytest.param(
+        "joint_angles_deg",
+        lambda: fa.sweep(R, [["45", "-15"]]),
+        marks=elsewhere("sweeping.py", "fa.sweep accepts strings"),
+    ),
+    pytest.param(
+        "joint_angles_deg",
+        lambda: fa.sweep(R, [[True, False]]),
+        marks=elsewhere("sweeping.py", "fa.sweep accepts bools"),
+    ),
+    ("joint_angles_deg", lambda: fa.sweep(R, [[np.nan, 0.0]])),
+    ("joint_angles_deg", lambda: fa.sweep(R, [[45.0, np.inf]])),
+    pytest.param(
+        "joint_angles_deg",
+        lambda: fa.sweep(R, [[45.0, 1e17]]),
+        marks=elsewhere("sweeping.py", "fa.sweep accepts 1e17 deg"),
+    ),
+    ("joint_angles_deg", lambda: fa.sweep(R, [[1, 2, 3]])),
+    ("joint_angles_deg", lambda: fa.sweep(R, np.zeros((4_000_000, 3)))),
+    ("n_modes", lambda: fa.sweep(R, [[45, -15]], n_modes="3")),
+    ("n_modes", lambda: fa.sweep(R, [[45, -15]], n_modes=True)),
+    ("nodes", lambda: fa.sweep(R, [[45, -15]], nodes=20)),
+    ("element", lambda: fa.sweep(R, [[45, -15]], element="shell")),
+    # Frame
+    ("Frame.add_node x", lambda: frame(0).add_node(np.nan, 0.0)),
+    ("Frame.add_node x", lambda: frame(0).add_node(BIG, 0.0)),
+    ("y", lambda: frame(0).add_node(0.0, "1")),
+    ("Frame.add_member i", lambda: frame().add_member(5, 1, E=1, rho=1, area=1, inertia=1)),
+    ("Frame.add_member", lambda: frame().add_member(0, 0, E=1, rho=1, area=1, inertia=1)),
+    ("Arm.E", lambda: frame().add_member(0, 1, E=-1, rho=1, area=1, inertia=1)),
+    ("Arm.rho", lambda: frame().add_member(0, 1, E=1, rho="1", area=1, inertia=1)),
+    ("elements", lambda: frame().add_member(0, 1, E=1, rho=1, area=1, inertia=1, elements=0)),
+    ("elements", lambda: frame().add_member(0, 1, E=1, rho=1, area=1, inertia=1, elements=True)),
+    ("Frame.support node", lambda: frame().support(True)),
+    ("Frame.support node", lambda: frame().support(7)),
+    ("Frame.add_mass mass", lambda: frame().add_mass(0, -1.0)),
+    ("Frame.add_mass mass", lambda: frame().add_mass(0, BIG)),
+    ("Frame.add_mass inertia", lambda: frame().add_mass(0, 1.0, np.nan)),
+    # simulate and RotatingArm
+    ("manipulator", lambda: fa.simulate("robot")),
+    ("move_time", lambda: simulate(move_time=0.0)),
+    ("move_time", lambda: simulate(move_time=float("nan"))),
+    ("move_time", lambda: simulate(move_time="1")),
+    ("move_time", lambda: simulate(move_time=1e-321)),
+    ("move_time", lambda: simulate(move_time=5e-324)),
+    ("move_time", lambda: simulate(move_time=1e-100)),
+    ("dt", lambda: simulate(dt=5e-324)),
+    ("dt", lambda: simulate(dt=0.5)),
+    ("dt", lambda: simulate(dt=-1.0)),
+    ("angle_deg", lambda: simulate(angle_deg=1e300)),
+    ("angle_deg", lambda: simulate(angle_deg=1e100)),
+    ("angle_deg", lambda: simulate(angle_deg="90")),
+    ("angle_deg", lambda: simulate(move="turn", angle_deg=90)),
+    ("start_deg", lambda: simulate(start_deg=np.nan)),
+    ("start_deg", lambda: simulate(start_deg=BIG)),
+    ("design_omega", lambda: simulate(design_omega=30.0)),
+    ("design_omega", lambda: simulate(shaper="zv", design_omega=-1.0)),
+    ("shaper", lambda: simulate(shaper="zz")),
+    ("move", lambda: simulate(move="spin")),
+    ("damping", lambda: simulate(damping=1.0)),
+    ("damping", lambda: simulate(damping=True)),
+    ("n_modes", lambda: simulate(n_modes=0)),
+    ("n_modes", lambda: simulate(n_modes=13)),
+    ("method", lambda: simulate(method="lu")),
+    ("settle", lambda: simulate(settle=-1.0)),
+    ("g", lambda: simulate(g=np.nan)),
+    ("command", lambda: fa.RotatingArm(STRAIGHT, nodes=5).simulate("turn")),
+    ("method", lambda: fa.RotatingArm(STRAIGHT, nodes=5, method="exact")),
+    # config dicts and text
+    ("top level", lambda: manipulator_from_dict([ROBOT])),
+    (
+        "joint_angles_deg",
+        lambda: manipulator_from_dict({**ROBOT, "joint_angles_deg": [0] * 10**6}),
+    ),
+    ("arms[0]", lambda: manipulator_from_dict({**ROBOT, "arms": [{**ARM, "E": BIG}, ARM]})),
+    ("arms[1]", lambda: manipulator_from_dict({**ROBOT, "arms": [ARM, {**ARM, "rho": "x"}]})),
+    ("elements_per_arm", lambda: manipulator_from_dict({**ROBOT, "elements_per_arm": False})),
+    ("nested too deep", lambda: parse_config("[" * 100_000 + "]" * 100_000)),
+    ("NaN", lambda: parse_config('{"E": NaN}')),
+]
+
+
+def _api_id(k, case):
+    return f"{_values(case)[0]}-{k}"
+
+
+@pytest.mark.parametrize(("needle", "call"), API, ids=[_api_id(k, c) for k, c in enumerate(API)])
+def test_api_refuses_in_one_short_line(needle, call):
+    with pytest.raises((ValueError, TypeError)) as info:
+        call()
+    message = str(info.value)
+    assert "\n" not in message and len(message) <= MAX_CHARS, (len(message), message[:200])
+    assert needle in message, message
+
+
+def test_the_table_holds_at_least_100_bad_inputs():
+    n_cli = len(CLI) + 2 * len(CONFIG_FILES) + 2  # robot files and the FIFO in both commands
+    assert n_cli >= 100 and len(API) >= 100
