@@ -57,7 +57,12 @@ def human(n_bytes: float) -> str:
 
     >>> human(3 * 2**30)
     '3.0 GiB'
+    >>> human(10**400)
+    '1e+300+ B'
     """
+    if n_bytes > 1e300:
+        return "1e+300+ B"
+    n_bytes = float(n_bytes)
     for unit in ("B", "KiB", "MiB", "GiB", "TiB"):
         if n_bytes < 1024 or unit == "TiB":
             return f"{n_bytes:.1f} {unit}" if unit != "B" else f"{int(n_bytes)} B"

@@ -219,7 +219,9 @@ def modal(
     check.choice("element", element, ELEMENTS)
     solver = METHOD_REGISTRY[method]
     n_elements = element_count(model, elements_per_arm, nodes)
-    guard_memory("meshing", MESH_BYTES_PER_ELEMENT * n_elements, n_elements)
+    guard_memory(
+        "meshing (nodes, elements_per_arm)", MESH_BYTES_PER_ELEMENT * n_elements, n_elements
+    )
     mesh = mesh_model(model, elements_per_arm, nodes)
     n_modes = check.n_modes(n_modes, len(mesh.free_dofs))
     if shift is not None:
@@ -242,7 +244,7 @@ def guard_memory(what: str, need: float, n_elements: int, n_free: int | None = N
     have = available_bytes()
     if need <= MEMORY_FRACTION * have:
         return
-    size = f"{n_elements} elements" + (f", {n_free} free DOF" if n_free is not None else "")
+    size = f"{check.shown(n_elements)} elements" + (f", {n_free} free DOF" if n_free else "")
     hint = "a coarser mesh"
     if n_free is not None and sparse_bytes(n_free, 6) <= MEMORY_FRACTION * have:
         hint = f"method 'sparse' (about {human(sparse_bytes(n_free, 6))}), fa.sweep, or {hint}"

@@ -73,7 +73,7 @@ class Arm:
             )
         nu = check.finite("Arm.poisson", self.poisson)
         if not -1.0 < nu < 0.5:
-            raise ValueError(f"Arm.poisson must lie in (-1, 0.5), got {self.poisson!r}")
+            raise ValueError(f"Arm.poisson must lie in (-1, 0.5), got {check.shown(self.poisson)}")
         object.__setattr__(self, "poisson", nu)
 
     @property
@@ -180,10 +180,10 @@ class Frame:
 
     def _check_node(self, name, node):
         if isinstance(node, bool) or not isinstance(node, int | np.integer):
-            raise ValueError(f"{name} must be a node index (int), got {node!r}")
+            raise ValueError(f"{name} must be a node index (int), got {check.shown(node)}")
         if not 0 <= node < len(self.nodes):
             raise ValueError(
-                f"{name} must be a node index in [0, {len(self.nodes) - 1}], got {node}"
+                f"{name} must be a node index in [0, {len(self.nodes) - 1}], got {check.shown(node)}"
             )
 
 
@@ -222,17 +222,16 @@ class Manipulator:
         arms = tuple(self.arms) if not isinstance(self.arms, Arm) else (self.arms,)
         if not arms or not all(isinstance(a, Arm) for a in arms):
             raise ValueError(
-                f"Manipulator.arms must be a non-empty sequence of Arm, got {self.arms!r}"
+                f"Manipulator.arms must be a non-empty sequence of Arm, got {check.shown(self.arms)}"
             )
         angles = np.atleast_1d(np.asarray(self.joint_angles_deg, dtype=object))
         if angles.ndim != 1 or len(angles) != len(arms):
             raise ValueError(
                 f"Manipulator.joint_angles_deg must have one angle per arm ({len(arms)}), "
-                f"got {self.joint_angles_deg!r}"
+                f"got {check.shown(self.joint_angles_deg)}"
             )
         angles = tuple(
-            check.angle(f"Manipulator.joint_angles_deg[{k}]", a)
-            for k, a in enumerate(angles)
+            check.angle(f"Manipulator.joint_angles_deg[{k}]", a) for k, a in enumerate(angles)
         )
         object.__setattr__(self, "arms", arms)
         object.__setattr__(self, "joint_angles_deg", angles)
@@ -292,7 +291,7 @@ class Manipulator:
                 raise ValueError(
                     f"nodes must be of the form {self.n_arms}*n + 1 with n >= 1 "
                     f"(e.g. {self.n_arms * 4 + 1} or {self.n_arms * 10 + 1}) for "
-                    f"{self.n_arms} arm(s), got {nodes}"
+                    f"{self.n_arms} arm(s), got {check.shown(nodes)}"
                 )
             return (n - 1) // self.n_arms
         if elements_per_arm is None:
