@@ -49,15 +49,37 @@ import pandas as pd
 from .. import _validate as check
 from ..elements import ELEMENTS
 from ..mesh import Mesh
+from .calculix_output import (
+    ccx_message,
+    equations,
+    parse_eigenvalues,
+    parse_frd_displacements,
+    z_fractions,
+)
+from .errors import ReferenceSolverError
 
 CCX = "ccx"
 INSTALL_HINT = "install CalculiX: apt-get install calculix-ccx (provides the ccx binary)"
 ELEMENT_TYPES = ("B32R", "B32", "B31")
 #: Seconds one ccx run may take before it is stopped.
 TIMEOUT = 300.0
+#: Equations of ccx's expanded 3-D model per beam element (ccx prints "number of
+#: equations"; measured on the paper's robot: 36 n + 6 for B32R clamped, 21 n for B31).
+EQUATIONS_PER_ELEMENT = {"B32R": 36, "B32": 36, "B31": 21}
+#: ccx 2.20's ARPACK returns only zeros (``U^T*M*U=0``) from about equations / 5.2
+#: eigenvalues on: more than equations / MIN_EQUATIONS_PER_EIGENVALUE is refused before ccx
+#: runs.
+MIN_EQUATIONS_PER_EIGENVALUE = 5
+#: Below that it may still break down, with spurious negative eigenvalues (mirror images of
+#: the positive ones) and spurious positive ones among them: measured from equations / 5.2
+#: (3 nodes) to equations / 14.9 (9 nodes, refine=2, free base), never at fewer than
+#: equations / SAFE_EQUATIONS_PER_EIGENVALUE (the limit the error messages state).
+SAFE_EQUATIONS_PER_EIGENVALUE = 16
+#: A negative eigenvalue beyond this fraction of the largest |omega^2| is a breakdown, not
+#: the round-off of a rigid-body mode (about 1e-13 of it).
+NEGATIVE_RTOL = 1e-6
 #: Largest share of uz^2 in sum |u|^2 of a mode labelled in-plane.
 IN_PLANE_Z_FRACTION = 0.01
-_EIGEN_LINE = re.compile(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$")
 
 
 @dataclass(frozen=True)
@@ -162,11 +184,24 @@ def write_deck(
     return "\n".join(lines) + "\n"
 
 
+class TooManyEigenvalues(ValueError):
+    """ccx's eigensolver broke down: more eigenvalues were asked than its model resolves."""
+
+
 def run(deck: str, *, timeout: float = TIMEOUT, jobname: str = "flexarm") -> CalculixResult:
-    """Run ``ccx`` on ``deck`` in a temporary directory and parse its eigenvalues and modes."""
+    """Run ``ccx`` on ``deck`` in a temporary directory and parse its eigenvalues and modes.
+
+    ccx's output is captured (nothing reaches the caller's stdout). A failure of ccx, or a run
+    longer than ``timeout`` seconds, raises
+    :class:`~flexarm.references.errors.ReferenceSolverError` with one line (ccx's last
+    ``*ERROR`` message, shortened); an eigensolver breakdown (only zeros, or spurious negative
+    eigenvalues: more eigenvalues asked than the model resolves) raises
+    :class:`TooManyEigenvalues`.
+    """
     exe = shutil.which(CCX)
     if exe is None:
         raise FileNotFoundError(f"CalculiX executable {CCX!r} not found on PATH: {INSTALL_HINT}")
+    timeout = check.positive("timeout", timeout, "s")
     with tempfile.TemporaryDirectory(prefix="flexarm_ccx_") as tmp_name:
         tmp = Path(tmp_name)
         (tmp / f"{jobname}.inp").write_text(deck)
@@ -178,75 +213,45 @@ def run(deck: str, *, timeout: float = TIMEOUT, jobname: str = "flexarm") -> Cal
                 env=env,
                 capture_output=True,
                 text=True,
+                errors="replace",
                 timeout=timeout,
+                stdin=subprocess.DEVNULL,
             )
         except subprocess.TimeoutExpired:
-            raise RuntimeError(f"ccx did not finish within {timeout} s") from None
+            raise ReferenceSolverError(
+                f"ccx did not finish within {timeout:g} s (calculix.TIMEOUT): use a coarser "
+                "mesh, fewer modes or another method"
+            ) from None
         dat_path, frd_path = tmp / f"{jobname}.dat", tmp / f"{jobname}.frd"
-        dat = dat_path.read_text() if dat_path.is_file() else ""
+        dat = dat_path.read_text(errors="replace") if dat_path.is_file() else ""
         failed = proc.returncode != 0 or "*ERROR" in proc.stdout or "EIGENVALUE" not in dat
         if failed or not frd_path.is_file():
-            sta = tmp / f"{jobname}.sta"
-            tail = "\n".join(
-                [
-                    *proc.stdout.strip().splitlines()[-15:],
-                    *proc.stderr.strip().splitlines()[-5:],
-                    *(sta.read_text().splitlines()[-5:] if sta.is_file() else []),
-                    *dat.strip().splitlines()[-5:],
-                ]
-            )
-            raise RuntimeError(f"ccx failed (exit code {proc.returncode}); output tail:\n{tail}")
-        frd = frd_path.read_text()
+            message = ccx_message(proc.stdout, proc.stderr)
+            raise ReferenceSolverError(f"ccx failed (exit code {proc.returncode}): {message}")
+        frd = frd_path.read_text(errors="replace")
     table = parse_eigenvalues(dat)
+    _check_breakdown(table.eigenvalue.to_numpy(), equations(proc.stdout))
     z = z_fractions(parse_frd_displacements(frd))
     if len(z) != len(table):
-        raise RuntimeError(f"ccx wrote {len(table)} eigenvalues but {len(z)} mode shapes")
+        raise ReferenceSolverError(f"ccx wrote {len(table)} eigenvalues but {len(z)} mode shapes")
     table["z_fraction"] = z
     table["kind"] = np.where(z < IN_PLANE_Z_FRACTION, "in-plane", "out-of-plane")
     return CalculixResult(table, deck, dat)
 
 
-def parse_eigenvalues(dat: str) -> pd.DataFrame:
-    """The ``E I G E N V A L U E   O U T P U T`` table of a CalculiX ``.dat`` file.
-
-    Columns: mode, eigenvalue (omega^2, rad^2/s^2), omega_rad_s, freq_hz. Only the first
-    table is read (a frequency step writes one).
-    """
-    start = dat.find("E I G E N V A L U E   O U T P U T")
-    if start < 0:
-        raise ValueError("no 'E I G E N V A L U E   O U T P U T' section in the .dat text")
-    rows = []
-    for line in dat[start:].splitlines()[1:]:
-        match = _EIGEN_LINE.match(line)
-        if match:
-            rows.append([int(match[1]), *map(float, match.group(2, 3, 4))])
-        elif rows and line.strip():
-            break
-    if not rows:
-        raise ValueError("the eigenvalue section of the .dat text has no mode lines")
-    return pd.DataFrame(rows, columns=["mode", "eigenvalue", "omega_rad_s", "freq_hz"])
-
-
-def parse_frd_displacements(frd: str) -> list[np.ndarray]:
-    """Displacements (n_nodes, 3) of every mode in a CalculiX ``.frd`` file (DISP blocks)."""
-    modes: list[np.ndarray] = []
-    current: list[list[float]] | None = None
-    for line in frd.splitlines():
-        if line.startswith(" -4  DISP"):
-            current = []
-        elif current is not None and line.startswith(" -1"):
-            current.append([float(line[13 + 12 * k : 25 + 12 * k]) for k in range(3)])
-        elif current is not None and line.startswith(" -3"):
-            modes.append(np.array(current))
-            current = None
-    return modes
-
-
-def z_fractions(displacements: list[np.ndarray]) -> np.ndarray:
-    """Share of ``sum uz^2`` in ``sum |u|^2`` over all (expanded) nodes, per mode: about 0
-    for an in-plane mode (only the Poisson thickness change moves in Z), about 1 for an
-    out-of-plane mode."""
-    return np.array([np.sum(u[:, 2] ** 2) / np.sum(u**2) for u in displacements])
+def _check_breakdown(eigenvalues: np.ndarray, n_equations: int | None) -> None:
+    """Raise TooManyEigenvalues if ccx's eigenvalues are only zeros or spuriously negative."""
+    scale = np.abs(eigenvalues).max(initial=0.0)
+    negative = int((eigenvalues < -NEGATIVE_RTOL * scale).sum())
+    if scale > 0.0 and not negative:
+        return
+    size = f"its model has {n_equations} equations" if n_equations else "its model is small"
+    safe = (n_equations or 0) // SAFE_EQUATIONS_PER_EIGENVALUE
+    what = f"{negative} spurious negative eigenvalues" if negative else "only zero eigenvalues"
+    raise TooManyEigenvalues(
+        f"ccx's eigensolver broke down for {len(eigenvalues)} eigenvalues ({what}; {size}, "
+        f"about {safe} eigenvalues are safe): ask for fewer, or refine the mesh"
+    )
 
 
 def modal_calculix(
@@ -260,19 +265,65 @@ def modal_calculix(
     ``2 n_modes + 4`` modes are requested and the in-plane ones kept. A free base has six
     rigid-body modes at omega ~ 0 whose labels would be arbitrary (a degenerate subspace), so
     it is solved with the planar deck. Mode shapes: None.
+
+    Too many modes for the mesh (more than ccx's eigensolver resolves on its model, see
+    :func:`max_modes`), or a mesh too coarse for one, raise a ValueError that states the
+    limit; a ccx failure raises
+    :class:`~flexarm.references.errors.ReferenceSolverError`.
     """
     n_modes = check.positive_int("n_modes", n_modes)
     check.choice("element", element, ELEMENTS)
+    refine = check.positive_int("refine", refine)
     n_ask = 2 * n_modes + 4
+    n_beams = mesh.n_elements * refine
+    estimate = EQUATIONS_PER_ELEMENT["B32R"] * n_beams
+    if n_ask > estimate // MIN_EQUATIONS_PER_EIGENVALUE:
+        raise ValueError(_limit_message(n_modes, n_beams, estimate, refine))
     planar = not mesh.fixed.any()
-    result = run(write_deck(mesh, n_ask, refine=refine, planar=planar))
+    try:
+        result = run(write_deck(mesh, n_ask, refine=refine, planar=planar))
+    except TooManyEigenvalues:
+        raise ValueError(_limit_message(n_modes, n_beams, estimate, refine)) from None
     w = result.omega("in-plane")
     if len(w) < n_modes:
-        raise RuntimeError(
-            f"CalculiX found {len(w)} in-plane modes among its {n_ask} lowest, "
-            f"fewer than the {n_modes} requested"
+        raise ValueError(
+            f"n_modes = {n_modes} is too many for CalculiX on this mesh: it found only "
+            f"{len(w)} in-plane modes among its {n_ask} lowest (the others are out of plane); "
+            f"ask for at most {len(w)}, or refine the mesh"
         )
     return w[:n_modes] ** 2, None
+
+
+def max_modes(n_beam_elements: int) -> int:
+    """The most in-plane modes :func:`modal_calculix` asks ccx for safely on a model of
+    ``n_beam_elements`` B32R elements: ``2 n + 4`` eigenvalues at most equations /
+    :data:`SAFE_EQUATIONS_PER_EIGENVALUE` (0: the mesh is too coarse for any).
+
+    >>> max_modes(8), max_modes(20), max_modes(2)
+    (7, 20, 0)
+    """
+    safe = EQUATIONS_PER_ELEMENT["B32R"] * n_beam_elements // SAFE_EQUATIONS_PER_EIGENVALUE
+    return max(0, (safe - 4) // 2)
+
+
+def _limit_message(n_modes: int, n_beams: int, equations: int, refine: int) -> str:
+    """One line: n_modes is too many for this mesh; the safe limit, or the minimum mesh."""
+    need = -(-(2 * n_modes + 4) * SAFE_EQUATIONS_PER_EIGENVALUE // EQUATIONS_PER_ELEMENT["B32R"])
+    model = (
+        f"its 3-D model of this mesh ({n_beams} B32R elements, refine={refine}, about "
+        f"{equations} equations)"
+    )
+    limit = max_modes(n_beams)
+    if limit < 1:
+        return (
+            f"the mesh is too coarse for CalculiX: {model} resolves no in-plane mode safely; "
+            f"{n_modes} mode(s) need at least {need} B32R elements (more nodes, or refine)"
+        )
+    return (
+        f"n_modes = {n_modes} is too many for CalculiX on this mesh: {model} resolves at most "
+        f"{limit} in-plane modes safely; ask for at most {limit}, or use at least {need} "
+        "B32R elements (more nodes, or refine)"
+    )
 
 
 def ccx_version() -> str:
@@ -280,7 +331,12 @@ def ccx_version() -> str:
     exe = shutil.which(CCX)
     if exe is None:
         return "ccx not found"
-    out = subprocess.run([exe, "-v"], capture_output=True, text=True, timeout=30).stdout
+    try:
+        out = subprocess.run(
+            [exe, "-v"], capture_output=True, text=True, timeout=30, stdin=subprocess.DEVNULL
+        ).stdout
+    except subprocess.TimeoutExpired:
+        return "ccx -v timed out"
     found = re.search(r"Version\s+\S+", out)
     return found[0] if found else out.strip()
 

@@ -19,9 +19,13 @@ from math import factorial
 import numpy as np
 
 from .._numerics import AXIAL, BENDING, expm_taylor
+from .errors import ReferenceSolverError
 
 #: Below this lambda = beta L the bending functions use their power series (no cancellation).
 SERIES_BELOW = 1.5
+#: Largest count of clamped-member frequencies below a trial omega (beyond, mu / pi is not
+#: an exact integer in floating point).
+MAX_COUNT = 2.0**52
 #: The lowest roots lambda of ``cos(lambda) cosh(lambda) = 1`` (clamped-clamped beam); beyond,
 #: ``(n + 1/2) pi`` to within 1e-9.
 CLAMPED_CLAMPED_LAMBDA = np.array(
@@ -233,7 +237,7 @@ def clamped_axial_count(E, rho, length, omega) -> np.ndarray:
     2
     """
     mu = np.asarray(omega) * np.asarray(length) * np.sqrt(np.asarray(rho) / np.asarray(E))
-    return np.floor(mu / np.pi).astype(int)
+    return _as_count(np.floor(mu / np.pi), omega)
 
 
 def clamped_bending_count(E, rho, area, inertia, length, omega) -> np.ndarray:
@@ -250,8 +254,20 @@ def clamped_bending_count(E, rho, area, inertia, length, omega) -> np.ndarray:
         *map(np.asarray, (E, rho, area, inertia, length, omega))
     )
     lam = length * np.sqrt(np.sqrt(rho * area * omega**2 / (E * inertia)))
-    i = np.floor(lam / np.pi).astype(int)
+    i = _as_count(np.floor(lam / np.pi), omega)
     # sign of 1 - c C, i.e. of sech(lambda) - cos(lambda); positive for small lambda
     x = np.exp(-lam)
     sign = np.where((lam < SERIES_BELOW) | (2.0 * x / (1.0 + x * x) - np.cos(lam) > 0), 1, -1)
     return i - (1 - (1 - 2 * (i % 2)) * sign) // 2
+
+
+def _as_count(x: np.ndarray, omega) -> np.ndarray:
+    """``x`` (whole numbers) as ints, or ReferenceSolverError if a count passes :data:`MAX_COUNT`
+    (the spectrum of the members spans more than a float resolves)."""
+    if not np.all(x <= MAX_COUNT):
+        raise ReferenceSolverError(
+            f"more than {MAX_COUNT:.0e} clamped-member frequencies lie below omega = "
+            f"{float(np.max(omega)):.3g} rad/s: the members' axial and bending frequencies "
+            "are too far apart for the exact solver; use method 'cholesky'"
+        )
+    return x.astype(int)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..mesh import Mesh
+from .errors import ReferenceSolverError, one_line
 from .exact_modes import mode_shapes
 from .wittrick_williams import exact_frequencies
 
@@ -32,5 +33,17 @@ def modal_exact(
     >>> np.sqrt(w2).round(4).tolist(), q.shape
     ([39.2578, 236.5276], (27, 2))
     """
-    omega = exact_frequencies(mesh, n_modes, element=element)
-    return omega**2, mode_shapes(mesh, omega, element)
+    try:
+        omega = exact_frequencies(mesh, n_modes, element=element)
+        modes = mode_shapes(mesh, omega, element)
+    except (OverflowError, FloatingPointError) as exc:
+        raise ReferenceSolverError(
+            f"floating-point overflow in the exact solver ({one_line(str(exc), 80)}): the frame's "
+            "properties span too many orders of magnitude; use method 'cholesky'"
+        ) from exc
+    if not (np.isfinite(omega).all() and np.isfinite(modes).all()):
+        raise ReferenceSolverError(
+            "the exact solver produced non-finite frequencies or mode shapes (floating-point "
+            "overflow); use method 'cholesky'"
+        )
+    return omega**2, modes

@@ -17,6 +17,7 @@ from .dynamic_stiffness import (
     state_matrix,
     timoshenko_bending_dynamic_stiffness,
 )
+from .errors import ReferenceSolverError
 from .frame_stiffness import ExactFrame, short_pieces
 
 #: Frequencies within this relative distance of each other are one multiple root: their modes
@@ -73,6 +74,12 @@ def _null_vectors(frame: ExactFrame, omega: float, r: int) -> np.ndarray:
     mass = _scaled_mass(frame, omega)
     g = z.T @ mass @ z  # mass-orthonormalize the r vectors
     val, rot = np.linalg.eigh(0.5 * (g + g.T))
+    if not (np.isfinite(val).all() and val.min(initial=1.0) > 0.0):
+        raise ReferenceSolverError(
+            f"the exact mode at omega = {omega:.6g} rad/s has no positive kinetic energy "
+            "(round-off in -dK/d omega^2: the frame is too ill-conditioned for exact mode "
+            "shapes); use method 'cholesky'"
+        )
     return z @ rot / np.sqrt(val)
 
 

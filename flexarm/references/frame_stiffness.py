@@ -19,7 +19,6 @@ from .. import _validate as check
 from .._numerics import AXIAL, BENDING, shear_modulus
 from ..elements import ELEMENTS, to_global
 from ..mesh import Mesh, rigid_body_count
-from .errors import ReferenceSolverError
 from .dynamic_stiffness import (
     CLAMPED_CLAMPED_LAMBDA,
     axial_dynamic_stiffness,
@@ -29,11 +28,18 @@ from .dynamic_stiffness import (
     timoshenko_bending_dynamic_stiffness,
     timoshenko_clamped_bound,
 )
+from .errors import ReferenceSolverError
 
 #: Where :func:`exact_frame` cuts each member by default (a fraction of its length, irrational
 #: so that no structural coincidence puts a root on a pole; see ``SPLIT_FRACTIONS`` of
 #: :mod:`flexarm.references.wittrick_williams` for the fallbacks).
 SPLIT = (2.0 - np.sqrt(2.0),)
+#: Most DOF of the frame of exact pieces (:func:`short_pieces`): one dense eigenvalue count
+#: of K(omega) then takes about a second.
+MAX_FRAME_DOF = 3000
+#: The members' bending frequency scale ``sqrt(E I / (rho S)) / L^2`` must lie within these
+#: bounds (rad/s): beyond, ``omega^2`` of their high modes overflows or underflows a float.
+OMEGA_RANGE = (1e-100, 1e100)
 #: Floats above a pole at which :meth:`ExactFrame.count` retries before it calls a
 #: non-finite K an overflow (a pole is one point: the next float is finite).
 POLE_STEPS = 16
@@ -167,10 +173,15 @@ class ExactFrame:
 
     def _check_inertia(self, omega: float) -> None:
         """Refuse an omega at which ``omega^2`` or ``omega^2 m`` of a point mass overflows."""
-        with np.errstate(over="ignore"):
-            inertia = omega**2 * np.append(self.mass, 1.0)
+        with np.errstate(over="ignore", invalid="ignore"):
+            inertia = np.square(np.float64(omega)) * np.append(self.mass, 1.0)
         if np.isfinite(inertia).all():
             return
+        if not np.isfinite(inertia[-1]):
+            raise ReferenceSolverError(
+                f"omega^2 overflows at omega = {omega:.3g} rad/s: the root search left the range "
+                "of floating point; use method 'cholesky'"
+            )
         members = float(np.sum(self.rho * self.area * self.length))
         heavy = float(self.mass.max(initial=0.0))
         raise ReferenceSolverError(
@@ -264,10 +275,32 @@ def exact_frame(mesh: Mesh, split=SPLIT, element: str = "euler-bernoulli") -> Ex
     if element == "timoshenko":
         G = shear_modulus(mesh.E[first], mesh.poisson[first])
         props["shear"] = each(mesh.kappa[first] * G * mesh.area[first])
+    _check_frequency_scale(props)
     diag = np.diag(ExactFrame(**props, static=np.zeros(len(mass))).assembled(0.0))
     if ((diag <= 0.0) & (mass <= 0.0)).any():
         raise ValueError("a free DOF has neither stiffness nor mass: the frame is degenerate")
-    return ExactFrame(**props, static=np.where(diag > 0.0, diag, 0.0), n_rigid=rigid_body_count(mesh))
+    static = np.where(diag > 0.0, diag, 0.0)
+    return ExactFrame(**props, static=static, n_rigid=rigid_body_count(mesh))
+
+
+def _check_frequency_scale(props) -> None:
+    """Refuse members whose frequencies a float cannot represent (:data:`OMEGA_RANGE`)."""
+    E, rho, area, inertia, length = (
+        np.asarray(props[k], dtype=float) for k in ("E", "rho", "area", "inertia", "length")
+    )
+    with np.errstate(all="ignore"):
+        log_omega = 0.5 * (
+            np.log10(E) + np.log10(inertia) - np.log10(rho) - np.log10(area)
+        ) - 2.0 * np.log10(length)
+    lo, hi = OMEGA_RANGE
+    bad = ~((log_omega >= np.log10(lo)) & (log_omega <= np.log10(hi)))
+    if bad.any():
+        worst = float(log_omega[bad][0])
+        raise ReferenceSolverError(
+            f"the members' bending frequencies are of order 1e{worst:+.0f} rad/s, outside the "
+            f"range [{lo:g}, {hi:g}] rad/s the exact solver can represent in floating point; "
+            "state the model in other units, or use method 'cholesky'"
+        )
 
 
 def _cuts(split) -> np.ndarray:
@@ -319,10 +352,20 @@ def short_pieces(mesh: Mesh, element: str = "euler-bernoulli") -> Callable[[floa
             b = np.minimum(bend, np.pi * np.sqrt(base.E / base.rho) / L)
         return 0.9 * b.min()
 
+    most = max(1, MAX_FRAME_DOF // (3 * base.n_members))
+
     def frame_at(omega):
         n = 1
-        while omega >= bound(n):  # pieces per member, the same for all members
-            n = max(n + 1, int(np.ceil(n * np.sqrt(omega / bound(n)))))
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            while omega >= bound(n):  # pieces per member, the same for all members
+                grow = n * np.sqrt(omega / bound(n))
+                if not grow <= most:
+                    raise ReferenceSolverError(
+                        f"the exact solution at omega = {omega:.3g} rad/s needs more than "
+                        f"{most} pieces per member ({MAX_FRAME_DOF} DOF): ask for fewer "
+                        "modes, or use method 'cholesky'"
+                    )
+                n = max(n + 1, int(np.ceil(grow)))
         if n not in frames:
             frames[n] = exact_frame(mesh, split=n, element=element)
         return frames[n]

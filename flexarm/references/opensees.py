@@ -14,6 +14,8 @@ differs (LAPACK's dense ``dggev`` through ``eigen -fullGenLapack``).
 from __future__ import annotations
 
 import os
+import tempfile
+from pathlib import Path
 
 import numpy as np
 
@@ -22,6 +24,8 @@ from .._numerics import dense, normalize_signs, shear_modulus
 from ..assembly import global_matrices, point_mass_matrix
 from ..elements import ELEMENTS
 from ..mesh import Mesh
+from .console import captured_output, last_line, quiet_exit
+from .errors import ReferenceSolverError, one_line
 
 #: The OpenSees eigen solver used by default: dense generalized LAPACK. It returns all
 #: eigenvalues of (K, M) without factorizing K, so a singular K (pinned or free base) is
@@ -43,8 +47,10 @@ def import_opensees():
     except Exception as exc:  # a missing libblas raises OSError/RuntimeError, not ImportError
         raise ImportError(f"{_INSTALL_HINT} ({type(exc).__name__}: {exc})") from exc
     # OpenSees echoes advice ("the 'fullGenLapack' eigen solver is VERY SLOW") to the console;
-    # failures still reach us as return values and exceptions, so the echo goes to a null log.
+    # failures still reach us as return values and exceptions, so the echo goes to a null log
+    # (modal_opensees logs to a file of its own), and its farewell at exit is dropped.
     ops.logFile(os.devnull, "-noEcho")
+    quiet_exit()
     return ops
 
 
@@ -99,14 +105,45 @@ def modal_opensees(
     check.choice("mass", mass, MASSES)
     n_modes = check.n_modes(n_modes, len(mesh.free_dofs))
     ops = import_opensees()
+    with tempfile.TemporaryDirectory(prefix="flexarm_ops_") as tmp:
+        log = Path(tmp) / "opensees.log"
+        with captured_output() as console:
+            try:
+                w2, vectors = _solve(ops, mesh, n_modes, element, solver, mass, log)
+                failure = None
+            except Exception as exc:  # OpenSeesError and its kin: reported below
+                failure = exc
+        if failure is not None:
+            log_text = log.read_text(errors="replace") if log.is_file() else ""
+            said = _last_message(log_text) or _last_message(console[0] if console else "")
+            if not said or str(failure) != "See log file":
+                said = f"{one_line(str(failure), 100)}{f' ({said})' if said else ''}"
+            raise ReferenceSolverError(
+                f"OpenSees eigen {solver} failed on this mesh: {said.rstrip('.')}; "
+                "use method 'cholesky'"
+            ) from failure
+    order = np.argsort(w2, kind="stable")
+    return w2[order], _normalize(mesh, vectors[order].T, element, mass)
+
+
+def _last_message(text: str) -> str:
+    """OpenSees's last line that is not a WARNING (its cause), else its last line."""
+    causes = [line for line in text.splitlines() if line.strip()]
+    plain = [line for line in causes if not line.lstrip().startswith(("WARNING", "WANRING"))]
+    return last_line("\n".join(plain or causes))
+
+
+def _solve(ops, mesh, n_modes, element, solver, mass, log):
+    """Build, solve and read OpenSees's eigenpairs (its messages go to ``log``)."""
     ops.wipe()
+    ops.logFile(str(log), "-noEcho")
     try:
         build_model(ops, mesh, element, mass)
         w2 = np.asarray(ops.eigen(solver, int(n_modes)), dtype=float)
         if len(w2) != n_modes or not np.all(np.isfinite(w2)):
             raise RuntimeError(
-                f"OpenSees eigen {solver} returned {len(w2)} eigenvalues for {n_modes} "
-                f"requested: {w2.tolist()}"
+                f"it returned {len(w2)} eigenvalues for {n_modes} requested, "
+                f"{int((~np.isfinite(w2)).sum())} of them not finite"
             )
         vectors = np.array(
             [
@@ -117,8 +154,8 @@ def modal_opensees(
         ).reshape(n_modes, -1)
     finally:
         ops.wipe()
-    order = np.argsort(w2, kind="stable")
-    return w2[order], _normalize(mesh, vectors[order].T, element, mass)
+        ops.logFile(os.devnull, "-noEcho")
+    return w2, vectors
 
 
 def build_model(

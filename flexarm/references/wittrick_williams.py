@@ -30,6 +30,8 @@ bending ones): two orientations of the same robot agree to 3e-12.
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 from scipy.optimize import brentq
 
@@ -138,7 +140,7 @@ def _converge(frame_at, k, J, samples, rtol, budget):
             j0 = frame.clamped_count(lo)
             m = k - j0  # the m-th eigenvalue of K(omega) crosses zero at omega_k
             if j0 == frame.clamped_count(hi) and 1 <= m <= frame.n_free:
-                root = _brent(frame, m, lo, hi, rtol, lambda: budget.spend(frame, k))
+                root = _brent(frame, m, lo, hi, rtol, partial(budget.spend, frame, k))
                 if root is not None:
                     return root
         mid = 0.5 * (lo + hi)
@@ -246,10 +248,8 @@ def exact_count_check(mesh: Mesh, omega, element: str = "euler-bernoulli") -> np
             return max(frames, key=lambda f: pole_distance(f, w)).count(w)
 
     positive = omega[omega > 0.0]
-    if positive.size:  # below every computed frequency, where -omega^2 M beats round-off
-        probe = 0.5 * positive.min()
-    else:
-        probe = 1e-3 * exact_frame(mesh, 1).start_omega()
+    # below every computed frequency, where -omega^2 M beats round-off
+    probe = 0.5 * positive.min() if positive.size else 1e-3 * exact_frame(mesh, 1).start_omega()
     bad = np.zeros(len(omega))
     for k, w in enumerate(omega):
         if not np.isfinite(w) or w < 0.0:
