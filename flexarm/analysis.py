@@ -27,7 +27,7 @@ from .mesh import (
     rigid_body_count,
     rigid_body_modes,
 )
-from .references import calculix, exact, opensees
+from .references import calculix, exact, opensees, wittrick_williams
 from .results import (
     RAYLEIGH,
     AccuracyCheck,
@@ -145,12 +145,23 @@ def fem_omega(result: ModalResult, element: str | None = None) -> np.ndarray:
         return modal(result.mesh, n_modes=result.n_modes, element=element).omega
 
 
-def _exact_bound(result: ModalResult) -> np.ndarray:
-    """exact frequencies above the FEM's on the same mesh (an upper bound): the excess"""
-    fem = fem_omega(result)
+def _exact_check(result: ModalResult) -> np.ndarray:
+    """Each exact omega must be bracketed by its Wittrick-Williams count (1 where it is not)
+    and lie below the FEM's on the same mesh (an upper bound, Rayleigh-Ritz: the excess).
+
+    The FEM bound is used only where the FEM itself answers without a warning: very heavy
+    payloads defeat the assembled solvers before the exact one.
+    """
+    miscount = wittrick_williams.exact_count_check(result.mesh, result.omega, result.element)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", AccuracyWarning)
+            fem = modal(result.mesh, n_modes=result.n_modes, element=result.element).omega
+    except (AccuracyWarning, SolverCheckError, np.linalg.LinAlgError):
+        return miscount
     with np.errstate(divide="ignore", invalid="ignore"):
         excess = np.where(fem > 0, result.omega / fem - 1.0, 0.0)
-    return np.clip(excess, 0.0, None) * (excess > EXACT_BOUND_RTOL)
+    return np.maximum(miscount, np.clip(excess, 0.0, None) * (excess > EXACT_BOUND_RTOL))
 
 
 def _calculix_agreement(result: ModalResult) -> np.ndarray:
@@ -169,7 +180,7 @@ METHOD_REGISTRY: dict[str, Method] = {
     "sparse": Method(_fem("sparse"), RAYLEIGH, "shift-invert Lanczos (ARPACK)"),
     "exact": Method(
         _reference(exact.modal_exact),
-        AccuracyCheck("the FEM upper bound on the same mesh", _exact_bound, 0.0),
+        AccuracyCheck("the Wittrick-Williams count and the FEM upper bound", _exact_check, 0.0),
         "dynamic stiffness and the Wittrick-Williams count",
     ),
     "opensees": Method(

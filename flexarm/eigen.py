@@ -51,6 +51,11 @@ def solve_cholesky_reduction(K, M, n_modes: int, shift: float = 0.0):
     """
     C, H = cholesky_reduction(K, M, shift)
     lam, X = _largest_eigenpairs(H, n_modes)
+    if not np.all(lam > 0):
+        raise np.linalg.LinAlgError(
+            "H = C^-1 M C^-T (Eq. 20) has a non-positive eigenvalue: round-off has destroyed "
+            "the definiteness of K and M (masses or stiffnesses spread beyond double precision)"
+        )
     modes = _triangular_solve(C, X, trans=1) / np.sqrt(lam)
     return 1.0 / lam - shift, modes
 

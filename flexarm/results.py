@@ -33,8 +33,10 @@ from .assembly import apply_boundary_conditions, global_matrices, local_element_
 from .elements import rotation
 from .mesh import Mesh, rigid_body_count, rigid_body_modes
 
-#: A rigid-body eigenvalue must be below this fraction of the first elastic one...
-ZERO_RTOL = 1e-6
+#: A rigid-body eigenvalue must be below this fraction of the first elastic one (omega below 1 %
+#: of it; dense eigh without a shift leaves ~1e-6 on a free base at 100 elements per arm, growing
+#: like h^-4)...
+ZERO_RTOL = 1e-4
 #: An elastic eigenvalue below this fraction of the largest returned is round-off (a zero the
 #: supports do not explain). Far below ZERO_RTOL: omega1^2 / omega_max^2 is ~1e-8 on a 21-node
 #: mesh with all its modes, and falls like h^4.
