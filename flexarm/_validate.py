@@ -95,7 +95,8 @@ def n_modes(value, n_free: int) -> int:
     value = positive_int("n_modes", value)
     if value > n_free:
         raise ValueError(
-            f"n_modes must be at most the number of free DOF ({n_free}) of this mesh, got {shown(value)}"
+            f"n_modes must be at most the number of free DOF ({n_free}) of this mesh, "
+            f"got {shown(value)}"
         )
     return value
 

@@ -183,7 +183,8 @@ class Frame:
             raise ValueError(f"{name} must be a node index (int), got {check.shown(node)}")
         if not 0 <= node < len(self.nodes):
             raise ValueError(
-                f"{name} must be a node index in [0, {len(self.nodes) - 1}], got {check.shown(node)}"
+                f"{name} must be a node index in [0, {len(self.nodes) - 1}], "
+                f"got {check.shown(node)}"
             )
 
 
@@ -222,7 +223,8 @@ class Manipulator:
         arms = tuple(self.arms) if not isinstance(self.arms, Arm) else (self.arms,)
         if not arms or not all(isinstance(a, Arm) for a in arms):
             raise ValueError(
-                f"Manipulator.arms must be a non-empty sequence of Arm, got {check.shown(self.arms)}"
+                "Manipulator.arms must be a non-empty sequence of Arm, "
+                f"got {check.shown(self.arms)}"
             )
         angles = np.atleast_1d(np.asarray(self.joint_angles_deg, dtype=object))
         if angles.ndim != 1 or len(angles) != len(arms):

@@ -255,11 +255,6 @@ def frame(n_nodes=2):
     return f
 
 
-def elsewhere(module: str, what: str):
-    """A case whose fix belongs to another module than this test's (reported, not yet done)."""
-    return pytest.mark.xfail(reason=f"flexarm/{module}: {what}", strict=False)
-
-
 def simulate(**kwargs):
     return fa.simulate(STRAIGHT, **{"nodes": 5, **kwargs})
 
@@ -335,19 +330,16 @@ API = [
     pytest.param(
         "joint_angles_deg",
         lambda: fa.sweep(R, [["45", "-15"]]),
-        marks=elsewhere("sweeping.py", "fa.sweep accepts strings"),
     ),
     pytest.param(
         "joint_angles_deg",
         lambda: fa.sweep(R, [[True, False]]),
-        marks=elsewhere("sweeping.py", "fa.sweep accepts bools"),
     ),
     ("joint_angles_deg", lambda: fa.sweep(R, [[np.nan, 0.0]])),
     ("joint_angles_deg", lambda: fa.sweep(R, [[45.0, np.inf]])),
     pytest.param(
         "joint_angles_deg",
         lambda: fa.sweep(R, [[45.0, 1e17]]),
-        marks=elsewhere("sweeping.py", "fa.sweep accepts 1e17 deg"),
     ),
     ("joint_angles_deg", lambda: fa.sweep(R, [[1, 2, 3]])),
     ("joint_angles_deg", lambda: fa.sweep(R, np.zeros((4_000_000, 3)))),

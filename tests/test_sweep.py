@@ -1,4 +1,8 @@
-"""fa.sweep: equal to fa.modal configuration by configuration, shapes, input errors."""
+"""fa.sweep: equal to fa.modal configuration by configuration, heavy payloads, the accuracy check
+and its fallback, shapes, input errors."""
+
+import warnings
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -6,10 +10,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import flexarm as fa
+import flexarm.sweeping as sweeping
 from flexarm.mesh import mesh_model, rigid_body_count
-from flexarm.sweeping import sweep
+from flexarm.results import ACCURACY_RTOL, AccuracyWarning
+from flexarm.sweeping import subspace, sweep
 
-RTOL = 1e-10  # both sides are accurate to a few 1e-11 on the 21-node model (see sweep.py)
+RTOL = 1e-10  # both sides are accurate to a few 1e-11 on the 21-node model (see sweeping)
 
 
 def modal_omega(robot, angles, **kw):
@@ -146,40 +152,275 @@ def test_shapes_and_list_input():
     assert out.dtype == float and np.all(np.diff(out, axis=1) > 0)
 
 
+# --- input errors: one line naming the parameter, the (short) value and what is allowed ----
+
+SHAPE = r"joint_angles_deg must be an array of numbers of shape \(n_configs, 2\)"
+ENTRY = r"joint_angles_deg\[{}\] must be a finite angle within \+-3600 deg, got {}"
+
+
 @pytest.mark.parametrize(
     "angles, match",
     [
-        ([45.0, -15.0], r"shape \(n_configs, 2\).*got shape \(2,\)"),
-        ([[45.0, -15.0, 3.0]], r"shape \(n_configs, 2\).*got shape \(1, 3\)"),
-        (np.zeros((2, 2, 1)), r"got shape \(2, 2, 1\)"),
-        ([[45.0, np.nan]], "finite"),
-        ([[45.0, np.inf]], "finite"),
-        ([["a", 1.0]], "array of numbers"),
-        ([[1.0], [1.0, 2.0]], "array of numbers"),
+        ([45.0, -15.0], SHAPE + r".*got \[45.0, -15.0\] \(shape \(2,\)\)"),
+        ([[45.0, -15.0, 3.0]], SHAPE + r".*\(shape \(1, 3\)\)"),
+        (np.zeros((2, 2, 1)), SHAPE + r".*\(shape \(2, 2, 1\)\)"),
+        ([[1.0], [1.0, 2.0]], SHAPE + ".*got rows of unequal length"),
+        ("45, -15", SHAPE + r".*got '45, -15' \(shape \(\)\)"),
+        (None, SHAPE + r".*got None"),
+        (np.zeros((4_000_000, 3)), SHAPE + r".*got an array of shape \(4000000, 3\)$"),
+        ([[45.0, np.nan]], ENTRY.format("0, 1", "nan")),
+        ([[45.0, np.inf]], ENTRY.format("0, 1", "inf")),
+        ([["45", True]], ENTRY.format("0, 0", "'45'")),
+        ([["a", 1.0]], ENTRY.format("0, 0", "'a'")),
+        ([[45.0, True]], ENTRY.format("0, 1", "True")),  # numpy would make it 1.0
+        ([[True, False]], ENTRY.format("0, 0", "True")),
+        (np.array([[45.0, -15.0], [True, False]], dtype=object), ENTRY.format("1, 0", "True")),
+        (np.array([[True, False]]), ENTRY.format("0, 0", "True")),
+        (np.array([["45", "-15"]]), ENTRY.format("0, 0", "'45'")),
+        ([[45.0, 1e17]], ENTRY.format("0, 1", r"1e\+17")),
+        (np.array([[45.0, -1e17]]), ENTRY.format("0, 1", r"-1e\+17")),
+        ([[3600.5, 0.0]], ENTRY.format("0, 0", "3600.5")),
+        ([[10**400, 0.0]], ENTRY.format("0, 0", r"1000000000.*\(401 characters\)")),
+        ([[1j, 0.0]], ENTRY.format("0, 0", "1j")),
+        ([[None, 0.0]], ENTRY.format("0, 0", "None")),
+        ([[45.0, [1.0, 2.0]]], ENTRY.format("0, 1", r"\[1.0, 2.0\]")),
     ],
 )
-def test_bad_angle_arrays_are_rejected(angles, match):
-    with pytest.raises(ValueError, match=match):
+def test_bad_angle_arrays_are_refused_in_one_short_line(angles, match):
+    with pytest.raises(ValueError, match=match) as info:
         sweep(fa.paper_manipulator(), angles)
+    assert "\n" not in str(info.value) and len(str(info.value)) < 200
 
 
-def test_bad_arguments_are_rejected():
-    robot, angles = fa.paper_manipulator(), [[45.0, -15.0]]
-    with pytest.raises(TypeError, match="Manipulator"):
-        sweep(fa.Frame(), angles)
-    with pytest.raises(ValueError, match="n_modes must be an integer >= 1"):
-        sweep(robot, angles, n_modes=0)
-    with pytest.raises(ValueError, match=r"at most the number of free DOF \(60\)"):
-        sweep(robot, angles, n_modes=61)
-    with pytest.raises(ValueError, match="element must be one of"):
-        sweep(robot, angles, element="shell")
-    with pytest.raises(ValueError, match="nodes must be of the form"):
-        sweep(robot, angles, nodes=20)
-    with pytest.raises(ValueError, match="either nodes or elements_per_arm"):
-        sweep(robot, angles, nodes=21, elements_per_arm=10)
+def test_a_long_list_is_not_echoed():
+    """The first bad entry of two million is named by its row, and the list is not echoed."""
+    angles = [[45.0, -15.0]] * 1_000_000 + [[45.0, "-15"]]
+    with pytest.raises(ValueError, match=ENTRY.format("1000000, 1", "'-15'")) as info:
+        sweep(fa.paper_manipulator(), angles)
+    assert len(str(info.value)) < 100
+
+
+def test_numbers_of_any_real_type_are_angles():
+    robot, want = fa.paper_manipulator(), sweep(fa.paper_manipulator(), [[45.0, -15.0]])
+    for angles in (
+        [[45, -15]],
+        ((45.0, -15.0),),
+        np.array([[45, -15]], dtype=np.int8),
+        np.array([[45, -15]], dtype=np.float32),
+        [[np.float64(45.0), np.int64(-15)]],
+        [[Fraction(90, 2), -15]],
+        [np.array([45.0, -15.0])],
+    ):
+        assert np.array_equal(sweep(robot, angles), want), angles
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"n_modes": 0}, "n_modes must be an integer >= 1, got 0"),
+        ({"n_modes": True}, "n_modes must be an integer >= 1, got True"),
+        ({"n_modes": "3"}, "n_modes must be an integer >= 1, got '3'"),
+        ({"n_modes": 3.0}, "n_modes must be an integer >= 1, got 3.0"),
+        ({"n_modes": 61}, r"n_modes must be at most the number of free DOF \(60\)"),
+        ({"element": "shell"}, "element must be one of 'euler-bernoulli', 'timoshenko', got"),
+        ({"element": None}, "element must be one of .*, got None"),
+        ({"nodes": 20}, "nodes must be of the form 2"),
+        ({"nodes": "21"}, "nodes must be an integer >= 1, got '21'"),
+        ({"nodes": True}, "nodes must be an integer >= 1, got True"),
+        ({"elements_per_arm": 0}, "elements_per_arm must be an integer >= 1, got 0"),
+        ({"elements_per_arm": 2.5}, "elements_per_arm must be an integer >= 1, got 2.5"),
+        ({"elements_per_arm": False}, "elements_per_arm must be an integer >= 1, got False"),
+        ({"nodes": 21, "elements_per_arm": 10}, "either nodes or elements_per_arm"),
+    ],
+)
+def test_bad_arguments_are_refused(kwargs, match):
+    with pytest.raises(ValueError, match=match) as info:
+        sweep(fa.paper_manipulator(), [[45.0, -15.0]], **kwargs)
+    assert "\n" not in str(info.value) and len(str(info.value)) < 200
+
+
+def test_a_frame_is_not_a_manipulator():
+    with pytest.raises(TypeError, match="manipulator must be a flexarm Manipulator, got Frame"):
+        sweep(fa.Frame(), [[45.0, -15.0]])
+
+
+@pytest.mark.parametrize("mesh", [{"nodes": 2_000_000_001}, {"elements_per_arm": 10**400}])
+def test_a_mesh_beyond_memory_is_refused_before_allocating(mesh):
+    with pytest.raises(MemoryError, match=r"fa.sweep on this mesh \(.* elements, n_modes 3\)"):
+        sweep(fa.paper_manipulator(), [[45.0, -15.0]], **mesh)
 
 
 def test_all_modes_of_a_tiny_mesh():
     robot = fa.paper_manipulator()
     angles = configurations(3)
     assert_matches_modal(robot, angles, n_modes=6, elements_per_arm=1)  # all 6 free DOF
+
+
+# --- heavy payloads: the issue's reproducer ------------------------------------------------
+
+ARM_MASS = sum(a.mass for a in fa.paper_manipulator().arms)  # 6.5 kg
+HEAVY = {"clamped": 2, "pinned": 1, "free": 0}  # slow modes of a heavy payload (after rigid)
+RIGID = {"clamped": 0, "pinned": 1, "free": 3}
+ANGLES = [[45.0, -15.0], [0.0, 90.0], [30.0, 150.0]]
+
+
+def pinned_tip_limit(base, angles, n_modes):
+    """The payload's limit as its mass grows without bound: the tip held in place (pinned),
+    the rest of the robot as it is; solved by fa.modal on that frame, which has no heavy mass."""
+    out = []
+    for a in angles:
+        frame = fa.paper_manipulator(base=base, joint_angles_deg=tuple(a)).to_frame(10)
+        frame.support(2, True, True, False)  # node 2: the tip of the two-arm robot
+        out.append(fa.modal(frame, n_modes=n_modes).omega)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("base", ["clamped", "pinned", "free"])
+def test_a_1e16_kg_payload_gives_the_pinned_tip_limit(base):
+    """Issue 10: with tip_mass=1e16 fa.sweep's omega3 and omega4 (clamped) were 1 % and 20 %
+    off; the pinned-tip limit (the payload does not move) is 496.76 and 766.73 rad/s. The
+    payload's own slow modes (2 clamped, 1 pinned: the arms stretching under it) come first;
+    on a free base the payload is the pivot of the rigid rotation, so there are none."""
+    robot = fa.paper_manipulator(base=base, tip_mass=1e16)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", AccuracyWarning)
+        got = sweep(robot, ANGLES, n_modes=7)
+    first = RIGID[base] + HEAVY[base]
+    limit = pinned_tip_limit(base, ANGLES, 7 - first + (base == "free"))
+    assert np.all(got[:, : RIGID[base]] == 0.0)
+    assert np.all((got[:, RIGID[base] : first] > 0) & (got[:, RIGID[base] : first] < 1e-4))
+    np.testing.assert_allclose(got[:, first:], limit[:, base == "free" :], rtol=1e-9)
+    if base == "clamped":
+        np.testing.assert_allclose(got[0, 2:4], [496.7616, 766.7307], rtol=1e-6)
+
+
+def methods_agree_or_refuse(robot, angles, n_modes, got, n_rigid):
+    """Each of fa.modal's FEM methods agrees with ``got`` within 2 ACCURACY_RTOL (both checked
+    to ACCURACY_RTOL), or warns (AccuracyWarning), or refuses (SolverCheckError and kin);
+    returns the methods that agreed."""
+    agreed = []
+    for method in ("eigh", "cholesky", "sparse"):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                want = modal_omega(robot, angles, n_modes=n_modes, method=method)
+            except np.linalg.LinAlgError:
+                continue
+        if any(w.category is AccuracyWarning for w in caught):
+            continue
+        np.testing.assert_allclose(
+            got[:, n_rigid:], want[:, n_rigid:], rtol=2 * ACCURACY_RTOL, err_msg=method
+        )
+        agreed.append(method)
+    return agreed
+
+
+@pytest.mark.parametrize("base", ["clamped", "pinned", "free"])
+@pytest.mark.parametrize("payload", [1e3 * ARM_MASS, 1e6 * ARM_MASS, 1e16])
+def test_heavy_payloads_agree_with_modal_or_modal_warns(base, payload):
+    """Payloads of 1e3 and 1e6 times the arms' mass, and 1e16 kg: fa.sweep never warns (it
+    is accurate to ~1e-12, see above), and each of modal's eigh, cholesky and sparse agrees
+    with it within 2e-6 or warns or refuses; at up to 1e6 times the arms' mass one agrees."""
+    robot = fa.paper_manipulator(base=base, tip_mass=payload, tip_inertia=1e-3 * payload)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", AccuracyWarning)
+        got = sweep(robot, ANGLES, n_modes=6)
+    agreed = methods_agree_or_refuse(robot, ANGLES, 6, got, RIGID[base])
+    assert agreed or payload > 1e6 * ARM_MASS
+
+
+def test_omega3_falls_smoothly_to_the_pinned_tip_limit():
+    """From 1e-3 to 1e15 times the arms' mass, omega3 of the clamped robot falls monotonically
+    to its pinned-tip limit, with no step of garbage on the way."""
+    masses = ARM_MASS * np.logspace(-3, 15, 37)
+    w3 = np.array([sweep(fa.paper_manipulator(tip_mass=m), [[45.0, -15.0]])[0, 2] for m in masses])
+    assert np.all(np.diff(w3) <= 1e-9 * w3[1:])
+    np.testing.assert_allclose(w3[-1], pinned_tip_limit("clamped", [[45.0, -15.0]], 1)[0, 0])
+
+
+# --- the accuracy check and its fallback ---------------------------------------------------
+
+
+def test_every_configuration_gets_an_error_estimate():
+    robot = fa.paper_manipulator(base="pinned", tip_mass=2.0)
+    chain = sweeping.Chain(robot, 10, "euler-bernoulli")
+    w2, error = sweeping.omega_squared(chain, np.array(configurations(20)), 6)
+    assert error.shape == w2.shape == (25, 6)
+    assert np.all(error[:, 0] == 0.0)  # the rigid mode: exact
+    assert np.all(error[:, 1:] < 1e-11) and error[:, 1:].max() > 0.0
+
+
+def at_theta1_zero(angles):
+    """Configurations at theta1 = 0, where fa.sweep solves them (theta1 turns the whole robot):
+    fa.modal's frequencies there are the very ones its fallback takes."""
+    return np.column_stack([np.zeros(len(angles)), np.asarray(angles)[:, 1:]])
+
+
+def test_a_configuration_failing_the_check_is_solved_by_modal(monkeypatch):
+    robot = fa.paper_manipulator()
+    angles = [[0.0, -15.0], [0.0, 30.0], [0.0, 60.0], [0.0, 120.0]]  # sorted as solved
+    clean = sweep(robot, angles, n_modes=4)
+    estimate = sweeping.rayleigh_error
+
+    def fail_row_2(lam, X, kinetic):
+        error = estimate(lam, X, kinetic)
+        error[2] = 0.5
+        return error
+
+    monkeypatch.setattr(sweeping, "rayleigh_error", fail_row_2)
+    calls = []
+    monkeypatch.setattr(sweeping, "modal", lambda *a, **k: calls.append(k) or fa.modal(*a, **k))
+    got = sweep(robot, angles, n_modes=4)
+    assert [c["method"] for c in calls] == ["cholesky"]  # one configuration, first method
+    want = modal_omega(robot, [angles[2]], n_modes=4)[0]
+    np.testing.assert_allclose(got[2], want, rtol=1e-15)  # sqrt(omega^2) may differ by an ulp
+    assert not np.allclose(got[2], clean[2], rtol=1e-15, atol=0)
+    np.testing.assert_array_equal(np.delete(got, 2, axis=0), np.delete(clean, 2, axis=0))
+
+
+def test_a_configuration_that_does_not_converge_is_solved_by_modal(monkeypatch):
+    monkeypatch.setattr(subspace, "MAX_ITERATIONS", 2)
+    robot = fa.paper_manipulator(base="free", tip_mass=1.0)
+    angles = at_theta1_zero(configurations(3))
+    got = sweep(robot, angles, n_modes=5)
+    np.testing.assert_allclose(got, modal_omega(robot, angles, n_modes=5), rtol=1e-15)
+
+
+def test_a_failure_modal_cannot_mend_is_named_in_an_accuracy_warning(monkeypatch):
+    robot = fa.paper_manipulator()
+    angles = [[45.0, -15.0], [0.0, 30.0], [10.0, 60.0], [20.0, 30.0]]  # rows 1, 3: one theta2
+    clean = sweep(robot, angles)
+    estimate = sweeping.rayleigh_error
+
+    def fail_30_deg(lam, X, kinetic):
+        error = estimate(lam, X, kinetic)
+        error[1] = 0.5  # the unique configurations, sorted by theta2: -15, 30, 60
+        return error
+
+    monkeypatch.setattr(sweeping, "rayleigh_error", fail_30_deg)
+    monkeypatch.setattr(sweeping, "FALLBACK_METHODS", ())  # fa.modal cannot mend it either
+    with pytest.warns(AccuracyWarning, match=r"fa.sweep: 2 of 4 configuration\(s\)") as info:
+        got = sweep(robot, angles)
+    message = str(info[0].message)
+    assert "rows 1, 3; worst: row 1, joint angles (0, 30) deg, estimated error 5.0e-01" in message
+    assert "\n" not in message and "methods tried: none" in message and "'exact'" in message
+    np.testing.assert_array_equal(got, clean)  # the sweep's own values, kept and named
+
+
+def test_without_locking_the_heavy_payload_is_caught_by_the_check(monkeypatch):
+    """The defect of issue 10 put back (no locking of the payload's slow modes): omega3..
+    come out wrong by ~1e-2, and the Rayleigh-quotient check catches every one of them; the
+    configurations are then solved again by fa.modal, or named in an AccuracyWarning."""
+    monkeypatch.setattr(subspace, "LOCK_RATIO", np.inf)
+    robot = fa.paper_manipulator(tip_mass=1e16)
+    chain = sweeping.Chain(robot, 10, "euler-bernoulli")
+    unique = np.array([[0.0, -15.0], [0.0, 90.0], [0.0, 150.0]])
+    w2, error = sweeping.omega_squared(chain, unique, 5)
+    limit = pinned_tip_limit("clamped", ANGLES, 3)
+    wrong = np.abs(np.sqrt(w2[:, 2:]) / limit - 1.0) > ACCURACY_RTOL
+    assert wrong.any() and np.all(error[:, 2:][wrong] > ACCURACY_RTOL)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", AccuracyWarning)
+        got = sweep(robot, ANGLES, n_modes=5)
+    fixed = np.abs(got[:, 2:] / limit - 1.0) <= 1e-6
+    assert fixed.all() or any(w.category is AccuracyWarning for w in caught)

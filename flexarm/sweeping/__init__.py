@@ -1,0 +1,283 @@
+"""Fast modal sweeps over joint configurations: :func:`sweep`.
+
+Figure 9 of the paper sweeps theta1, a designer sweeps theta2, materials or payloads: the same
+free-vibration problem (Eq. 14) solved for thousands of joint configurations. :func:`sweep`
+solves all of them at once, exactly (not by interpolation or model reduction):
+
+* each node's DOF are taken in the local axes of its arm (an orthogonal change of basis, node
+  by node, that keeps the eigenvalues). There every element matrix is its local Ke, Me (Eq. 2-3),
+  the same for all configurations, except the first element of each outer arm, turned by the
+  relative joint angle (Eq. 9). theta1 turns the whole robot and changes no frequency: it is
+  not used at all, and configurations with the same theta2.. are solved once.
+* in relative (cantilever) coordinates ``K = L^T L`` with exact, configuration-independent
+  factors (:class:`~flexarm.sweeping.chain.Chain`), so ``H = L^-T M L^-1`` (Eq. 18-20) is
+  applied in O(n) per configuration, vectorized over configurations, with no ill-conditioned
+  solve; a pinned or free base's rigid coordinates are condensed out of M exactly (the
+  payload apart, so that a heavy one does not cancel in round-off).
+* the lowest modes are the largest eigenvalues ``lambda = 1 / omega^2`` of H (Eq. 22), found
+  by subspace iteration (:mod:`~flexarm.sweeping.subspace`); eigenvalues far above the
+  others (a heavy payload's slow modes) are locked and the others iterated without them.
+* every returned frequency is checked: the element-energy Rayleigh quotient of its Ritz vector
+  (strain energy ``|z|^2`` in these coordinates, kinetic energy from the full M, rigid motion
+  and payload included, like :func:`flexarm.results.energy_omega_squared`) must agree with
+  it within :data:`~flexarm.results.ACCURACY_RTOL`. A configuration that fails, or did not
+  converge, is solved again by :func:`flexarm.modal`; if that is no better, an
+  :class:`~flexarm.results.AccuracyWarning` names the configurations.
+
+The result equals ``flexarm.modal(robot.with_angles(a), ...).omega`` configuration by
+configuration to round-off (``tests/test_sweep.py``), except that rigid-body modes are reported
+as exactly 0. Where the assembled solvers lose digits (fine meshes; payloads of 1e3 times the
+arms' mass and more, where they warn or refuse) the sweep keeps ~1e-12: at a 1e16 kg payload
+its frequencies are the pinned-tip limit, omega3 and omega4 = 496.76 and 766.73 rad/s for the
+paper's robot (they were 1 % and 20 % off before the locking and the exact condensation).
+"""
+
+from __future__ import annotations
+
+import warnings
+from numbers import Real
+
+import numpy as np
+
+from .. import _validate as check
+from .._memory import MEMORY_FRACTION, available_bytes, human
+from ..analysis import modal
+from ..elements import ELEMENTS
+from ..model import Manipulator
+from ..results import ACCURACY_RTOL, AccuracyWarning
+from .chain import Chain, Configurations
+from .subspace import largest_eigenvalues
+
+#: Configurations times nodes solved together (bounds the memory: ~0.25 kB per node,
+#: configuration and iteration vector).
+CHUNK_NODES = 40_000
+#: Memory planned per element of the mesh and chain, and per node, configuration and vector
+#: of a chunk (measured: up to 0.53 kB and 0.27 kB), with a margin.
+BYTES_PER_ELEMENT = 1_000
+BYTES_PER_NODE_VECTOR = 400
+#: Methods :func:`flexarm.modal` tries, in turn, on a configuration that fails the check.
+FALLBACK_METHODS = ("cholesky", "sparse")
+
+
+def sweep(
+    manipulator: Manipulator,
+    joint_angles_deg,
+    nodes: int | None = None,
+    elements_per_arm: int | None = None,
+    n_modes: int = 3,
+    element: str = "euler-bernoulli",
+) -> np.ndarray:
+    """Lowest angular frequencies (rad/s) of ``manipulator`` at many joint configurations.
+
+    Parameters
+    ----------
+    manipulator : Manipulator
+        Arms, base and payload; its own joint angles are not used.
+    joint_angles_deg : array_like, shape (n_configs, n_arms)
+        Relative joint angles theta_i (deg) of each configuration, one row per configuration;
+        real numbers (not bools or strings) within +-3600 deg.
+    nodes, elements_per_arm : int, optional
+        Mesh size, as in :func:`flexarm.modal` (default 10 elements per arm).
+    n_modes : int
+        Number of lowest modes.
+    element : {"euler-bernoulli", "timoshenko"}
+
+    Returns
+    -------
+    omega : ndarray, shape (n_configs, n_modes)
+        Ascending frequencies in rad/s, equal to :func:`flexarm.modal`'s per configuration;
+        rigid-body modes (1 for a pinned base, 3 for a free one) are exactly 0. Each passed
+        the Rayleigh-quotient check, or was solved again by :func:`flexarm.modal`, or is
+        named in an :class:`~flexarm.results.AccuracyWarning`.
+
+    >>> theta2 = np.linspace(-180.0, 180.0, 5)
+    >>> angles = np.column_stack([np.full(5, 45.0), theta2])
+    >>> sweep(paper_manipulator(), angles).shape
+    (5, 3)
+    >>> sweep(paper_manipulator(), [[45.0, -15.0]]).round(1).tolist()
+    [[39.3, 236.5, 683.6]]
+    """
+    if not isinstance(manipulator, Manipulator):
+        raise TypeError(
+            f"manipulator must be a flexarm Manipulator, got {type(manipulator).__name__}"
+        )
+    angles = joint_angles(joint_angles_deg, manipulator.n_arms)
+    check.choice("element", element, ELEMENTS)
+    n = manipulator.elements_per_arm(elements_per_arm, nodes)
+    check.positive_int("n_modes", n_modes)
+    # theta1 turns the whole robot: only the relative angles theta2.. change the frequencies
+    relative, inverse = np.unique(angles[:, 1:], axis=0, return_inverse=True)
+    unique = np.column_stack([np.zeros(len(relative)), relative])
+    n_nodes = manipulator.n_arms * n + 1
+    guard_memory(manipulator.n_arms * n, n_nodes, len(unique), min(n_modes, 3 * n_nodes))
+    chain = Chain(manipulator, n, element)
+    n_modes = check.n_modes(n_modes, chain.n_free)
+    w2 = np.empty((len(unique), n_modes))
+    error = np.empty((len(unique), n_modes))
+    n_chunks = -(-len(unique) * chain.n_nodes // CHUNK_NODES)
+    for idx in np.array_split(np.arange(len(unique)), max(n_chunks, 1)):
+        if len(idx):
+            w2[idx], error[idx] = omega_squared(chain, unique[idx], n_modes)
+    _resolve_failed(chain, unique, w2, error, angles, inverse.ravel())
+    return np.sqrt(w2)[inverse.ravel()].reshape(len(angles), n_modes)
+
+
+def joint_angles(joint_angles_deg, n_arms: int) -> np.ndarray:
+    """Validate the configurations: real angles (deg) within +-3600, shape (n_configs, n_arms).
+
+    Bools, strings, None and other non-numbers are refused, as are NaN, infinities and integers
+    too large for a float; the message names the first bad entry, never echoes a long list.
+    """
+    name = "joint_angles_deg"
+    allowed = (
+        f"an array of numbers of shape (n_configs, {n_arms}) (one angle per arm in each row, deg)"
+    )
+    numeric = isinstance(joint_angles_deg, np.ndarray) and joint_angles_deg.dtype.kind in "fiu"
+    try:
+        values = joint_angles_deg if numeric else np.array(joint_angles_deg, dtype=object)
+    except ValueError:  # nested sequences of unequal lengths
+        raise ValueError(f"{name} must be {allowed}, got rows of unequal length") from None
+    if values.ndim != 2 or values.shape[1] != n_arms:
+        rows = values.ndim == 1 and any(isinstance(v, list | tuple | np.ndarray) for v in values)
+        got = "rows of unequal length" if rows else _described(joint_angles_deg, values)
+        raise ValueError(f"{name} must be {allowed}, got {got}")
+    if not numeric and not {type(v) for v in values.flat} <= _REAL_TYPES:
+        _refuse_first(name, values, lambda v: isinstance(v, bool) or not isinstance(v, Real))
+    try:
+        angles = values.astype(float)
+    except (OverflowError, TypeError, ValueError):
+        _refuse_first(name, values, lambda v: check.as_float(v) is None)
+        raise
+    bad = ~(np.abs(angles) <= check.MAX_ANGLE_DEG)  # NaN is bad too
+    if bad.any():
+        first = int(np.flatnonzero(bad)[0])
+        _refuse_first(name, values, lambda v: True, first)
+        check.angle(f"{name}[{first // n_arms}, {first % n_arms}]", float(angles.flat[first]))
+    return angles
+
+
+#: Types of the entries a list of angles may hold (numpy's scalars included, not bool).
+_REAL_TYPES = {float, int, np.float64, np.float32, np.float16, np.int64, np.int32, np.int16}
+_REAL_TYPES |= {np.int8, np.uint64, np.uint32, np.uint16, np.uint8, np.longdouble}
+
+
+def _refuse_first(name: str, values: np.ndarray, is_bad, first: int | None = None) -> None:
+    """Raise the one-line refusal of the first bad entry (from ``first`` on), naming its row
+    and column (``_validate.angle``'s message); return if there is none."""
+    start = 0 if first is None else first
+    first = next((k for k, v in enumerate(values.flat[start:], start) if is_bad(v)), None)
+    if first is not None:
+        i, j = np.unravel_index(first, values.shape)
+        value = values.flat[first]
+        check.angle(f"{name}[{i}, {j}]", value.item() if isinstance(value, np.generic) else value)
+
+
+def _described(value, values: np.ndarray) -> str:
+    """A short description of a rejected array: its shape, and its value if it is small."""
+    shape = f"shape {values.shape}"
+    if values.size > 12:
+        return f"an array of {shape}"
+    return f"{' '.join(check.shown(value).split())} ({shape})"  # one line
+
+
+def guard_memory(n_elements: int, n_nodes: int, n_configs: int, n_modes: int) -> None:
+    """Refuse, before meshing, a sweep that would need more than :data:`MEMORY_FRACTION` of
+    the memory still available (never a MemoryError half-way)."""
+    big = 10**18  # sizes beyond any memory: no float overflow on 400-digit ones
+    el, nodes, modes = (float(min(x, big)) for x in (n_elements, n_nodes, n_modes))
+    chunk = min(max(nodes, CHUNK_NODES), n_configs * nodes)
+    need = (
+        BYTES_PER_ELEMENT * el
+        + BYTES_PER_NODE_VECTOR * chunk * (modes + 3)
+        + 24.0 * n_configs * modes
+    )
+    have = available_bytes()
+    if need > MEMORY_FRACTION * have:
+        raise MemoryError(
+            f"fa.sweep on this mesh ({check.shown(n_elements)} elements, n_modes "
+            f"{check.shown(n_modes)}) needs about {human(need)}, more than "
+            f"{MEMORY_FRACTION:.0%} of the {human(have)} available: use a smaller "
+            "elements_per_arm (or nodes), or n_modes"
+        )
+
+
+def omega_squared(chain: Chain, angles_deg: np.ndarray, n_modes: int):
+    """omega^2 of the ``n_modes`` lowest modes of each configuration (n_cfg, n_modes) and the
+    estimated relative error of each omega (inf where the iteration did not converge)."""
+    n_cfg = len(angles_deg)
+    w2 = np.zeros((n_cfg, n_modes))
+    error = np.zeros((n_cfg, n_modes))
+    n_elastic = n_modes - chain.n_rigid
+    if n_elastic <= 0:
+        return w2, error
+    batch = Configurations(chain, angles_deg)
+    lam, X, converged = largest_eigenvalues(batch.apply, n_cfg, chain.n_dof, n_elastic)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w2[:, chain.n_rigid :] = 1.0 / lam
+        error[:, chain.n_rigid :] = rayleigh_error(lam, X, batch.kinetic(X))
+    error[~converged] = np.inf
+    return w2, error
+
+
+def rayleigh_error(lam: np.ndarray, X: np.ndarray, kinetic: np.ndarray) -> np.ndarray:
+    """Relative distance of each ``omega = lambda^-1/2`` to the Rayleigh quotient of its Ritz
+    vector x, ``omega_RQ^2 = |x|^2 / (q^T M q)``: its strain energy is ``|x|^2`` exactly in
+    the whitened coordinates, its kinetic energy is taken with the full M (not the operator
+    the iteration used). A quotient that cannot be formed counts as the whole frequency (1)."""
+    ratio = np.sqrt(kinetic / (lam * np.einsum("cnp,cnp->cp", X, X)))
+    return np.where(np.isfinite(ratio), np.abs(ratio - 1.0), 1.0)
+
+
+def _resolve_failed(chain: Chain, unique, w2, error, angles, inverse) -> None:
+    """Solve the configurations whose check failed again by :func:`flexarm.modal` (each of
+    :data:`FALLBACK_METHODS` until one passes its own check); keep the better estimate, and
+    warn (AccuracyWarning) about those that still fail."""
+    failed = np.flatnonzero(~(error.max(axis=1, initial=0.0) <= ACCURACY_RTOL))
+    for i in failed:
+        robot = chain.manipulator.with_angles(tuple(unique[i]))
+        for method in FALLBACK_METHODS:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", AccuracyWarning)  # judged here instead
+                warnings.simplefilter("ignore", RuntimeWarning)
+                try:
+                    r = modal(
+                        robot, chain.n, n_modes=w2.shape[1], method=method, element=chain.element
+                    )
+                except (np.linalg.LinAlgError, MemoryError):
+                    continue
+            estimate = np.zeros(w2.shape[1]) if r.error_estimate is None else r.error_estimate
+            if estimate.max() < error[i].max():
+                w2[i], error[i] = r.omega**2, estimate
+            if error[i].max() <= ACCURACY_RTOL:
+                break
+    still = failed[~(error[failed].max(axis=1) <= ACCURACY_RTOL)]
+    if len(still):
+        _warn(chain, error, angles, inverse, still)
+
+
+def _warn(chain: Chain, error, angles, inverse, still) -> None:
+    """The AccuracyWarning naming the rows of ``angles`` that still fail, and the worst."""
+    worst = still[np.argmax(error[still].max(axis=1))]
+    rows = np.flatnonzero(np.isin(inverse, still))
+    row = int(np.flatnonzero(inverse == worst)[0])
+    estimate = error[worst].max()
+    what = "did not converge" if not np.isfinite(estimate) else f"estimated error {estimate:.1e}"
+    robot = chain.manipulator
+    payload = robot.tip_mass / sum(a.mass for a in robot.arms)
+    tried = ", ".join(repr(m) for m in FALLBACK_METHODS) or "none"
+    warnings.warn(
+        AccuracyWarning(
+            f"fa.sweep: {len(rows)} of {len(angles)} configuration(s) fail the accuracy check "
+            f"(Rayleigh quotient of each mode), and fa.modal (methods tried: {tried}) did no "
+            f"better: rows {_rows(rows)}; worst: row {row}, joint angles "
+            f"({', '.join(f'{a:g}' for a in angles[row])}) deg, {what} ({chain.n} elements "
+            f"per arm, payload {payload:.3g} x the arms' mass); check the model's scales, or "
+            "solve these rows with fa.modal(..., method='exact')"
+        ),
+        stacklevel=4,
+    )
+
+
+def _rows(rows: np.ndarray) -> str:
+    head = ", ".join(str(r) for r in rows[:5])
+    return head + (f", ... ({len(rows)} in all)" if len(rows) > 5 else "")
