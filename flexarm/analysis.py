@@ -77,6 +77,12 @@ class Method:
 def _fem(solver: str):
     def solve(mesh: Mesh, n_modes: int, element: str, shift: float | None) -> RawEigen:
         K_full, M_full = global_matrices(mesh, element)
+        for name, A in (("stiffness", K_full), ("mass", M_full)):
+            if not np.all(np.isfinite(A.data)):
+                raise ValueError(
+                    f"model: the {name} matrix overflows double precision (entries beyond "
+                    "1e308 from E, rho, S, I, lengths or point masses): rescale the model"
+                )
         K, M = apply_boundary_conditions(K_full, M_full, mesh)
         alpha = _shift_for(solver, K, M, shift, mesh)
         try:

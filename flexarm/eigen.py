@@ -169,6 +169,12 @@ def solve_sparse(K, M, n_modes: int, shift: float = 0.0, rigid: np.ndarray | Non
             f"{n}-DOF problem: the mesh is too fine for double precision (its lowest "
             "frequencies are lost to round-off); use a coarser mesh or fa.sweep"
         ) from exc
+    except spla.ArpackError as exc:
+        reason = " ".join(str(exc).split())[:120]
+        raise np.linalg.LinAlgError(
+            f"shift-invert Lanczos failed on this {n}-DOF problem ({reason}): its stiffness or "
+            "mass spreads beyond double precision; use method 'cholesky' or check the model"
+        ) from exc
     order = np.argsort(w2)
     w2, modes = w2[order], modes[:, order]
     norms = np.sqrt(np.einsum("ij,ij->j", modes, M @ modes))

@@ -153,3 +153,13 @@ def test_reduced_matrices_of_a_result_are_the_supported_ones():
     r = fa.modal(fa.paper_manipulator(), nodes=9, n_modes=2)
     K, M = apply_boundary_conditions(r.K, r.M, r.mesh)
     assert K.shape == (24, 24) == M.shape
+
+
+@pytest.mark.parametrize("tip_mass", [1e308])
+def test_extreme_payload_ends_in_a_clear_error_for_every_fem_method(tip_mass):
+    """The reliability issue's --tip-mass 1e308: ArpackError and LAPACK chatter before; now a
+    LinAlgError (exit 2 on the CLI) or an AccuracyWarning, never a traceback of ARPACK's."""
+    robot = fa.paper_manipulator(tip_mass=tip_mass)
+    for method in ("cholesky", "sparse"):
+        with pytest.raises(np.linalg.LinAlgError, match=r"double precision"):
+            fa.modal(robot, nodes=21, n_modes=3, method=method)
