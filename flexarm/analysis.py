@@ -27,6 +27,7 @@ from .mesh import (
     rigid_body_count,
     rigid_body_modes,
 )
+from .prestress import prestress_inputs, prestress_matrix, prestressed_rayleigh
 from .references import calculix, exact, opensees, wittrick_williams
 from .results import (
     RAYLEIGH,
@@ -45,6 +46,15 @@ CALCULIX_RTOL = 0.05
 #: An exact frequency may exceed the FEM's on the same mesh (an upper bound, Rayleigh-Ritz)
 #: by this much: the FEM's own round-off on fine meshes.
 EXACT_BOUND_RTOL = 1e-7
+
+
+#: Why a prestressed K + K_G cannot be factored.
+PRESTRESS_UNSTABLE = (
+    "gravity/base_rate: K + K_G is not positive definite: the prestress reaches a buckling "
+    "load (or the base rate a frequency) of the model"
+)
+#: The methods that take ``gravity`` and ``base_rate`` (they solve flexarm's own K + K_G).
+PRESTRESS_METHODS = ("cholesky", "eigh", "sparse")
 
 
 #: Bytes per element of meshing and assembly (element matrices, COO triplets, CSR, the mesh).
@@ -74,9 +84,13 @@ class Method:
     memory: Callable[[int, int], float] = sparse_bytes
 
 
-def _fem(solver: str):
+def _fem(solver: str, prestress=None):
+    """A FEM solve; ``prestress`` (sparse, all DOF) is added to K (K + K_G, :mod:`prestress`)."""
+
     def solve(mesh: Mesh, n_modes: int, element: str, shift: float | None) -> RawEigen:
         K_full, M_full = global_matrices(mesh, element)
+        if prestress is not None:
+            K_full = (K_full + prestress).tocsr()
         for name, A in (("stiffness", K_full), ("mass", M_full)):
             if not np.all(np.isfinite(A.data)):
                 raise ValueError(
@@ -87,8 +101,10 @@ def _fem(solver: str):
         alpha = _shift_for(solver, K, M, shift, mesh)
         try:
             w2, q = _solve_fem(solver, K, M, n_modes, alpha, mesh, element)
-        except eigen.SingularStiffnessError:
-            if rigid_body_count(mesh):
+        except (eigen.SingularStiffnessError, np.linalg.LinAlgError) as exc:
+            if prestress is not None:
+                raise ValueError(PRESTRESS_UNSTABLE) from None
+            if rigid_body_count(mesh) or not isinstance(exc, eigen.SingularStiffnessError):
                 raise
             raise SolverCheckError(_precision_message(mesh)) from None
         modes = np.zeros((mesh.n_dof, q.shape[1]))
@@ -209,6 +225,8 @@ def modal(
     method: str = "cholesky",
     element: str = "euler-bernoulli",
     shift: float | None = None,
+    gravity: float = 0.0,
+    base_rate: float = 0.0,
 ) -> ModalResult:
     """Modal analysis of a :class:`~flexarm.Manipulator`, a :class:`~flexarm.Frame` or a mesh.
 
@@ -227,6 +245,14 @@ def modal(
     shift : float, optional
         The alpha of Eq. 24 for "cholesky" and "sparse". By default none if K is regular and
         :func:`~flexarm.eigen.auto_shift` if K is singular (pinned or free base); 0 forbids it.
+    gravity : float
+        Weight's acceleration (m/s^2) along -Y of the drawing, in the plane. If not 0, K
+        becomes ``K + K_G(N)`` with N the static axial forces under the weight
+        (:mod:`~flexarm.prestress`); needs a clamped base and method "cholesky", "eigh" or
+        "sparse". 0 (default): no prestress, the unchanged analysis.
+    base_rate : float
+        Steady base rate Omega (rad/s) about the base: adds the centrifugal pair
+        ``K_G(N_centrifugal) - Omega^2 M_t`` (no Coriolis); same methods and base as gravity.
 
     >>> r = modal(paper_manipulator(base="pinned"), nodes=9, n_modes=2)
     >>> r.shift > 0, r.n_rigid, float(r.omega[0])
@@ -243,6 +269,7 @@ def modal(
     n_modes = check.n_modes(n_modes, len(mesh.free_dofs))
     if shift is not None:
         shift = check.non_negative("shift", shift, "rad^2/s^2")
+    gravity, base_rate = prestress_inputs(gravity, base_rate)
     lone = massless_free_dofs(mesh)
     if lone:
         raise ValueError(
@@ -251,8 +278,17 @@ def modal(
         )
     need = solver.memory(len(mesh.free_dofs), n_modes)
     guard_memory(f"method {method!r}", need, n_elements, len(mesh.free_dofs))
-    raw = solver.solve(mesh, n_modes, element, shift)
-    return finalize(raw, mesh, n_modes, method, element, solver.check)
+    solve, accuracy = solver.solve, solver.check
+    if gravity or base_rate:
+        if method not in PRESTRESS_METHODS:
+            raise ValueError(
+                f"gravity/base_rate: method {method!r} has no prestress; use one of "
+                + ", ".join(repr(m) for m in PRESTRESS_METHODS)
+            )
+        P = prestress_matrix(mesh, gravity, base_rate, element)
+        solve, accuracy = _fem(method, P), prestressed_rayleigh(P)
+    raw = solve(mesh, n_modes, element, shift)
+    return finalize(raw, mesh, n_modes, method, element, accuracy)
 
 
 def guard_memory(what: str, need: float, n_elements: int, n_free: int | None = None) -> None:

@@ -89,3 +89,40 @@ def gravity_load(mesh: Mesh, M, g: float = 9.81) -> np.ndarray:
     uniform acceleration field is ``f = M r`` with r the rigid translation ``(0, -g)``.
     """
     return M @ rigid_translation(mesh, (0.0, -g))
+
+
+def axial_forces(mesh: Mesh, q: np.ndarray) -> np.ndarray:
+    """Axial force of each element (N, tension positive) from a global DOF vector q:
+    ``N_e = (E S / L) (u2 - u1)`` with u the displacements along the element's local axis."""
+    local = el.rotation(mesh.beta) @ q[mesh.element_dofs][:, :, None]
+    return mesh.E * mesh.area / mesh.length * (local[:, 3, 0] - local[:, 0, 0])
+
+
+def geometric_stiffness_matrix(mesh: Mesh, axial_force) -> sp.csr_matrix:
+    """Global geometric stiffness K_G (sparse, all DOF) of the elements' axial forces
+    (:func:`~flexarm.elements.geometric_stiffness`, turned to global axes like Ke)."""
+    kg = el.geometric_stiffness(axial_force, mesh.length)
+    return assemble(mesh, el.to_global(kg, mesh.beta))
+
+
+def translational_mass_matrix(mesh: Mesh) -> sp.csr_matrix:
+    """Global mass of the translations only: the Euler-Bernoulli consistent mass (Hermite
+    translation shape functions) and the point masses, without any rotary inertia. It is the
+    matrix of the centrifugal force ``Omega^2 M_t q`` of a displacement in a turning frame."""
+    me = el.consistent_mass(mesh.rho, mesh.area, mesh.length)
+    m, _ = mesh.point_masses.T
+    point = sp.diags(np.column_stack([m, m, 0.0 * m]).ravel())
+    return (assemble(mesh, el.to_global(me, mesh.beta)) + point).tocsr()
+
+
+def centrifugal_load(mesh: Mesh, M, base_rate: float, center=(0.0, 0.0)) -> np.ndarray:
+    """Consistent nodal load of the centrifugal field ``Omega^2 (r - center)`` of a frame
+    turning at ``base_rate`` (rad/s) about ``center``.
+
+    The field is linear along each straight element, so it is exact in the shape functions:
+    its transverse component is constant along an element, and the nodal vector is
+    ``(x, y, 0)`` at every node; the load is ``f = Omega^2 M r``.
+    """
+    r = np.zeros((mesh.n_nodes, 3))
+    r[:, :2] = mesh.coords - np.asarray(center, dtype=float)
+    return base_rate**2 * (M @ r.ravel())

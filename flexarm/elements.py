@@ -127,6 +127,46 @@ def timoshenko_mass(rho, area, inertia, length, phi):
     return m
 
 
+def geometric_stiffness(axial_force, length, axial: bool = True):
+    """Local initial-stress (geometric) stiffness K_G of the frame element under an axial force.
+
+    The second variation of ``N/2 * integral (u'^2 + v'^2) dx`` over the element's own shape
+    functions (Hermite cubics for v, linear for u), with ``N`` the axial force (tension
+    positive): on the bending DOF (v1 t1 v2 t2)
+
+        ``N / (30 L) [[36, 3L, -36, 3L], [3L, 4L^2, -3L, -L^2],
+        [-36, -3L, 36, -3L], [3L, -L^2, -3L, 4L^2]]``
+
+    (Przemieniecki, *Theory of Matrix Structural Analysis*, 1968, ch. 15; Cook, Malkus, Plesha
+    and Witt, *Concepts and Applications of Finite Element Analysis*, 4th ed., 2002, ch. 18),
+    and, with ``axial=True`` (default), the string term ``N / L [[1, -1], [-1, 1]]`` of
+    ``u'^2`` on the axial pair (u1, u2). With it K_G is the consistent linearization of the
+    geometrically exact strain, and is isotropic on the translations: in global axes it does
+    not depend on which way the element points. It changes the axial stiffness by only
+    ``N / (E S)``, so bending frequencies hardly feel it. Stacked like :func:`stiffness`.
+
+    >>> kg = geometric_stiffness(-100.0, 0.5)
+    >>> bool(np.allclose(kg, kg.T)), round(float(kg[1, 1]), 6)
+    (True, -240.0)
+    """
+    N, L = np.broadcast_arrays(*map(np.asarray, (axial_force, length)))
+    c = N / (30.0 * L)
+    k = _zeros(c.shape)
+    if axial:
+        k[..., 0, 0] = k[..., 3, 3] = N / L
+        k[..., 0, 3] = k[..., 3, 0] = -N / L
+    bend = np.stack(
+        [
+            [36 * c, 3 * L * c, -36 * c, 3 * L * c],
+            [3 * L * c, 4 * L**2 * c, -3 * L * c, -(L**2) * c],
+            [-36 * c, -3 * L * c, 36 * c, -3 * L * c],
+            [3 * L * c, -(L**2) * c, -3 * L * c, 4 * L**2 * c],
+        ]
+    )
+    k[..., BENDING[:, None], BENDING[None, :]] = np.moveaxis(bend, (0, 1), (-2, -1))
+    return k
+
+
 def shear_parameter(E, G, area, inertia, length, shear_coefficient=5.0 / 6.0):
     """Timoshenko's ``phi = 12 E I / (kappa G S L^2)``: the ratio of shear to bending
     flexibility of an element; it vanishes as the beam gets slender."""

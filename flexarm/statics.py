@@ -6,9 +6,15 @@ import numpy as np
 import scipy.sparse.linalg as spla
 
 from . import _validate as check
-from .assembly import apply_boundary_conditions, global_matrices, gravity_load
+from .assembly import (
+    apply_boundary_conditions,
+    centrifugal_load,
+    global_matrices,
+    gravity_load,
+    translational_mass_matrix,
+)
 from .eigen import SingularStiffnessError
-from .mesh import free_motion_summary, mesh_model, rigid_body_count
+from .mesh import Mesh, free_motion_summary, mesh_model, rigid_body_count
 from .model import Manipulator
 from .shapes import end_of_arm_flexible
 
@@ -27,6 +33,19 @@ def gravity_deflection(
     """
     g = check.finite("g", g, "m/s^2")
     mesh = mesh_model(model, elements_per_arm, nodes)
+    return mesh, static_deflection(mesh, g, 0.0, element)
+
+
+def static_deflection(
+    mesh: Mesh, g: float = 9.81, base_rate: float = 0.0, element: str = "euler-bernoulli"
+) -> np.ndarray:
+    """Solve ``K q = f`` on a mesh for its weight (gravity ``g`` along -Y) and, if
+    ``base_rate`` is not 0, the centrifugal load of a steady turn at that rate (rad/s) about
+    the origin (the base of a Manipulator, :func:`~flexarm.assembly.centrifugal_load`).
+
+    Returns q, the full global DOF vector (zeros at supports). The base must carry the load
+    (clamped): a pinned or free robot has no static equilibrium.
+    """
     K_full, M_full = global_matrices(mesh, element)
     if rigid_body_count(mesh):
         raise SingularStiffnessError(
@@ -34,10 +53,12 @@ def gravity_deflection(
             f"base='clamped'): {free_motion_summary(mesh)}"
         )
     K, _ = apply_boundary_conditions(K_full, M_full, mesh)
-    f = gravity_load(mesh, M_full, g)[mesh.free_dofs]
+    f = gravity_load(mesh, M_full, g)
+    if base_rate:
+        f = f + centrifugal_load(mesh, translational_mass_matrix(mesh), base_rate)
     q = np.zeros(mesh.n_dof)
-    q[mesh.free_dofs] = spla.spsolve(K.tocsc(), f)
-    return mesh, q
+    q[mesh.free_dofs] = spla.spsolve(K.tocsc(), f[mesh.free_dofs])
+    return q
 
 
 def end_of_arm_under_gravity(

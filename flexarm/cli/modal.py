@@ -11,7 +11,7 @@ import sys
 from ..analysis import METHODS, modal
 from ..elements import ELEMENTS
 from ..results import ModalResult
-from .options import add_model_options, robot_from_args
+from .options import add_model_options, add_prestress_options, robot_from_args
 from .output import check_finite, to_json
 
 
@@ -19,6 +19,7 @@ def add_parser(sub) -> None:
     """Register the ``modal`` subcommand on the CLI's subparsers."""
     p = sub.add_parser("modal", help="frequencies of a manipulator (Table I by default)")
     add_model_options(p)
+    add_prestress_options(p)
     p.add_argument("--modes", type=int, default=6, help="number of modes (default 6)")
     p.add_argument("--method", default="cholesky", help=f"solver: {', '.join(METHODS)}")
     p.add_argument("--element", default="euler-bernoulli", help=f"element: {', '.join(ELEMENTS)}")
@@ -30,16 +31,31 @@ def run(args: argparse.Namespace) -> int:
     """Solve the eigenproblem (Eq. 16-24) and print omega and f of the lowest modes."""
     out = getattr(args, "out", None) or sys.stdout
     robot, n = robot_from_args(args)
+    gravity, base_rate = args.gravity, args.base_rate
     result = modal(
-        robot, elements_per_arm=n, n_modes=args.modes, method=args.method, element=args.element
+        robot,
+        elements_per_arm=n,
+        n_modes=args.modes,
+        method=args.method,
+        element=args.element,
+        gravity=gravity,
+        base_rate=base_rate,
     )
-    data = check_finite(result_json(result))
+    data = result_json(result)
+    if gravity or base_rate:  # the JSON of an unstressed run stays as it was
+        data.update(gravity_m_s2=gravity, base_rate_rad_s=base_rate)
+    data = check_finite(data)
     if args.json:
         print(to_json(data), file=out)
         return 0
     print(
         f"flexarm modal: {result.n_nodes} nodes, {result.n_dof} DOF ({result.n_free_dof} free), "
-        f"base {robot.base}, method {result.method}, element {result.element}",
+        f"base {robot.base}, method {result.method}, element {result.element}"
+        + (
+            f", prestress: gravity {gravity:g} m/s^2, base rate {base_rate:g} rad/s"
+            if gravity or base_rate
+            else ""
+        ),
         file=out,
     )
     if result.shift:

@@ -47,6 +47,23 @@ def add_model_options(p: argparse.ArgumentParser, **helps: str) -> None:
     p.add_argument("--tip-mass", type=float, help=text["tip_mass"])
 
 
+def add_prestress_options(p: argparse.ArgumentParser) -> None:
+    """Add ``--gravity`` (m/s^2, along -Y) and ``--base-rate`` (rad/s): the prestress of
+    ``fa.modal(..., gravity=, base_rate=)`` (:mod:`flexarm.prestress`); both default to 0."""
+    p.add_argument(
+        "--gravity",
+        type=float,
+        default=0.0,
+        help="prestress by the weight, gravity along -Y (m/s^2, e.g. 9.81; default 0)",
+    )
+    p.add_argument(
+        "--base-rate",
+        type=float,
+        default=0.0,
+        help="prestress by a steady base rate about the base (rad/s; default 0)",
+    )
+
+
 def robot_from_args(
     args: argparse.Namespace, default: Callable[[], Manipulator] = paper_manipulator
 ) -> tuple[Manipulator, int]:
