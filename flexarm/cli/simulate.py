@@ -7,6 +7,12 @@ The robot (Table I straight, theta2 = 0, as in Section VI, or ``--config``'s) tu
 base clamped to the hub, from ``--start``; its theta1 and base are the move's, so ``--theta1``
 and ``--base`` are refused here.
 
+``--method exudyn`` runs the same (shaped) command in Exudyn instead
+(:func:`flexarm.motion.multibody.simulate_exudyn`: geometrically exact ANCF cables, default
+``--dt`` 1e-3 s, the cable mesh ``--nodes``/``--elements-per-arm`` if given, else 8 per arm);
+its JSON has the same fields plus ``"method": "exudyn"``. It refuses ``--damping``, ``--modes``
+and a payload or a pinned/free base, which it does not model.
+
 Every value is checked by :func:`flexarm.motion.simulate` itself (the API and the CLI refuse
 the same things); this module only maps the option names, ``move_time`` to ``--time`` and so
 on (:data:`OPTION_NAMES`), in the messages too.
@@ -20,6 +26,7 @@ import sys
 
 from ..model import Manipulator, paper_manipulator
 from ..motion import MOVES, SHAPERS, simulate
+from ..motion.multibody import simulate_exudyn
 from ..motion.rotating import EIGEN_METHODS
 from .options import CLIError, add_model_options, robot_from_args
 from .output import check_finite, to_json
@@ -33,7 +40,10 @@ OPTION_NAMES = {
     "n_modes": "--modes",
     "damping": "--damping",
     "dt": "--dt",
+    "elements_per_arm": "--elements-per-arm",
 }
+#: The choices of ``--method``: the eigen solvers of flexarm's modes, or Exudyn.
+METHODS = (*EIGEN_METHODS, "exudyn")
 _KEYWORD = re.compile(r"(?<![\w.-])(" + "|".join(OPTION_NAMES) + r")(?![\w-])")
 
 
@@ -61,7 +71,10 @@ def add_parser(sub) -> None:
         help="time step (s; default 1/64 of the first period T1, at most T1/8)",
     )
     p.add_argument(
-        "--method", default="eigh", choices=EIGEN_METHODS, help="eigen solver of the modes"
+        "--method",
+        default="eigh",
+        choices=METHODS,
+        help="eigen solver of the modes, or exudyn (the move run by Exudyn)",
     )
     add_model_options(
         p,
@@ -82,6 +95,8 @@ def run(args: argparse.Namespace) -> int:
     if args.base is not None:
         raise CLIError("--base: simulate clamps the base to the turning hub (Section VI)")
     robot, n = robot_from_args(args, default=straight_robot)
+    if args.method == "exudyn":
+        return run_exudyn(args, robot, n, out)
     try:
         response = simulate(
             robot,
@@ -115,6 +130,56 @@ def run(args: argparse.Namespace) -> int:
     angles = robot.joint_angles_deg[1:]
     bends = "".join(f", theta{k} = {a:g}" for k, a in enumerate(angles, start=2))
     print(f"omega1 = {summary['omega1_rad_s']:.4f} rad/s (clamped at the hub{bends})", file=out)
+    print(f"move ends at t = {summary['move_end_s']:.4f} s", file=out)
+    print(
+        f"peak end-of-arm error     = {summary['peak_error_m']:.6e} m (static sag included)",
+        file=out,
+    )
+    print(
+        f"residual vibration (peak) = {summary['residual_amplitude_m']:.6e} m after the move",
+        file=out,
+    )
+    return 0
+
+
+def run_exudyn(args: argparse.Namespace, robot: Manipulator, n: int, out) -> int:
+    """``--method exudyn``: the move by :func:`flexarm.motion.multibody.simulate_exudyn`."""
+    if args.damping:
+        raise CLIError(f"--damping: --method exudyn models no damping, got {args.damping:g}")
+    if args.modes is not None:
+        raise CLIError("--modes: --method exudyn integrates every cable coordinate (no modes)")
+    explicit = (args.config, args.nodes, args.elements_per_arm) != (None, None, None)
+    try:
+        response = simulate_exudyn(
+            robot,
+            move=args.move,
+            move_time=args.time,
+            angle_deg=args.angle,
+            shaper=args.shaper,
+            design_omega=args.design_omega,
+            start_deg=args.start,
+            dt=args.dt,
+            elements_per_arm=n if explicit else None,
+        )
+    except ValueError as exc:
+        raise CLIError(option_names(str(exc))) from exc
+    summary = response.summary()
+    keys = ("omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper", "method")
+    data = check_finite({k: summary[k] for k in keys})
+    if args.json:
+        print(to_json(data), file=out)
+        return 0
+    history = response.history
+    print(
+        f"flexarm simulate (exudyn): {args.move}, T = {args.time:g} s, shaper "
+        f"{summary['shaper']}, {len(history.t)} samples, {history.wall_time:.2f} s in Exudyn",
+        file=out,
+    )
+    angles = robot.joint_angles_deg[1:]
+    bends = "".join(f", theta{k} = {a:g}" for k, a in enumerate(angles, start=2))
+    print(
+        f"omega1 = {summary['omega1_rad_s']:.4f} rad/s (about the sag at --start{bends})", file=out
+    )
     print(f"move ends at t = {summary['move_end_s']:.4f} s", file=out)
     print(
         f"peak end-of-arm error     = {summary['peak_error_m']:.6e} m (static sag included)",

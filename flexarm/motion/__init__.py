@@ -4,11 +4,13 @@ studies (Section VI of the paper as a time response).
 Modules, bottom up: :mod:`~flexarm.motion.integrators` (exact modal oscillators, Newmark),
 :mod:`~flexarm.motion.shapers` (ZV, ZVD and closed-form residuals),
 :mod:`~flexarm.motion.commands` (cycloidal and shaped base commands),
-:mod:`~flexarm.motion.response` (the time response), :mod:`~flexarm.motion.rotating` (the
-robot in the turning frame, :func:`simulate`) and :mod:`~flexarm.motion.studies` (tables).
+:mod:`~flexarm.motion.response` (the time response), :mod:`~flexarm.motion.coupled` (the
+floating-frame coupling terms), :mod:`~flexarm.motion.rotating` (the robot in the turning
+frame, :func:`simulate`) and :mod:`~flexarm.motion.studies` (tables).
 """
 
 from .commands import MOVES, Command, Cycloidal, ShapedCommand, command_for, shape
+from .coupled import PHYSICS, CoupledModel, Coupling, gyroscopic_matrix, integrate_coupled
 from .integrators import (
     SMALL_STEP,
     damping_ratio,
@@ -40,9 +42,12 @@ from .studies import (
 
 __all__ = [
     "MOVES",
+    "PHYSICS",
     "SHAPERS",
     "SMALL_STEP",
     "Command",
+    "CoupledModel",
+    "Coupling",
     "Cycloidal",
     "Response",
     "RotatingArm",
@@ -54,6 +59,8 @@ __all__ = [
     "damping_ratio",
     "design_sensitivity",
     "dominant_frequency",
+    "gyroscopic_matrix",
+    "integrate_coupled",
     "integrate_modal",
     "load_coefficients",
     "load_fields",

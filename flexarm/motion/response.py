@@ -28,6 +28,8 @@ class Response:
     move_index: int  # sample at which the move ends
     eta: np.ndarray  # (n_t, k) modal coordinates
     eta_dot: np.ndarray
+    physics: str = "linear"  # "coupled": the floating-frame terms of motion.coupled
+    final_eta: np.ndarray | None = None  # static sag at the final angle (None: the linear one)
 
     @cached_property
     def theta(self) -> np.ndarray:
@@ -102,8 +104,14 @@ class Response:
     @cached_property
     def static_final(self) -> np.ndarray:
         """Static sag of the end of the arm (body frame) at the final angle, (2,)."""
-        eta_s = self.arm.static_coordinates(self.theta[-1])[0]
-        return self.arm.modes[self.arm.tip_dofs] @ eta_s
+        return self.arm.modes[self.arm.tip_dofs] @ self._final_eta
+
+    @cached_property
+    def _final_eta(self) -> np.ndarray:
+        """Modal coordinates of the static sag at the final angle, of the response's model."""
+        if self.final_eta is not None:
+            return self.final_eta
+        return self.arm.static_coordinates(self.theta[-1])[0]
 
     def residual(self) -> np.ndarray:
         """Distance of the end of the arm from its final static position after the move (m)."""
@@ -117,11 +125,12 @@ class Response:
 
     def energy(self) -> np.ndarray:
         """Elastic + kinetic energy of the vibration about the final static state (per sample),
-        ``0.5 (u'^T M u' + (u - u_s)^T K (u - u_s))`` from the free-DOF M and K."""
+        ``0.5 (u'^T M u' + (u - u_s)^T K (u - u_s))`` from the free-DOF M and K (without K_G,
+        also for ``physics="coupled"``)."""
         free = self.arm.mesh.free_dofs
         u = self.displacements()[:, free]
         v = self.velocities()[:, free]
-        us = self.arm.modes[free] @ self.arm.static_coordinates(self.theta[-1])[0]
+        us = self.arm.modes[free] @ self._final_eta
         d = u - us
         return 0.5 * (
             np.einsum("ti,ti->t", v, (self.arm.M @ v.T).T)
@@ -138,4 +147,5 @@ class Response:
             "shaper": "none" if shaper is None else shaper.name,
             "move_end_s": self.move_end,
             "n_modes": self.arm.n_modes,
+            "physics": self.physics,
         }

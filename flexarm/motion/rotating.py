@@ -40,6 +40,7 @@ from ..mesh import Mesh, element_count, mesh_model
 from ..model import Manipulator
 from ..shapes import tip_node
 from .commands import Command, Cycloidal, ShapedCommand, command_for, shape
+from .coupled import PHYSICS, Coupling, integrate_coupled
 from .integrators import damping_ratio, integrate_modal
 from .response import Response
 from .shapers import SHAPERS, cycloidal_residual, make_shaper
@@ -215,6 +216,8 @@ class RotatingArm:
         settle: float | None = None,
         *,
         check_dt: bool = True,
+        physics: str = "linear",
+        coupling: Coupling | None = None,
     ) -> Response:
         """Integrate the modal equations for the base command (from rest in static equilibrium)
         until ``settle`` s (default four periods of mode 1) after the end of the move.
@@ -226,7 +229,14 @@ class RotatingArm:
         above T1 / 8 (:meth:`max_dt`) is refused unless ``check_dt=False`` (a quasi-static run
         whose load is slow and whose samples are read one by one, not for a peak). The run
         must fit in :data:`MAX_SAMPLES` samples.
+
+        ``physics="coupled"`` adds the floating-frame coupling terms of
+        :mod:`~flexarm.motion.coupled` (``coupling`` picks them, default all; it is only read
+        with "coupled"), integrated to second order in dt instead of exactly.
         """
+        check.choice("physics", physics, PHYSICS)
+        if coupling is not None and not isinstance(coupling, Coupling):
+            raise TypeError(f"coupling must be a Coupling, got {type(coupling).__name__}")
         if not isinstance(command, Cycloidal | ShapedCommand):
             raise TypeError(
                 "command must be a Cycloidal or ShapedCommand (see command_for and shape), "
@@ -256,15 +266,20 @@ class RotatingArm:
         if n_total + 1 > MAX_SAMPLES:
             raise self._samples_error(n_total + 1, command.end_time, settle, dt)
         t = dt * np.arange(n_total + 1)
-        p = load_coefficients(command, t, self.g) @ self.modal_fields.T
-        x0 = np.column_stack([p[0] / self.omega**2, np.zeros(self.n_modes)])
-        eta, eta_dot = integrate_modal(self.omega, self.zeta, dt, p, x0)
+        final = None
+        if physics == "coupled":
+            coupling = Coupling() if coupling is None else coupling
+            eta, eta_dot, final = integrate_coupled(self, command, t, coupling)
+        else:
+            p = load_coefficients(command, t, self.g) @ self.modal_fields.T
+            x0 = np.column_stack([p[0] / self.omega**2, np.zeros(self.n_modes)])
+            eta, eta_dot = integrate_modal(self.omega, self.zeta, dt, p, x0)
         if not (np.isfinite(eta).all() and np.isfinite(eta_dot).all()):
             raise ValueError(
                 f"the response is not finite: move_time = {check.shown(command.end_time)} s is "
                 "too short for the move to stay within double precision"
             )
-        return Response(self, command, t, n_move, eta, eta_dot)
+        return Response(self, command, t, n_move, eta, eta_dot, physics, final)
 
     def _check_samples(self, end_time: float, settle: float, dt: float) -> None:
         """Refuse, before any integer conversion, a run of more than MAX_SAMPLES samples."""
@@ -309,13 +324,15 @@ def simulate(
     dt: float | None = None,
     settle: float | None = None,
     method: str = "eigh",
+    physics: str = "linear",
 ) -> Response:
     """Rigid vs flexible end of the arm for one base move, optionally input-shaped.
 
     The shaper ("zv" or "zvd") is designed for the computed first frequency and ``damping``,
     unless ``design_omega`` (rad/s) is given (only with a shaper). ``dt`` is at most T1 / 8
     (:meth:`RotatingArm.simulate`); ``method`` is the eigen solver of the modes
-    (:data:`EIGEN_METHODS`). See :class:`RotatingArm` for the model.
+    (:data:`EIGEN_METHODS`). See :class:`RotatingArm` for the model; ``physics="coupled"``
+    adds the floating-frame coupling (:mod:`~flexarm.motion.coupled`).
 
     >>> import flexarm as fa
     >>> r = simulate(fa.paper_manipulator(joint_angles_deg=(0, 0)), move_time=0.4, nodes=9)
@@ -335,7 +352,9 @@ def simulate(
     if settle is not None:
         settle = check.non_negative("settle", settle, "s")
     check.choice("method", method, EIGEN_METHODS)
+    check.choice("physics", physics, PHYSICS)
     command = command_for(move, move_time, angle_deg, start_deg)
     arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g, method=method)
     w = arm.omega1 if design_omega is None else design_omega
-    return arm.simulate(shape(command, make_shaper(shaper, w, arm.zeta)), dt, settle)
+    shaped = shape(command, make_shaper(shaper, w, arm.zeta))
+    return arm.simulate(shaped, dt, settle, physics=physics)

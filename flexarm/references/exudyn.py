@@ -174,6 +174,7 @@ def _settings(exu):
     # N), far above relTol times the small initial residual of a slow move: an absolute
     # goal of 1e-5 N (a tip error ~1e-9 m) ends the iteration instead
     settings.timeIntegration.newton.absoluteTolerance = NEWTON_TOLERANCE
+    settings.staticSolver.newton.absoluteTolerance = NEWTON_TOLERANCE  # arm vertical: the same
     return settings
 
 
@@ -183,7 +184,7 @@ def _solve_static(model: ExudynRobot, settings) -> None:
         model.mbs.SolveStatic(settings, updateInitialValues=True)
     except Exception as exc:  # exudyn.SolverError
         raise ReferenceSolverError(
-            f"Exudyn's static solver failed: {one_line(str(exc), 100)}; use gravity=0"
+            f"Exudyn's static solver failed: {one_line(str(exc), 100)}"
         ) from exc
 
 

@@ -1,0 +1,188 @@
+"""The base move of :func:`flexarm.motion.simulate` run by Exudyn (flexible multibody dynamics,
+:mod:`flexarm.references.exudyn`): the same hub command, the tip measured the same way.
+
+Exudyn's robot is geometrically exact (ANCF cables, large deflection, the weight's and the
+centrifugal geometric stiffness, Coriolis and every coupling of the elastic and rigid motion), so
+the difference from the linear :class:`~flexarm.motion.RotatingArm` is what the linear model
+leaves out. Only the arms and the joint angles after the first are modelled: no damping, no
+payload, a clamped hub.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _validate as check
+from ..model import Manipulator
+from ..references import exudyn as fx
+from ..references.exudyn import (
+    ELEMENTS_PER_ARM,
+    ExudynResponse,
+    exudyn_first_frequency,
+    exudyn_response,
+)
+from .commands import Command, command_for, shape
+from .rotating import MAX_SAMPLES, SETTLE_PERIODS, RotatingArm
+from .shapers import SHAPERS, make_shaper
+
+#: Default time step of the Exudyn integration (s), ~T1/160 for the paper's robot. Measured (90 deg
+#: in 1 s, theta2 = 0): the residual amplitude is 2.7811e-3, 2.8121e-3, 2.8185e-3 m at dt = 2e-3,
+#: 1e-3, 5e-4 s (second order: ~0.3 % below dt -> 0 at 1e-3 s), the peak 2.71607e-2 m to 5e-6.
+EXUDYN_DT = 1e-3
+
+
+@dataclass(frozen=True, eq=False)
+class MultibodyResponse:
+    """Exudyn's tip history for one base command, with the numbers of
+    :meth:`flexarm.motion.Response.summary`.
+
+    ``history`` is Exudyn's :class:`~flexarm.references.exudyn.ExudynResponse`; ``move_index``
+    the sample at which the (shaped) move ends; ``static_final`` Exudyn's static tip (x, y) in
+    the fixed frame at the final hub angle; ``omega1`` Exudyn's first frequency about the sag
+    at the start angle (rad/s).
+    """
+
+    history: ExudynResponse
+    command: Command
+    move_index: int
+    static_final: np.ndarray
+    omega1: float
+
+    @property
+    def t(self) -> np.ndarray:
+        """Sample times (s)."""
+        return self.history.t
+
+    @property
+    def move_end(self) -> float:
+        """Time at which the move ends (s)."""
+        return float(self.t[self.move_index])
+
+    @property
+    def error(self) -> np.ndarray:
+        """Flexible minus rigid end-of-arm position in the fixed frame (n_t, 2), sag included."""
+        return self.history.tip - self.history.rigid_tip
+
+    @property
+    def peak_error(self) -> float:
+        """Largest distance between the flexible and rigid end of the arm (m), sag included."""
+        return float(np.linalg.norm(self.error, axis=1).max())
+
+    def residual(self) -> np.ndarray:
+        """Distance of the end of the arm from its final static position after the move (m),
+        from the move's end sample on (as :meth:`flexarm.motion.Response.residual`)."""
+        after = self.history.tip[self.move_index :]
+        return np.linalg.norm(after - self.static_final, axis=1)
+
+    @property
+    def residual_amplitude(self) -> float:
+        """Largest residual distance over the observation window after the move (m)."""
+        return float(self.residual().max())
+
+    def summary(self) -> dict:
+        """The keys of :meth:`flexarm.motion.Response.summary` (``n_modes`` None: Exudyn
+        integrates every cable coordinate, no modal reduction; ``physics`` "nonlinear": the full
+        geometrically exact model) and ``"method": "exudyn"``."""
+        shaper = getattr(self.command, "shaper", None)
+        return {
+            "omega1_rad_s": self.omega1,
+            "peak_error_m": self.peak_error,
+            "residual_amplitude_m": self.residual_amplitude,
+            "shaper": "none" if shaper is None else shaper.name,
+            "move_end_s": self.move_end,
+            "n_modes": None,
+            "physics": "nonlinear",
+            "method": "exudyn",
+        }
+
+
+def simulate_exudyn(
+    manipulator: Manipulator,
+    move: str = "rest-to-rest",
+    move_time: float = 1.0,
+    angle_deg: float | None = None,
+    shaper: str = "none",
+    design_omega: float | None = None,
+    start_deg: float = 0.0,
+    g: float = 9.81,
+    dt: float | None = None,
+    settle: float | None = None,
+    elements_per_arm: int | None = None,
+) -> MultibodyResponse:
+    """Rigid vs flexible end of the arm for one base move, computed by Exudyn.
+
+    The hub command is the one of :func:`flexarm.motion.simulate` with the same arguments:
+    :func:`~flexarm.motion.command_for`, shaped by :func:`~flexarm.motion.make_shaper`
+    (undamped) on ``design_omega`` or, by default, on the first frequency of flexarm's linear
+    :class:`~flexarm.motion.RotatingArm` (default mesh, no prestress). Exudyn
+    (:func:`~flexarm.references.exudyn.exudyn_response`, ``elements_per_arm`` ANCF cables per
+    arm, default :data:`~flexarm.references.exudyn.ELEMENTS_PER_ARM`) then prescribes
+    ``theta1(t)`` from rest in the static sag at the start angle, for the move and ``settle`` s
+    after it (default four periods of flexarm's mode 1, as :meth:`RotatingArm.simulate`).
+
+    The step ``dt`` (default :data:`EXUDYN_DT`, at most T1 / 8, at most
+    :data:`~flexarm.motion.rotating.MAX_SAMPLES` samples) is shortened so that the end
+    of the move falls on a sample. As in :class:`~flexarm.motion.Response`, the peak error is
+    the largest distance of the tip from the rigid tip (sag included), and the residual
+    amplitude the largest distance of the tip, from the move's end sample to the end of the
+    run, from its *final static position* at the final hub angle, here Exudyn's own
+    (geometrically nonlinear) static tip. ``omega1`` in the summary is Exudyn's first
+    frequency about the sag at the start angle (prestressed by the weight).
+
+    Damping, a payload and a pinned or free base are not modelled: such a robot is refused.
+    """
+    if not isinstance(manipulator, Manipulator):
+        raise TypeError(f"manipulator must be a Manipulator, got {type(manipulator).__name__}")
+    if manipulator.tip_mass or manipulator.tip_inertia or manipulator.base != "clamped":
+        raise ValueError(
+            "the Exudyn simulation models an undamped robot clamped to the hub, no payload: got "
+            f"base {manipulator.base!r}, tip_mass {manipulator.tip_mass:g} kg, "
+            f"tip_inertia {manipulator.tip_inertia:g} kg m^2"
+        )
+    check.choice("shaper", shaper, SHAPERS)
+    if design_omega is not None:
+        design_omega = check.positive("design_omega", design_omega, "rad/s")
+        if shaper == "none":
+            raise ValueError(
+                f"design_omega ({design_omega:g} rad/s) is the design frequency of an input "
+                "shaper: give it with shaper 'zv' or 'zvd', not with shaper 'none'"
+            )
+    dt = EXUDYN_DT if dt is None else check.positive("dt", dt, "s")
+    g = check.non_negative("g", g, "m/s^2")
+    n = ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm
+    n = check.positive_int("elements_per_arm", n)
+    base = command_for(move, move_time, angle_deg, start_deg)
+    linear = RotatingArm(manipulator, g=g)
+    w = linear.omega1 if design_omega is None else design_omega
+    command = shape(base, make_shaper(shaper, w, 0.0))
+    if dt > linear.max_dt():
+        raise ValueError(
+            f"dt must be at most T1/8 = {linear.max_dt():.4g} s (T1 = 2 pi / omega1, the first "
+            f"period): the tip is sampled every step; got {check.shown(dt)}"
+        )
+    settle = (
+        SETTLE_PERIODS * linear.period1
+        if settle is None
+        else check.non_negative("settle", settle, "s")
+    )
+    n_move = max(int(np.ceil(command.end_time / dt - 1e-9)), 1)
+    dt = command.end_time / n_move
+    n_total = n_move + int(np.ceil(settle / dt - 1e-9))
+    if n_total + 1 > MAX_SAMPLES:
+        raise ValueError(
+            f"the run needs {n_total + 1} samples at dt = {dt:.3g} s (move and shaper "
+            f"{command.end_time:.4g} s, then {settle:.4g} s of free vibration), more than "
+            f"MAX_SAMPLES = {MAX_SAMPLES}: give a larger dt or a shorter move_time"
+        )
+    history = exudyn_response(
+        manipulator, lambda t: float(command.theta(t)), n_total * dt, dt, g, n
+    )
+    final = np.degrees(float(command.theta(command.end_time)))
+    start = np.degrees(float(command.theta(0.0)))
+    static_final = fx.exudyn_static_tip(manipulator, final, g, n)
+    omega1 = exudyn_first_frequency(manipulator, start, g, n)
+    # the sample at the move's end (Exudyn's sensor writes every step, n_total + 1 samples)
+    move_index = int(np.argmin(np.abs(history.t - command.end_time)))
+    return MultibodyResponse(history, command, move_index, static_final, omega1)
