@@ -19,7 +19,8 @@ def test_json_matches_the_library(capsys):
     code, out, err = run(capsys, "--time", "1.0", "--shaper", "zv", "--nodes", "9", "--json")
     data = json.loads(out)
     assert code == 0 and err == ""
-    assert set(data) == {"omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper"}
+    keys = {"omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper", "physics"}
+    assert set(data) == keys and data["physics"] == "linear"
     r = simulate(paper_manipulator(joint_angles_deg=(0, 0)), move_time=1.0, shaper="zv", nodes=9)
     assert data["shaper"] == "zv"
     assert data["omega1_rad_s"] == pytest.approx(r.arm.omega1, rel=1e-12)
@@ -108,3 +109,16 @@ def test_a_long_slow_move_runs_with_the_coarsest_step(capsys):
     assert data["residual_amplitude_m"] < 1e-9
     # the peak error is the static sag of the straight 2 m cantilever, q L^4 / (8 EI)
     assert data["peak_error_m"] == pytest.approx(2710 * 0.0012 * 9.81 * 16 / (8 * 6390), rel=1e-6)
+
+
+def test_coupled_physics_from_the_command_line(capsys):
+    """--physics coupled runs the floating-frame model; the JSON says which physics ran, and
+    the coupled residual is below the linear one (by ~1-3 %, see tests/test_coupled.py)."""
+    args = ["simulate", "--move", "rest-to-rest", "--time", "1", "--angle", "90", "--json"]
+    assert main(args) == 0
+    linear = json.loads(capsys.readouterr().out)
+    assert main([*args, "--physics", "coupled"]) == 0
+    coupled = json.loads(capsys.readouterr().out)
+    assert coupled["physics"] == "coupled" and linear["physics"] == "linear"
+    ratio = coupled["residual_amplitude_m"] / linear["residual_amplitude_m"]
+    assert 0.9 < ratio < 1.0  # linear overestimates the residual (issue 12: +2.8 % at theta2 = 0)

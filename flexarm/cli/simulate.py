@@ -71,6 +71,13 @@ def add_parser(sub) -> None:
         help="time step (s; default 1/64 of the first period T1, at most T1/8)",
     )
     p.add_argument(
+        "--physics",
+        default="linear",
+        choices=("linear", "coupled"),
+        help="linear (small deflection, no coupling) or coupled (prestress of the weight and "
+        "of the turn, -Omega^2 M, Coriolis, alpha x u)",
+    )
+    p.add_argument(
         "--method",
         default="eigh",
         choices=METHODS,
@@ -111,11 +118,12 @@ def run(args: argparse.Namespace) -> int:
             design_omega=args.design_omega,
             dt=args.dt,
             method=args.method,
+            physics=args.physics,
         )
     except ValueError as exc:
         raise CLIError(option_names(str(exc))) from exc
     summary = response.summary()
-    keys = ("omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper")
+    keys = ("omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper", "physics")
     data = check_finite({k: summary[k] for k in keys})
     if args.json:
         print(to_json(data), file=out)
@@ -164,7 +172,7 @@ def run_exudyn(args: argparse.Namespace, robot: Manipulator, n: int, out) -> int
     except ValueError as exc:
         raise CLIError(option_names(str(exc))) from exc
     summary = response.summary()
-    keys = ("omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper", "method")
+    keys = ("omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper", "physics", "method")
     data = check_finite({k: summary[k] for k in keys})
     if args.json:
         print(to_json(data), file=out)
