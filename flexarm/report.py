@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import importlib.metadata
 import platform
+import re
 from pathlib import Path
 
 import numpy as np
@@ -90,3 +91,66 @@ def tidy(df: pd.DataFrame, decimals: int = 4) -> pd.DataFrame:
     [0.0, 1.23]
     """
     return df.round(decimals) + 0.0
+
+
+class ClaimError(AssertionError):
+    """A sentence of a notebook or the README that its own output contradicts."""
+
+
+def claim(condition, statement: str) -> None:
+    """Assert a notebook's prose: raise :class:`ClaimError` quoting ``statement`` when false.
+
+    ``statement`` is the sentence as the reader sees it (with the numbers that decide it), so a
+    failed ``make reproduce`` says which claim broke.
+
+    >>> claim(1 < 2, "one is below two")
+    >>> claim(2 < 1, "two is below one (2 vs 1)")
+    Traceback (most recent call last):
+    ...
+    flexarm.report.ClaimError: claim does not hold: two is below one (2 vs 1)
+    """
+    if not bool(condition):
+        raise ClaimError(f"claim does not hold: {statement}")
+
+
+#: ``<!-- name -->`` ... ``<!-- /name -->``: a README block generated from data/results/<name>.md.
+BLOCK = re.compile(r"<!-- ([a-z0-9_]+) -->\n(.*?)<!-- /\1 -->", flags=re.S)
+
+
+def write_block(name: str, text: str) -> Path:
+    """Write the README block ``name`` to ``data/results/<name>.md`` (see :func:`sync_readme`)."""
+    path = RESULTS / f"{name}.md"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text.strip() + "\n")
+    return path
+
+
+def readme_blocks(text: str) -> dict[str, str]:
+    """The generated blocks of a README text, by name (their content, stripped)."""
+    return {m.group(1): m.group(2).strip() for m in BLOCK.finditer(text)}
+
+
+def sync_readme(path: Path | None = None) -> list[str]:
+    """Replace every generated block of the README by its ``data/results/<name>.md``.
+
+    Returns the names of the blocks that changed; a block without its file raises
+    FileNotFoundError naming it.
+    """
+    path = ROOT / "README.md" if path is None else path
+    text = path.read_text()
+    changed = []
+
+    def fill(match):
+        name = match.group(1)
+        source = RESULTS / f"{name}.md"
+        if not source.exists():
+            raise FileNotFoundError(f"README block {name!r} has no data/results/{name}.md")
+        new = source.read_text().strip()
+        if new != match.group(2).strip():
+            changed.append(name)
+        return f"<!-- {name} -->\n{new}\n<!-- /{name} -->"
+
+    new_text = BLOCK.sub(fill, text)
+    if new_text != text:
+        path.write_text(new_text)
+    return changed

@@ -5,6 +5,8 @@ import doctest
 import re
 from pathlib import Path
 
+from flexarm.report import readme_blocks, sync_readme
+
 ROOT = Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text()
 
@@ -21,6 +23,20 @@ def test_python_session_prints_what_the_readme_says():
         assert result.failed == 0, "".join(report)
 
 
-def test_table2_in_readme_is_the_one_notebook_04_writes():
-    quoted = README.split("<!-- table2 -->\n")[1].split("<!-- /table2 -->")[0].strip()
-    assert quoted == (ROOT / "data" / "results" / "table2.md").read_text().strip()
+def test_every_generated_block_equals_its_saved_result():
+    blocks = readme_blocks(README)
+    assert "table2" in blocks
+    for name, quoted in blocks.items():
+        saved = ROOT / "data" / "results" / f"{name}.md"
+        assert saved.exists(), f"README block {name!r} has no data/results/{name}.md"
+        assert quoted == saved.read_text().strip(), f"README block {name!r} is stale"
+
+
+def test_sync_readme_fills_a_block_from_its_file(tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_text("a\n<!-- table2 -->\nold\n<!-- /table2 -->\nb\n")
+    assert sync_readme(readme) == ["table2"]
+    assert readme_blocks(readme.read_text())["table2"] == (
+        (ROOT / "data" / "results" / "table2.md").read_text().strip()
+    )
+    assert sync_readme(readme) == []

@@ -18,6 +18,8 @@ from pathlib import Path
 import nbformat
 import papermill
 
+from flexarm.report import sync_readme
+
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 
@@ -72,6 +74,9 @@ def main(argv=None) -> int:
         parser.error("-p needs exactly one notebook")
     for path in paths:
         run(path, parameters)
+    changed = sync_readme()
+    if changed:
+        print("README blocks regenerated: " + ", ".join(changed), flush=True)
     return 0
 
 
