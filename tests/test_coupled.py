@@ -1,6 +1,8 @@
 """Coupled floating-frame dynamics (motion.coupled): the gyroscopic matrix, the linear limit, the
 order of the integration, a direct full-system check, and Exudyn as the reference."""
 
+import warnings
+
 import numpy as np
 import pytest
 import scipy.linalg as sla
@@ -9,7 +11,9 @@ import flexarm as fa
 from flexarm.assembly import geometric_stiffness_matrix, translational_mass_matrix
 from flexarm.mesh import mesh_model
 from flexarm.motion import (
+    SMALL_DEFLECTION,
     RotatingArm,
+    SmallDeflectionWarning,
     command_for,
     load_coefficients,
     load_fields,
@@ -42,7 +46,7 @@ def test_gyroscopic_matrix_is_skew_and_turns_rigid_fields_by_90_degrees():
 def test_with_every_term_off_the_coupled_model_is_the_linear_one(arm):
     command = command_for("rest-to-rest", 1.0, 90.0)
     dt = arm.period1 / 64
-    linear = arm.simulate(command, dt)
+    linear = arm.simulate(command, dt, physics="linear")
     off = arm.simulate(command, dt, physics="coupled", coupling=Coupling.off())
     # the same exact recursion, run step by step instead of by lfilter: measured 6e-16
     rel = abs(off.residual_amplitude - linear.residual_amplitude) / linear.residual_amplitude
@@ -51,10 +55,14 @@ def test_with_every_term_off_the_coupled_model_is_the_linear_one(arm):
     assert off.physics == "coupled" and linear.physics == "linear"
 
 
-def test_default_stays_linear_and_summary_reports_physics():
-    r = simulate(ROBOT, move_time=0.4, nodes=9)
-    c = simulate(ROBOT, move_time=0.4, nodes=9, physics="coupled")
+def test_default_is_coupled_and_summary_reports_physics():
+    r = simulate(ROBOT, move_time=0.4, nodes=9, physics="linear")
+    c = simulate(ROBOT, move_time=0.4, nodes=9)
     assert r.summary()["physics"] == "linear" and c.summary()["physics"] == "coupled"
+    assert (
+        c.residual_amplitude
+        == simulate(ROBOT, move_time=0.4, nodes=9, physics="coupled").residual_amplitude
+    )
     assert r.residual_amplitude != c.residual_amplitude
     with pytest.raises(ValueError, match="physics"):
         simulate(ROBOT, move_time=0.4, nodes=9, physics="exact")
@@ -160,10 +168,11 @@ def _compare(theta2, move, move_time, shaper):
     robot = fa.paper_manipulator(joint_angles_deg=(0.0, theta2))
     arm = RotatingArm(robot)
     angle = None if move == "turn" else 90.0
-    command = shape(command_for(move, move_time, angle), make_shaper(shaper, arm.omega1, 0.0))
+    base = command_for(move, move_time, angle)
+    command = shape(base, make_shaper(shaper, arm.design_omega(base), 0.0))  # simulate's default
     ex = []
     for div in (4, 8):
-        r = arm.simulate(command, arm.period1 / 64 / div)
+        r = arm.simulate(command, arm.period1 / 64 / div, physics="linear")
         e = fx.exudyn_response(
             robot, lambda s: float(command.theta(np.array([s]))[0]), r.t[-1], r.dt, 9.81
         )
@@ -202,3 +211,38 @@ def test_zv_residual_matches_exudyn_within_25_percent(theta2, move, move_time):
     linear, coupled, exudyn_amp = _compare(theta2, move, move_time, "zv")
     assert abs(coupled / exudyn_amp - 1) < 0.25 / 2
     assert linear < 0.5 * exudyn_amp  # the linear ZV floor is 3.5-9 times too low
+
+
+@pytest.mark.parametrize("theta1", [90.0, 0.0, -135.0])
+def test_prestressed_omega1_is_the_prestressed_modal_analysis(theta1):
+    """With every mode kept, the Rayleigh-Ritz root on the modes is fa.modal's prestressed
+    omega1 at that base angle (an independent path: the full K + K_G eigenproblem)."""
+    full = RotatingArm(ROBOT, nodes=9)
+    reference = fa.modal(ROBOT.with_angles((theta1, -15.0)), nodes=9, n_modes=1, gravity=9.81)
+    assert full.prestressed_omega1(theta1) == pytest.approx(reference.omega[0], rel=1e-10)
+    kept = RotatingArm(ROBOT, nodes=9, n_modes=4)  # a few modes: an upper bound, close
+    assert 0 <= kept.prestressed_omega1(theta1) / reference.omega[0] - 1 < 1e-5
+
+
+def test_the_default_design_frequency_follows_the_physics():
+    arm9 = RotatingArm(ROBOT, nodes=9)
+    up = command_for("rest-to-rest", 1.0, 90.0, start_deg=90.0)
+    assert arm9.design_omega(up, "linear") == arm9.omega1
+    assert arm9.design_omega(up) == arm9.prestressed_omega1(90.0) < arm9.omega1
+    r = simulate(ROBOT, move_time=1.0, start_deg=90.0, shaper="zv", nodes=9)
+    assert r.summary()["design_omega_rad_s"] == arm9.prestressed_omega1(90.0)
+    given = simulate(ROBOT, move_time=1.0, shaper="zv", nodes=9, design_omega=40.0)
+    assert given.summary()["design_omega_rad_s"] == 40.0
+
+
+def test_the_small_deflection_warning_marks_the_range():
+    arm9 = RotatingArm(ROBOT, nodes=9)
+    with pytest.warns(SmallDeflectionWarning, match=r"9\.\d % of the robot's length"):
+        fast = arm9.simulate(command_for("rest-to-rest", 0.37, 90.0))
+    assert fast.deflection_ratio > SMALL_DEFLECTION
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SmallDeflectionWarning)
+        slow = arm9.simulate(command_for("rest-to-rest", 1.0, 90.0))
+    assert slow.deflection_ratio < SMALL_DEFLECTION
+    tip = np.linalg.norm(slow.tip_deflection, axis=1).max()
+    assert slow.deflection_ratio == pytest.approx(tip / 2.0, rel=1e-12)  # two 1 m arms

@@ -55,8 +55,10 @@ def test_very_slow_turn_reproduces_the_static_gravity_deflection(tip_mass):
     phase = np.mod(arm9.omega[:3] * T / n, 2 * np.pi)
     assert np.all(np.minimum(phase, 2 * np.pi - phase) > 0.5)
     with pytest.raises(ValueError, match="dt must be at most T1/8"):
-        arm9.simulate(dyn.command_for("turn", T), dt=T / n, settle=0.0)
-    r = arm9.simulate(dyn.command_for("turn", T), dt=T / n, settle=0.0, check_dt=False)
+        arm9.simulate(dyn.command_for("turn", T), dt=T / n, settle=0.0, physics="linear")
+    r = arm9.simulate(
+        dyn.command_for("turn", T), dt=T / n, settle=0.0, check_dt=False, physics="linear"
+    )
     q = r.displacements("fixed")
     for i in range(0, len(r.t), 450):  # 17 instants of the turn, ends included
         theta1 = np.degrees(r.theta[i])
@@ -67,7 +69,7 @@ def test_very_slow_turn_reproduces_the_static_gravity_deflection(tip_mass):
 
 def test_a_fast_turn_is_not_quasi_static(robot, arm9):
     """The same comparison fails by far for a 1 s turn (the test above can fail)."""
-    r = arm9.simulate(dyn.command_for("turn", 1.0))
+    r = arm9.simulate(dyn.command_for("turn", 1.0), physics="linear")
     i = np.searchsorted(r.t, 0.5)
     _, q_static = gravity_deflection(robot.with_angles((np.degrees(r.theta[i]), -30.0)), nodes=9)
     q = r.displacements("fixed")[i]
@@ -75,7 +77,7 @@ def test_a_fast_turn_is_not_quasi_static(robot, arm9):
 
 
 def test_start_at_rest_in_static_sag_and_rigid_path_is_a_circle(paper_arm):
-    r = paper_arm.simulate(dyn.command_for("turn", 2.0))
+    r = paper_arm.simulate(dyn.command_for("turn", 2.0), physics="linear")
     _, q_static = gravity_deflection(fa.paper_manipulator(joint_angles_deg=(0, 0)), nodes=21)
     np.testing.assert_allclose(r.error[0], q_static[paper_arm.tip_dofs], rtol=1e-8, atol=1e-15)
     np.testing.assert_allclose(np.linalg.norm(r.rigid, axis=1), 2.0, rtol=1e-12)
@@ -93,7 +95,7 @@ def newmark_runs(robot):
     arm = dyn.RotatingArm(robot, nodes=9, damping=0.02)
     command = dyn.command_for("rest-to-rest", 0.3, 90.0)
     dt_ref, t_end = 1e-4, 0.6
-    ref = arm.simulate(command, dt=dt_ref, settle=t_end - 0.3)
+    ref = arm.simulate(command, dt=dt_ref, settle=t_end - 0.3, physics="linear")
     tip = tip_free_index(arm)
     errors = {}
     for dt in (4e-3, 2e-3, 1e-3, 5e-4):
@@ -119,7 +121,7 @@ def test_newmark_converges_with_order_two(newmark_runs):
 
 
 def test_undamped_free_vibration_after_a_move_conserves_energy(arm9):
-    r = arm9.simulate(dyn.command_for("rest-to-rest", 0.25, 60.0), settle=1.0)
+    r = arm9.simulate(dyn.command_for("rest-to-rest", 0.25, 60.0), settle=1.0, physics="linear")
     energy = r.energy()[r.move_index :]
     assert energy[0] > 1e-3  # a real vibration (J)
     np.testing.assert_allclose(energy, energy[0], rtol=1e-10)
@@ -139,7 +141,7 @@ def test_damped_free_vibration_loses_energy_at_the_modal_rate(robot):
     """Energy never grows and decays about like exp(-2 zeta omega_1 t) (mode 1 dominates)."""
     zeta = 0.05
     arm = dyn.RotatingArm(robot, nodes=9, damping=zeta)
-    r = arm.simulate(dyn.command_for("rest-to-rest", 0.25, 60.0), settle=1.0)
+    r = arm.simulate(dyn.command_for("rest-to-rest", 0.25, 60.0), settle=1.0, physics="linear")
     energy = r.energy()[r.move_index :]
     assert np.all(np.diff(energy) <= 1e-12 * energy[0])
     expected = np.exp(-2 * zeta * arm.omega1 * (r.t[-1] - r.move_end))
@@ -152,11 +154,11 @@ def test_modal_truncation_converges_in_k(paper_arm):
     reference (its own last row, 60 free DOF), and one mode is already within 1 %."""
     robot = fa.paper_manipulator(joint_angles_deg=(0.0, 0.0))
     command = dyn.command_for("rest-to-rest", 1.0, 90.0)
-    table = dyn.modal_convergence(robot, command, (1, 2, 3, 6, 10, 20), nodes=21)
+    table = dyn.modal_convergence(robot, command, (1, 2, 3, 6, 10, 20), nodes=21, physics="linear")
     assert table.index.tolist() == [1, 2, 3, 6, 10, 20, paper_arm.n_free]
     np.testing.assert_array_equal(table.omega_k_rad_s, paper_arm.omega[table.index - 1])
     errors = table.max_diff_m.to_numpy()
-    ref = paper_arm.simulate(command)
+    ref = paper_arm.simulate(command, physics="linear")
     assert errors[-1] <= 1e-12 * np.abs(ref.tip_deflection).max()  # the reference itself
     assert np.all(np.diff(errors[:-1]) < 0)
     assert errors[0] < 0.01 * np.abs(ref.tip_deflection).max()  # one mode is within 1 %
@@ -334,16 +336,20 @@ def test_shaped_command_is_monotone_and_ends_at_the_target(angle, T, omega):
 def test_zv_shaping_cuts_the_paper_robots_residual_vibration_by_90_percent(paper_arm):
     """90 deg rest-to-rest in T = 1 s (6.1 periods of mode 1, between the zeros at 6 and 7)."""
     command = dyn.command_for("rest-to-rest", 1.0, 90.0)
-    plain = paper_arm.simulate(command)
-    shaped = paper_arm.simulate(dyn.shape(command, dyn.zv_shaper(paper_arm.omega1)))
+    plain = paper_arm.simulate(command, physics="linear")
+    shaped = paper_arm.simulate(
+        dyn.shape(command, dyn.zv_shaper(paper_arm.omega1)), physics="linear"
+    )
     assert plain.residual_amplitude > 1e-3  # substantial: more than 1 mm at the end of the arm
     assert shaped.residual_amplitude < 0.1 * plain.residual_amplitude
 
 
 def test_a_wrong_design_frequency_loses_the_reduction(paper_arm):
     command = dyn.command_for("rest-to-rest", 1.0, 90.0)
-    plain = paper_arm.simulate(command).residual_amplitude
-    off = paper_arm.simulate(dyn.shape(command, dyn.zv_shaper(0.6 * paper_arm.omega1)))
+    plain = paper_arm.simulate(command, physics="linear").residual_amplitude
+    off = paper_arm.simulate(
+        dyn.shape(command, dyn.zv_shaper(0.6 * paper_arm.omega1)), physics="linear"
+    )
     assert off.residual_amplitude > 0.3 * plain
 
 
@@ -363,7 +369,7 @@ def test_a_wrong_design_frequency_loses_the_reduction(paper_arm):
 )
 def test_bad_arguments_are_rejected_with_their_name(robot, kwargs, message):
     with pytest.raises(ValueError, match=message):
-        dyn.simulate(robot, nodes=5, **kwargs)
+        dyn.simulate(robot, nodes=5, **kwargs, physics="linear")
 
 
 def test_a_step_above_an_eighth_of_the_first_period_is_refused():
@@ -372,10 +378,10 @@ def test_a_step_above_an_eighth_of_the_first_period_is_refused():
     dt = T1/8 is the largest step accepted, and it keeps the residual within 10 %."""
     robot = fa.paper_manipulator(joint_angles_deg=(0, 0))
     with pytest.raises(ValueError, match=r"dt must be at most T1/8 = 0.0201\d s"):
-        dyn.simulate(robot, move_time=1.0, nodes=9, dt=0.5)
-    fine = dyn.simulate(robot, move_time=1.0, nodes=9)
+        dyn.simulate(robot, move_time=1.0, nodes=9, dt=0.5, physics="linear")
+    fine = dyn.simulate(robot, move_time=1.0, nodes=9, physics="linear")
     assert fine.residual_amplitude == pytest.approx(2.90e-3, rel=0.01)
-    coarse = dyn.simulate(robot, move_time=1.0, nodes=9, dt=fine.arm.max_dt())
+    coarse = dyn.simulate(robot, move_time=1.0, nodes=9, dt=fine.arm.max_dt(), physics="linear")
     assert coarse.residual_amplitude == pytest.approx(fine.residual_amplitude, rel=0.1)
 
 
@@ -383,8 +389,8 @@ def test_a_step_above_an_eighth_of_the_first_period_is_refused():
 def test_every_eigen_method_gives_the_same_response(method):
     """``method`` picks the eigen solver of the modes; the response does not depend on it."""
     robot = fa.paper_manipulator(joint_angles_deg=(0, -30))
-    ref = dyn.simulate(robot, move_time=0.5, nodes=9, n_modes=6)
-    r = dyn.simulate(robot, move_time=0.5, nodes=9, n_modes=6, method=method)
+    ref = dyn.simulate(robot, move_time=0.5, nodes=9, n_modes=6, physics="linear")
+    r = dyn.simulate(robot, move_time=0.5, nodes=9, n_modes=6, method=method, physics="linear")
     assert r.arm.modal.method == method
     np.testing.assert_allclose(r.arm.omega, ref.arm.omega, rtol=1e-9)  # solver round-off
     np.testing.assert_allclose(r.error, ref.error, rtol=0, atol=1e-8 * np.abs(ref.error).max())
@@ -401,7 +407,7 @@ def one_mode_no_weight():
 def test_robot_residual_matches_the_single_mode_closed_form(one_mode_no_weight, periods):
     arm = one_mode_no_weight
     T = periods * 2 * np.pi / arm.omega1
-    r = arm.simulate(dyn.command_for("rest-to-rest", T, 90.0), dt=T / 2000)
+    r = arm.simulate(dyn.command_for("rest-to-rest", T, 90.0), dt=T / 2000, physics="linear")
     expected = arm.single_mode_residual(T, 90.0)
     assert r.residual_amplitude == pytest.approx(expected, rel=1e-3)  # window max, sampled
 
@@ -410,13 +416,13 @@ def test_robot_shaper_sensitivity_follows_the_closed_form(one_mode_no_weight):
     arm = one_mode_no_weight
     command = dyn.command_for("rest-to-rest", 2.5 * 2 * np.pi / arm.omega1, 90.0)
     ratios = [0.7, 0.9, 1.0, 1.2]
-    table = dyn.design_sensitivity(arm, command, "zv", ratios)
+    table = dyn.design_sensitivity(arm, command, "zv", ratios, physics="linear")
     expected = [dyn.shaper_residual(dyn.zv_shaper(q * arm.omega1), arm.omega1) for q in ratios]
     np.testing.assert_allclose(table["relative_residual"], expected, atol=2e-3)
 
 
 def test_spectrum_of_the_turn_error_peaks_at_omega1(paper_arm):
-    r = paper_arm.simulate(dyn.command_for("turn", 2.0), settle=2.0)
+    r = paper_arm.simulate(dyn.command_for("turn", 2.0), settle=2.0, physics="linear")
     omega, amplitude = dyn.spectrum(r.t, r.error_components()[:, 1])
     resolution = omega[1]
     peak = dyn.dominant_frequency(omega, amplitude, above=5 * 2 * np.pi / 2.0)
@@ -424,7 +430,7 @@ def test_spectrum_of_the_turn_error_peaks_at_omega1(paper_arm):
 
 
 def test_deformed_shape_ends_at_the_flexible_end_of_arm(arm9):
-    r = arm9.simulate(dyn.command_for("turn", 1.5))
+    r = arm9.simulate(dyn.command_for("turn", 1.5), physics="linear")
     for i in (0, len(r.t) // 3, len(r.t) - 1):
         np.testing.assert_allclose(r.deformed_shape(i, 1.0)[-1, -1], r.flexible[i], atol=1e-12)
         np.testing.assert_allclose(r.deformed_shape(i, 0.0)[-1, -1], r.rigid[i], atol=1e-12)

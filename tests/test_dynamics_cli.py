@@ -20,12 +20,32 @@ def test_json_matches_the_library(capsys):
     data = json.loads(out)
     assert code == 0 and err == ""
     keys = {"omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper", "physics"}
-    assert set(data) == keys and data["physics"] == "linear"
+    keys |= {"design_omega_rad_s", "deflection_ratio"}
+    assert set(data) == keys and data["physics"] == "coupled"  # the default
     r = simulate(paper_manipulator(joint_angles_deg=(0, 0)), move_time=1.0, shaper="zv", nodes=9)
     assert data["shaper"] == "zv"
+    # designed on omega1 prestressed by the weight at the start; at theta1 = 0 the straight
+    # arm is horizontal, its weight is across it: no axial force, omega1 itself
+    assert data["design_omega_rad_s"] == pytest.approx(r.arm.prestressed_omega1(0.0), rel=1e-12)
+    assert data["design_omega_rad_s"] == pytest.approx(r.arm.omega1, rel=1e-12)
+    assert data["deflection_ratio"] == pytest.approx(r.deflection_ratio, rel=1e-12)
     assert data["omega1_rad_s"] == pytest.approx(r.arm.omega1, rel=1e-12)
     assert data["peak_error_m"] == pytest.approx(r.peak_error, rel=1e-12)
     assert data["residual_amplitude_m"] == pytest.approx(r.residual_amplitude, rel=1e-12)
+
+
+def test_the_shaper_is_designed_on_the_prestressed_omega1_at_the_start(capsys):
+    """Starting upright (theta1 = 90 deg) the weight compresses the arm: the default design
+    frequency is omega1 lowered by the prestress (-0.25 % at 21 nodes), not the linear one."""
+    argv = ["--time", "1.0", "--start", "90", "--shaper", "zv", "--json"]
+    code, out, _ = run(capsys, *argv)
+    coupled = json.loads(out)
+    code_l, out_l, _ = run(capsys, *argv, "--physics", "linear")
+    linear = json.loads(out_l)
+    assert code == code_l == 0
+    assert linear["design_omega_rad_s"] == pytest.approx(linear["omega1_rad_s"], rel=1e-12)
+    drop = coupled["design_omega_rad_s"] / linear["design_omega_rad_s"] - 1
+    assert -0.003 < drop < -0.002
 
 
 def test_zv_shaper_reduces_the_residual_through_the_cli(capsys):
@@ -101,9 +121,10 @@ def test_theta2_and_payload_options_change_the_robot(capsys):
 
 
 def test_a_long_slow_move_runs_with_the_coarsest_step(capsys):
-    """Exact integration: a 10^3 s move at dt = 0.02 s (just under T1/8, 50 000 samples) ends
-    in the static sag, no vibration."""
-    code, out, _ = run(capsys, "--time", "1e3", "--dt", "0.02", "--nodes", "9", "--json")
+    """Exact integration of the linear model: a 10^3 s move at dt = 0.02 s (just under T1/8,
+    50 000 samples) ends in the static sag, no vibration."""
+    argv = ["--time", "1e3", "--dt", "0.02", "--nodes", "9", "--json", "--physics", "linear"]
+    code, out, _ = run(capsys, *argv)
     data = json.loads(out)
     assert code == 0
     assert data["residual_amplitude_m"] < 1e-9
@@ -112,13 +133,39 @@ def test_a_long_slow_move_runs_with_the_coarsest_step(capsys):
 
 
 def test_coupled_physics_from_the_command_line(capsys):
-    """--physics coupled runs the floating-frame model; the JSON says which physics ran, and
-    the coupled residual is below the linear one (by ~1-3 %, see tests/test_coupled.py)."""
+    """--physics coupled (the default) runs the floating-frame model, --physics linear the
+    small-deflection one; the JSON says which physics ran, and the coupled residual is below
+    the linear one (by ~1-3 %, see tests/test_coupled.py)."""
     args = ["simulate", "--move", "rest-to-rest", "--time", "1", "--angle", "90", "--json"]
-    assert main(args) == 0
+    assert main([*args, "--physics", "linear"]) == 0
     linear = json.loads(capsys.readouterr().out)
-    assert main([*args, "--physics", "coupled"]) == 0
+    assert main(args) == 0
     coupled = json.loads(capsys.readouterr().out)
+    assert main([*args, "--physics", "coupled"]) == 0
+    assert json.loads(capsys.readouterr().out) == coupled
     assert coupled["physics"] == "coupled" and linear["physics"] == "linear"
     ratio = coupled["residual_amplitude_m"] / linear["residual_amplitude_m"]
     assert 0.9 < ratio < 1.0  # linear overestimates the residual (issue 12: +2.8 % at theta2 = 0)
+
+
+def test_a_coupled_slow_move_ends_in_the_coupled_static_sag(capsys):
+    """The coupled model (second order in dt) at the coarsest step: a 10^3 s move leaves no
+    vibration either, and its sag is the prestressed one (within 0.1 % of the linear sag:
+    axial prestress barely changes a horizontal arm's bending)."""
+    code, out, _ = run(capsys, "--time", "1e3", "--dt", "0.02", "--nodes", "9", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["physics"] == "coupled"
+    assert data["residual_amplitude_m"] < 1e-6 * data["peak_error_m"]
+    assert data["peak_error_m"] == pytest.approx(2710 * 0.0012 * 9.81 * 16 / (8 * 6390), rel=1e-3)
+
+
+def test_a_large_deflection_warns_in_one_line(capsys):
+    """90 deg in 0.3 s bends the 2 m robot by more than 5 % of its length: the result is
+    printed and one warning line says the small-deflection range is left."""
+    code, out, err = run(capsys, "--time", "0.3", "--nodes", "9", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["deflection_ratio"] > 0.05
+    assert err.count("\n") == 1 and err.startswith("flexarm: warning: the end of the arm")
+    assert "exudyn" in err
+    code, out, err = run(capsys, "--time", "1.0", "--nodes", "9", "--json")
+    assert code == 0 and err == "" and json.loads(out)["deflection_ratio"] < 0.05

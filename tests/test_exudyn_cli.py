@@ -2,7 +2,6 @@
 exact ANCF cables), the same JSON fields, and numbers close to flexarm's linear ones."""
 
 import contextlib
-import inspect
 import io
 import json
 import sys
@@ -14,8 +13,8 @@ from flexarm import paper_manipulator
 from flexarm.cli import main
 from flexarm.motion import simulate
 
-#: flexarm's linear model, also once ``physics="coupled"`` becomes the default of simulate
-LINEAR = {"physics": "linear"} if "physics" in inspect.signature(simulate).parameters else {}
+#: flexarm's linear model (the default of simulate is the coupled one)
+LINEAR = {"physics": "linear"}
 MOVE = ["--move", "rest-to-rest", "--time", "1", "--angle", "90", "--json"]
 
 
@@ -35,7 +34,7 @@ def needs_exudyn():
 @pytest.fixture(scope="module")
 def measured():
     """The JSON of flexarm's and Exudyn's CLI runs, keyed by (method, shaper), and flexarm's
-    linear summary as ("linear", shaper)."""
+    linear and coupled summaries as ("linear", shaper) and ("coupled", shaper)."""
     needs_exudyn()
     robot = paper_manipulator(joint_angles_deg=(0.0, 0.0))  # the default robot of simulate
     data = {}
@@ -48,6 +47,8 @@ def measured():
             data[method, shaper] = json.loads(buffer.getvalue())
         linear = simulate(robot, move_time=1.0, angle_deg=90.0, shaper=shaper, **LINEAR)
         data["linear", shaper] = linear.summary()
+        coupled = simulate(robot, move_time=1.0, angle_deg=90.0, shaper=shaper)
+        data["coupled", shaper] = coupled.summary()
     return data
 
 
@@ -88,7 +89,7 @@ def test_same_command_and_window_as_flexarm():
 
     robot = paper_manipulator(joint_angles_deg=(0.0, 0.0))
     kwargs = dict(move_time=0.5, angle_deg=30.0, shaper="zvd", start_deg=10.0, settle=0.1)
-    linear = simulate(robot, **kwargs, **LINEAR)
+    linear = simulate(robot, **kwargs)  # the default physics: the same shaper design
     exudyn = simulate_exudyn(robot, **kwargs, dt=2e-3)
     t = np.linspace(0.0, linear.command.end_time, 101)
     assert np.array_equal(exudyn.command.theta(t), linear.command.theta(t))

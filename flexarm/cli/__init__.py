@@ -14,7 +14,10 @@ stdout and stderr is in :mod:`.output`.
   ``flexarm: error: ...``, naming the parameter and what is allowed; exit status 2;
 * any other exception: one line, ``flexarm: internal error: <Type>: <message> (please report;
   --debug shows the traceback)``; exit status 1;
-* Ctrl-C: exit status 130, no traceback.
+* Ctrl-C: exit status 130, no traceback;
+* a warning (e.g. :class:`~flexarm.results.AccuracyWarning`,
+  :class:`~flexarm.motion.SmallDeflectionWarning`): one line on stderr,
+  ``flexarm: warning: ...``, the result still printed on stdout.
 
 ``--debug`` (before or after the subcommand) re-raises instead and copies the silenced chatter
 to stderr.
@@ -24,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 
 import numpy as np
 
@@ -82,9 +86,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
         debug = bool(args.debug)
-        with quiet_stdout(forward=debug) as out:
+        with quiet_stdout(forward=debug) as out, warnings.catch_warnings(record=True) as caught:
             args.out = out
             code = args.run(args)
+        for warning in caught:  # after the run: one line each, on stderr
+            _say(f"warning: {one_line(str(warning.message))}")
         sys.stdout.write(out.getvalue())
         sys.stdout.flush()
         return code

@@ -25,7 +25,7 @@ import re
 import sys
 
 from ..model import Manipulator, paper_manipulator
-from ..motion import MOVES, SHAPERS, simulate
+from ..motion import DEFAULT_PHYSICS, MOVES, PHYSICS, SHAPERS, simulate
 from ..motion.multibody import simulate_exudyn
 from ..motion.rotating import EIGEN_METHODS
 from .options import CLIError, add_model_options, robot_from_args
@@ -42,6 +42,17 @@ OPTION_NAMES = {
     "dt": "--dt",
     "elements_per_arm": "--elements-per-arm",
 }
+#: The fields of ``--json`` (then ``physics``, and ``method`` for exudyn): ``design_omega_rad_s``
+#: is the shaper's design frequency (null without a shaper), ``deflection_ratio`` the largest
+#: end-of-arm deflection over the robot's length (small-deflection range: up to 0.05).
+SUMMARY_KEYS = (
+    "omega1_rad_s",
+    "peak_error_m",
+    "residual_amplitude_m",
+    "shaper",
+    "design_omega_rad_s",
+    "deflection_ratio",
+)
 #: The choices of ``--method``: the eigen solvers of flexarm's modes, or Exudyn.
 METHODS = (*EIGEN_METHODS, "exudyn")
 _KEYWORD = re.compile(r"(?<![\w.-])(" + "|".join(OPTION_NAMES) + r")(?![\w-])")
@@ -72,10 +83,10 @@ def add_parser(sub) -> None:
     )
     p.add_argument(
         "--physics",
-        default="linear",
-        choices=("linear", "coupled"),
-        help="linear (small deflection, no coupling) or coupled (prestress of the weight and "
-        "of the turn, -Omega^2 M, Coriolis, alpha x u)",
+        default=DEFAULT_PHYSICS,
+        choices=PHYSICS,
+        help="coupled (default: prestress of the weight and of the turn, -Omega^2 M, Coriolis, "
+        "alpha x u) or linear (small deflection, no coupling)",
     )
     p.add_argument(
         "--method",
@@ -123,7 +134,7 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise CLIError(option_names(str(exc))) from exc
     summary = response.summary()
-    keys = ("omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper", "physics")
+    keys = (*SUMMARY_KEYS, "physics")
     data = check_finite({k: summary[k] for k in keys})
     if args.json:
         print(to_json(data), file=out)
@@ -172,7 +183,7 @@ def run_exudyn(args: argparse.Namespace, robot: Manipulator, n: int, out) -> int
     except ValueError as exc:
         raise CLIError(option_names(str(exc))) from exc
     summary = response.summary()
-    keys = ("omega1_rad_s", "peak_error_m", "residual_amplitude_m", "shaper", "physics", "method")
+    keys = (*SUMMARY_KEYS, "physics", "method")
     data = check_finite({k: summary[k] for k in keys})
     if args.json:
         print(to_json(data), file=out)

@@ -10,7 +10,14 @@ frame, :func:`simulate`) and :mod:`~flexarm.motion.studies` (tables).
 """
 
 from .commands import MOVES, Command, Cycloidal, ShapedCommand, command_for, shape
-from .coupled import PHYSICS, CoupledModel, Coupling, gyroscopic_matrix, integrate_coupled
+from .coupled import (
+    DEFAULT_PHYSICS,
+    PHYSICS,
+    CoupledModel,
+    Coupling,
+    gyroscopic_matrix,
+    integrate_coupled,
+)
 from .integrators import (
     SMALL_STEP,
     damping_ratio,
@@ -19,7 +26,7 @@ from .integrators import (
     oscillator_step,
     transition,
 )
-from .response import Response
+from .response import SMALL_DEFLECTION, Response, SmallDeflectionWarning
 from .rotating import RotatingArm, load_coefficients, load_fields, simulate
 from .shapers import (
     SHAPERS,
@@ -41,9 +48,11 @@ from .studies import (
 )
 
 __all__ = [
+    "DEFAULT_PHYSICS",
     "MOVES",
     "PHYSICS",
     "SHAPERS",
+    "SMALL_DEFLECTION",
     "SMALL_STEP",
     "Command",
     "CoupledModel",
@@ -53,6 +62,7 @@ __all__ = [
     "RotatingArm",
     "ShapedCommand",
     "Shaper",
+    "SmallDeflectionWarning",
     "command_for",
     "compare_newmark",
     "cycloidal_residual",

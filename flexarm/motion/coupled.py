@@ -56,6 +56,9 @@ if TYPE_CHECKING:
     from .rotating import RotatingArm
 
 PHYSICS = ("linear", "coupled")
+#: The physics of :meth:`~flexarm.motion.RotatingArm.simulate` and :func:`flexarm.motion.simulate`
+#: unless told otherwise.
+DEFAULT_PHYSICS = "coupled"
 
 # Gauss-Legendre points on [0, 1] (5 points: exact for the degree-4 products below)
 _XI, _WEIGHT = np.polynomial.legendre.leggauss(5)
@@ -182,7 +185,7 @@ def integrate_coupled(
     """
     from .rotating import load_coefficients
 
-    model = CoupledModel(arm)
+    model = arm.coupled
     w, k = arm.omega, arm.n_modes
     dt = float(t[1] - t[0])
     coef = load_coefficients(command, t, arm.g)

@@ -49,6 +49,7 @@ class MultibodyResponse:
     move_index: int
     static_final: np.ndarray
     omega1: float
+    reach: float  # the robot's length, the sum of its arm lengths (m)
 
     @property
     def t(self) -> np.ndarray:
@@ -64,6 +65,12 @@ class MultibodyResponse:
     def error(self) -> np.ndarray:
         """Flexible minus rigid end-of-arm position in the fixed frame (n_t, 2), sag included."""
         return self.history.tip - self.history.rigid_tip
+
+    @property
+    def deflection_ratio(self) -> float:
+        """Largest distance of the tip from the rigid tip over the robot's length, u / L (as
+        :attr:`flexarm.motion.Response.deflection_ratio`; Exudyn is valid beyond 5 %)."""
+        return float(np.linalg.norm(self.error, axis=1).max() / self.reach)
 
     @property
     def peak_error(self) -> float:
@@ -94,6 +101,8 @@ class MultibodyResponse:
             "move_end_s": self.move_end,
             "n_modes": None,
             "physics": "nonlinear",
+            "design_omega_rad_s": None if shaper is None else shaper.omega,
+            "deflection_ratio": self.deflection_ratio,
             "method": "exudyn",
         }
 
@@ -115,8 +124,10 @@ def simulate_exudyn(
 
     The hub command is the one of :func:`flexarm.motion.simulate` with the same arguments:
     :func:`~flexarm.motion.command_for`, shaped by :func:`~flexarm.motion.make_shaper`
-    (undamped) on ``design_omega`` or, by default, on the first frequency of flexarm's linear
-    :class:`~flexarm.motion.RotatingArm` (default mesh, no prestress). Exudyn
+    (undamped) on ``design_omega`` or, by default, as :func:`flexarm.motion.simulate` with the
+    coupled physics: on the first frequency of flexarm's :class:`~flexarm.motion.RotatingArm`
+    (default mesh) prestressed by the weight at the start angle
+    (:meth:`~flexarm.motion.RotatingArm.design_omega`). Exudyn
     (:func:`~flexarm.references.exudyn.exudyn_response`, ``elements_per_arm`` ANCF cables per
     arm, default :data:`~flexarm.references.exudyn.ELEMENTS_PER_ARM`) then prescribes
     ``theta1(t)`` from rest in the static sag at the start angle, for the move and ``settle`` s
@@ -155,7 +166,7 @@ def simulate_exudyn(
     n = check.positive_int("elements_per_arm", n)
     base = command_for(move, move_time, angle_deg, start_deg)
     linear = RotatingArm(manipulator, g=g)
-    w = linear.omega1 if design_omega is None else design_omega
+    w = linear.design_omega(base) if design_omega is None else design_omega
     command = shape(base, make_shaper(shaper, w, 0.0))
     if dt > linear.max_dt():
         raise ValueError(
@@ -185,4 +196,5 @@ def simulate_exudyn(
     omega1 = exudyn_first_frequency(manipulator, start, g, n)
     # the sample at the move's end (Exudyn's sensor writes every step, n_total + 1 samples)
     move_index = int(np.argmin(np.abs(history.t - command.end_time)))
-    return MultibodyResponse(history, command, move_index, static_final, omega1)
+    reach = sum(a.length for a in manipulator.arms)
+    return MultibodyResponse(history, command, move_index, static_final, omega1, reach)

@@ -17,6 +17,17 @@ if TYPE_CHECKING:
     from .commands import Command
     from .rotating import RotatingArm
 
+#: The small-deflection range of both flexarm models: the end of the arm's elastic deflection
+#: (static sag included) at most this fraction of the robot's length (the sum of its arm
+#: lengths). Beyond it :meth:`RotatingArm.simulate` warns (:class:`SmallDeflectionWarning`).
+SMALL_DEFLECTION = 0.05
+
+
+class SmallDeflectionWarning(UserWarning):
+    """The end of the arm deflects more than :data:`SMALL_DEFLECTION` of the robot's length:
+    the linear and the coupled models (small deflection, linear strain) lose accuracy there;
+    the geometrically exact reference is ``simulate --method exudyn``."""
+
 
 @dataclass(frozen=True, eq=False)
 class Response:
@@ -96,6 +107,13 @@ class Response:
         d = self.tip_deflection - (self.static_final if about_final else 0.0)
         return np.column_stack([d @ e, d @ n])
 
+    @cached_property
+    def deflection_ratio(self) -> float:
+        """Largest elastic deflection of the end of the arm over the robot's length, u / L
+        (static sag included; L the sum of the arm lengths; see :data:`SMALL_DEFLECTION`)."""
+        reach = sum(a.length for a in self.arm.body.arms)
+        return float(np.linalg.norm(self.tip_deflection, axis=1).max() / reach)
+
     @property
     def peak_error(self) -> float:
         """Largest distance between the flexible and rigid end of the arm (m), sag included."""
@@ -148,4 +166,6 @@ class Response:
             "move_end_s": self.move_end,
             "n_modes": self.arm.n_modes,
             "physics": self.physics,
+            "design_omega_rad_s": None if shaper is None else shaper.omega,
+            "deflection_ratio": self.deflection_ratio,
         }

@@ -8,11 +8,12 @@ The model, stated once (the notebook ``10_end_of_arm_dynamics`` repeats it with 
   joint, in which the robot is the ``base="clamped"`` structure of the modal analysis drawn at
   ``theta1 = 0`` (Eq. 7-10 with the elastic joint rotations ``psi`` zero).
 * Linear elasticity, small deflection: ``M u'' + C u' + K u = f(t)`` with the consistent M, K of
-  Eq. 1-4 and modal damping ``zeta`` (C = 0 by default). No geometric stiffening (neither the
-  centrifugal tension nor the axial weight changes K) and no coupling of the elastic motion with
-  the rigid one: the Coriolis load ``-2 M (Omega x u')`` and the loads ``-M (alpha x u)``,
-  ``+M Omega^2 u`` on the *deflected* position are dropped (they are smaller than the retained
-  ones by ``(Omega / omega_1)^2`` and ``Omega / omega_1``).
+  Eq. 1-4 and modal damping ``zeta`` (C = 0 by default). This is ``physics="linear"``. The
+  default, ``physics="coupled"`` (:mod:`~flexarm.motion.coupled`), adds what couples the
+  elastic motion with the rigid one: the geometric stiffness of the weight's and of the turn's
+  axial forces, the spin softening ``-Omega^2 M``, Coriolis ``-2 M (Omega x u')`` and
+  ``-M (alpha x u)`` on the deflected position. The weight's prestress is not small in
+  ``Omega / omega_1``: it moves omega_1 by -0.25 % with the arm up, at rest.
 * Loads, consistent through the mass matrix like :func:`flexarm.assembly.gravity_load`: the
   weight, whose direction turns in the body frame, ``g_body = R(theta1)^T (0, -g)``; the
   tangential inertia of the rigid motion, ``-M (alpha x r)``; and the centripetal one,
@@ -30,6 +31,9 @@ The model, stated once (the notebook ``10_end_of_arm_dynamics`` repeats it with 
 
 from __future__ import annotations
 
+import warnings
+from functools import cached_property
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -40,9 +44,9 @@ from ..mesh import Mesh, element_count, mesh_model
 from ..model import Manipulator
 from ..shapes import tip_node
 from .commands import Command, Cycloidal, ShapedCommand, command_for, shape
-from .coupled import PHYSICS, Coupling, integrate_coupled
+from .coupled import DEFAULT_PHYSICS, PHYSICS, CoupledModel, Coupling, integrate_coupled
 from .integrators import damping_ratio, integrate_modal
-from .response import Response
+from .response import SMALL_DEFLECTION, Response, SmallDeflectionWarning
 from .shapers import SHAPERS, cycloidal_residual, make_shaper
 
 #: Samples per period of the first mode for the default time step.
@@ -168,6 +172,29 @@ class RotatingArm:
         """First angular frequency (rad/s)."""
         return float(self.omega[0])
 
+    @cached_property
+    def coupled(self) -> CoupledModel:
+        """The modal coupling matrices of ``physics="coupled"`` (built once per arm)."""
+        return CoupledModel(self)
+
+    def prestressed_omega1(self, theta1_deg: float) -> float:
+        """First frequency (rad/s) at rest at base angle ``theta1_deg``, prestressed by the
+        weight: the lowest root of ``diag(w^2) + Phi^T K_G(N_weight(theta1)) Phi`` on the kept
+        modes (Rayleigh-Ritz; with every mode kept it is ``flexarm.modal(..., gravity=g)``)."""
+        theta = np.radians(check.angle("theta1_deg", theta1_deg))
+        weight = np.array([-self.g * np.sin(theta), -self.g * np.cos(theta), 0.0, 0.0])
+        D, _ = self.coupled.matrices(weight, 0.0, Coupling(True, False, False, False))
+        return float(np.sqrt(np.linalg.eigvalsh(np.diag(self.omega**2) + D)[0]))
+
+    def design_omega(self, command: Command, physics: str = DEFAULT_PHYSICS) -> float:
+        """The default design frequency of an input shaper for ``command`` (rad/s): the
+        prestressed first frequency at the move's start (:meth:`prestressed_omega1`) with
+        ``physics="coupled"``, the linear model's :attr:`omega1` with ``"linear"``."""
+        check.choice("physics", physics, PHYSICS)
+        if physics == "linear":
+            return self.omega1
+        return self.prestressed_omega1(float(np.degrees(command.theta(0.0))))
+
     def physical_load(self, command: Command, t: ArrayLike) -> np.ndarray:
         """Consistent nodal loads on the free DOF at times t, (n_t, n_free)."""
         return load_coefficients(command, t, self.g) @ self.fields[self.mesh.free_dofs].T
@@ -216,7 +243,7 @@ class RotatingArm:
         settle: float | None = None,
         *,
         check_dt: bool = True,
-        physics: str = "linear",
+        physics: str = DEFAULT_PHYSICS,
         coupling: Coupling | None = None,
     ) -> Response:
         """Integrate the modal equations for the base command (from rest in static equilibrium)
@@ -230,9 +257,12 @@ class RotatingArm:
         whose load is slow and whose samples are read one by one, not for a peak). The run
         must fit in :data:`MAX_SAMPLES` samples.
 
-        ``physics="coupled"`` adds the floating-frame coupling terms of
+        ``physics="coupled"`` (the default) adds the floating-frame coupling terms of
         :mod:`~flexarm.motion.coupled` (``coupling`` picks them, default all; it is only read
-        with "coupled"), integrated to second order in dt instead of exactly.
+        with "coupled"), integrated to second order in dt instead of exactly; ``"linear"`` is
+        the small-deflection model without them. Both warn (:class:`SmallDeflectionWarning`)
+        when the end of the arm deflects more than :data:`SMALL_DEFLECTION` of the robot's
+        length.
         """
         check.choice("physics", physics, PHYSICS)
         if coupling is not None and not isinstance(coupling, Coupling):
@@ -279,7 +309,17 @@ class RotatingArm:
                 f"the response is not finite: move_time = {check.shown(command.end_time)} s is "
                 "too short for the move to stay within double precision"
             )
-        return Response(self, command, t, n_move, eta, eta_dot, physics, final)
+        response = Response(self, command, t, n_move, eta, eta_dot, physics, final)
+        if response.deflection_ratio > SMALL_DEFLECTION:
+            warnings.warn(
+                SmallDeflectionWarning(
+                    f"the end of the arm deflects by {100 * response.deflection_ratio:.1f} % "
+                    f"of the robot's length (more than {100 * SMALL_DEFLECTION:g} %): the "
+                    f"{physics} model assumes small deflections; compare with --method exudyn"
+                ),
+                stacklevel=2,
+            )
+        return response
 
     def _check_samples(self, end_time: float, settle: float, dt: float) -> None:
         """Refuse, before any integer conversion, a run of more than MAX_SAMPLES samples."""
@@ -324,13 +364,15 @@ def simulate(
     dt: float | None = None,
     settle: float | None = None,
     method: str = "eigh",
-    physics: str = "linear",
+    physics: str = DEFAULT_PHYSICS,
 ) -> Response:
     """Rigid vs flexible end of the arm for one base move, optionally input-shaped.
 
-    The shaper ("zv" or "zvd") is designed for the computed first frequency and ``damping``,
-    unless ``design_omega`` (rad/s) is given (only with a shaper). ``dt`` is at most T1 / 8
-    (:meth:`RotatingArm.simulate`); ``method`` is the eigen solver of the modes
+    The shaper ("zv" or "zvd") is designed for ``damping`` and for ``design_omega`` (rad/s,
+    only with a shaper) or by default for :meth:`RotatingArm.design_omega`: with
+    ``physics="coupled"`` (the default) the first frequency prestressed by the weight at the
+    move's start, with ``"linear"`` the linear model's; the summary reports it. ``dt`` is at
+    most T1 / 8 (:meth:`RotatingArm.simulate`); ``method`` is the eigen solver of the modes
     (:data:`EIGEN_METHODS`). See :class:`RotatingArm` for the model; ``physics="coupled"``
     adds the floating-frame coupling (:mod:`~flexarm.motion.coupled`).
 
@@ -355,6 +397,6 @@ def simulate(
     check.choice("physics", physics, PHYSICS)
     command = command_for(move, move_time, angle_deg, start_deg)
     arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g, method=method)
-    w = arm.omega1 if design_omega is None else design_omega
+    w = arm.design_omega(command, physics) if design_omega is None else design_omega
     shaped = shape(command, make_shaper(shaper, w, arm.zeta))
     return arm.simulate(shaped, dt, settle, physics=physics)

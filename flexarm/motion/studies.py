@@ -13,6 +13,7 @@ from numpy.typing import ArrayLike
 from .. import _validate as check
 from ..model import Manipulator
 from .commands import Command, Cycloidal, command_for, shape
+from .coupled import DEFAULT_PHYSICS
 from .integrators import newmark
 from .rotating import RotatingArm
 from .shapers import SHAPERS, make_shaper
@@ -24,30 +25,36 @@ def residual_sweep(
     angle_deg: float = 90.0,
     shaper: str = "none",
     design_omega: float | None = None,
+    physics: str = DEFAULT_PHYSICS,
 ) -> pd.DataFrame:
-    """Residual amplitude and peak error of rest-to-rest moves for each move time (DataFrame)."""
-    w = arm.omega1 if design_omega is None else design_omega
+    """Residual amplitude and peak error of rest-to-rest moves for each move time (DataFrame);
+    the shaper is designed on ``design_omega`` or :meth:`RotatingArm.design_omega`."""
     rows = []
     for T in np.atleast_1d(move_times):
-        command = shape(
-            command_for("rest-to-rest", T, angle_deg), make_shaper(shaper, w, arm.zeta)
-        )
-        r = arm.simulate(command)
+        base = command_for("rest-to-rest", T, angle_deg)
+        w = arm.design_omega(base, physics) if design_omega is None else design_omega
+        r = arm.simulate(shape(base, make_shaper(shaper, w, arm.zeta)), physics=physics)
         rows.append((float(T), r.residual_amplitude, r.peak_error))
     return pd.DataFrame(rows, columns=["move_time_s", "residual_m", "peak_error_m"])
 
 
 def design_sensitivity(
-    arm: RotatingArm, command: Cycloidal, shaper: str, ratios: ArrayLike
+    arm: RotatingArm,
+    command: Cycloidal,
+    shaper: str,
+    ratios: ArrayLike,
+    physics: str = DEFAULT_PHYSICS,
 ) -> pd.DataFrame:
-    """Residual of ``command`` shaped by a ``shaper`` designed for ``ratio * omega_1`` (measured
-    by simulation), relative to the unshaped residual, for each ratio (DataFrame)."""
+    """Residual of ``command`` shaped by a ``shaper`` designed for ``ratio * omega_1`` (omega_1
+    of :meth:`RotatingArm.design_omega`; measured by simulation), relative to the unshaped
+    residual, for each ratio (DataFrame)."""
     check.choice("shaper", shaper, SHAPERS[1:])
-    plain = arm.simulate(command).residual_amplitude
+    plain = arm.simulate(command, physics=physics).residual_amplitude
+    w1 = arm.design_omega(command, physics)
     rows = []
     for ratio in np.atleast_1d(ratios):
-        s = make_shaper(shaper, float(ratio) * arm.omega1, arm.zeta)
-        r = arm.simulate(shape(command, s)).residual_amplitude
+        s = make_shaper(shaper, float(ratio) * w1, arm.zeta)
+        r = arm.simulate(shape(command, s), physics=physics).residual_amplitude
         rows.append((float(ratio), r, r / plain))
     return pd.DataFrame(rows, columns=["design_ratio", "residual_m", "relative_residual"])
 
@@ -60,20 +67,22 @@ def modal_convergence(
     nodes: int | None = None,
     damping: float = 0.0,
     g: float = 9.81,
+    physics: str = DEFAULT_PHYSICS,
 ) -> pd.DataFrame:
     """Modal truncation: the response to ``command`` with the k lowest modes, for each k of
-    ``modes`` and for all of them (every free DOF, the reference, last row).
+    ``modes`` and for all of them (every free DOF, the reference, last row), of ``physics``.
 
     Returns a DataFrame indexed by ``k`` with ``omega_k_rad_s`` (the k-th frequency),
     ``peak_error_m``, ``residual_m`` (:class:`~flexarm.motion.Response`) and ``max_diff_m``, the
     largest difference of the end-of-arm deflection from the reference over the record.
     """
     full = RotatingArm(manipulator, elements_per_arm, nodes, damping=damping, g=g)
-    reference = full.simulate(command)
+    reference = full.simulate(command, physics=physics)
     ks = [check.n_modes(k, full.n_free) for k in modes if k != full.n_modes] + [full.n_modes]
     rows = []
     for k in ks:
-        r_k = RotatingArm(manipulator, elements_per_arm, nodes, k, damping, g).simulate(command)
+        arm_k = RotatingArm(manipulator, elements_per_arm, nodes, k, damping, g)
+        r_k = arm_k.simulate(command, physics=physics)
         diff = np.abs(r_k.tip_deflection - reference.tip_deflection).max()
         rows.append((k, full.omega[k - 1], r_k.peak_error, r_k.residual_amplitude, diff))
     return pd.DataFrame(
@@ -114,14 +123,15 @@ def compare_newmark(
     dt_ref: float = 1e-4,
     settle: float = 0.3,
 ) -> pd.DataFrame:
-    """Newmark (average acceleration) on the free-DOF M, K, C against the modal solution.
+    """Newmark (average acceleration) on the free-DOF M, K, C against the modal solution of the
+    linear model (``physics="linear"``; the coupled one is checked in tests/test_coupled.py).
 
     The reference is :meth:`RotatingArm.simulate` at ``dt_ref`` (exact for a load linear
     between samples); each ``dt`` must be a multiple of ``dt_ref``. Returns a DataFrame with the
     largest end-of-arm difference (m) and the observed order between successive steps.
     """
     dt_ref = check.positive("dt_ref", dt_ref, "s")
-    ref = arm.simulate(command, dt=dt_ref, settle=settle)
+    ref = arm.simulate(command, dt=dt_ref, settle=settle, physics="linear")
     free = list(arm.mesh.free_dofs)
     tip = [free.index(k) for k in arm.tip_dofs]
     K, C = arm.K.toarray(), arm.damping_matrix()
