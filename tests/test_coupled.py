@@ -246,3 +246,22 @@ def test_the_small_deflection_warning_marks_the_range():
     assert slow.deflection_ratio < SMALL_DEFLECTION
     tip = np.linalg.norm(slow.tip_deflection, axis=1).max()
     assert slow.deflection_ratio == pytest.approx(tip / 2.0, rel=1e-12)  # two 1 m arms
+
+
+@needs_exudyn
+def test_the_attribution_terms_add_up_to_the_coupled_model():
+    """One coupling term at a time on top of the linear model: small perturbations, so their
+    changes of the residual add up to the coupled model's (measured within 0.04 points)."""
+    from flexarm.motion import comparison
+
+    arm9 = RotatingArm(fa.paper_manipulator(joint_angles_deg=(0.0, 0.0)), nodes=9)
+    table = comparison.attribution(arm9, "rest-to-rest", 0.37, 90.0)
+    command = command_for("rest-to-rest", 0.37, 90.0)
+    assert (
+        table.residual_m["linear"] == arm9.simulate(command, physics="linear").residual_amplitude
+    )
+    assert table.residual_m["coupled (all terms)"] == arm9.simulate(command).residual_amplitude
+    terms = [f"linear + {name}" for name in comparison.TERMS]
+    total = table.change_percent[terms].sum()
+    assert total == pytest.approx(table.change_percent["coupled (all terms)"], abs=0.2)
+    assert abs(table.change_percent["coupled (all terms)"]) > 1  # the sum is not trivially 0

@@ -1,7 +1,7 @@
 """The robot in the frame turning with the base joint (Section VI, Figure 9): its loads, its
 modal reduction, and the one-call :func:`simulate` of a (shaped) base move.
 
-The model, stated once (the notebook ``10_end_of_arm_dynamics`` repeats it with numbers):
+The model, stated once (notebook ``10a_end_of_arm_dynamics`` repeats it with numbers):
 
 * The base joint follows a prescribed angle ``theta1(t)``; every other joint is held rigid at its
   angle. The elastic deflection ``u`` is measured in the *body frame* that turns with the base

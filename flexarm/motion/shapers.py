@@ -133,3 +133,17 @@ def cycloidal_residual(omega: ArrayLike, move_time: ArrayLike, angle: float = 1.
     denom = np.where(near, 1.0, np.abs(w**2 - W**2))
     general = a * W * 2 * np.abs(np.sin(w * T / 2)) / (w * denom)
     return np.where(near, a * T / (2 * w), general)
+
+
+def shaper_residual_curve(name: str, ratios: ArrayLike, zeta: float = 0.0) -> np.ndarray:
+    """Residual of one oscillator (omega = 1, ``zeta``) after a ``name`` shaper designed for
+    ``ratio * omega``, relative to the unshaped impulse, for each design ratio
+    (:func:`shaper_residual`; dimensionless, so it holds for any omega).
+
+    >>> shaper_residual_curve("zv", [1.0, 1.2]).round(4).tolist()  # |cos(pi / 2 / 1.2)|
+    [0.0, 0.2588]
+    """
+    check.choice("shaper", name, SHAPERS[1:])
+    return np.array(
+        [float(shaper_residual(make_shaper(name, q, zeta), 1.0, zeta)) for q in ratios]
+    )

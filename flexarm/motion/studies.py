@@ -1,6 +1,7 @@
 """Studies of the arm in motion, each a table: residual vibration against the move time, shaper
 sensitivity to its design frequency, modal truncation, the spectrum of the end-of-arm error and
-the direct Newmark check (notebook ``10_end_of_arm_dynamics``)."""
+the direct Newmark check (notebooks ``10a_end_of_arm_dynamics`` and
+``10b_input_shaping``)."""
 
 from __future__ import annotations
 
