@@ -62,6 +62,18 @@ def test_text_output_of_a_turn(capsys):
     assert code == 0
     assert "turn" in out and "4 of 24 modes" in out and "9 nodes" in out
     assert "omega1 = " in out and "peak end-of-arm error" in out and "residual" in out
+    assert "coupled physics" in out and "designed on" not in out  # no shaper
+
+
+def test_text_output_says_what_the_shaper_was_designed_on(capsys):
+    base = ["--time", "1", "--start", "90", "--shaper", "zv", "--nodes", "9"]
+    for extra, basis in (
+        ([], "(omega1 prestressed by the weight at --start)"),
+        (["--physics", "linear"], "(omega1 of the linear model)"),
+        (["--design-omega", "40"], "shaper designed on 40.0000 rad/s (given by --design-omega)"),
+    ):
+        code, out, _ = run(capsys, *base, *extra)
+        assert code == 0 and basis in out
 
 
 @pytest.mark.parametrize(
@@ -159,6 +171,7 @@ def test_a_coupled_slow_move_ends_in_the_coupled_static_sag(capsys):
     assert data["peak_error_m"] == pytest.approx(2710 * 0.0012 * 9.81 * 16 / (8 * 6390), rel=1e-3)
 
 
+@pytest.mark.filterwarnings("default::flexarm.motion.response.SmallDeflectionWarning")
 def test_a_large_deflection_warns_in_one_line(capsys):
     """90 deg in 0.3 s bends the 2 m robot by more than 5 % of its length: the result is
     printed and one warning line says the small-deflection range is left."""

@@ -143,12 +143,14 @@ def run(args: argparse.Namespace) -> int:
     arm = response.arm
     print(
         f"flexarm simulate: {args.move}, T = {args.time:g} s, shaper {summary['shaper']}, "
-        f"zeta = {arm.zeta:g}, {arm.n_modes} of {arm.n_free} modes, {arm.mesh.n_nodes} nodes",
+        f"zeta = {arm.zeta:g}, {arm.n_modes} of {arm.n_free} modes, {arm.mesh.n_nodes} nodes, "
+        f"{summary['physics']} physics",
         file=out,
     )
     angles = robot.joint_angles_deg[1:]
     bends = "".join(f", theta{k} = {a:g}" for k, a in enumerate(angles, start=2))
     print(f"omega1 = {summary['omega1_rad_s']:.4f} rad/s (clamped at the hub{bends})", file=out)
+    _print_design(args, summary, out)
     print(f"move ends at t = {summary['move_end_s']:.4f} s", file=out)
     print(
         f"peak end-of-arm error     = {summary['peak_error_m']:.6e} m (static sag included)",
@@ -199,6 +201,7 @@ def run_exudyn(args: argparse.Namespace, robot: Manipulator, n: int, out) -> int
     print(
         f"omega1 = {summary['omega1_rad_s']:.4f} rad/s (about the sag at --start{bends})", file=out
     )
+    _print_design(args, summary, out)
     print(f"move ends at t = {summary['move_end_s']:.4f} s", file=out)
     print(
         f"peak end-of-arm error     = {summary['peak_error_m']:.6e} m (static sag included)",
@@ -209,6 +212,19 @@ def run_exudyn(args: argparse.Namespace, robot: Manipulator, n: int, out) -> int
         file=out,
     )
     return 0
+
+
+def _print_design(args: argparse.Namespace, summary: dict, out) -> None:
+    """Say which frequency the shaper was designed on, and why (nothing without a shaper)."""
+    if summary["design_omega_rad_s"] is None:
+        return
+    if args.design_omega is not None:
+        basis = "given by --design-omega"
+    elif args.method == "exudyn" or args.physics == "coupled":
+        basis = "omega1 prestressed by the weight at --start"
+    else:
+        basis = "omega1 of the linear model"
+    print(f"shaper designed on {summary['design_omega_rad_s']:.4f} rad/s ({basis})", file=out)
 
 
 def option_names(message: str) -> str:

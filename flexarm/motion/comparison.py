@@ -17,7 +17,8 @@ import pandas as pd
 from ..model import Manipulator
 from .commands import command_for, shape
 from .coupled import Coupling
-from .multibody import simulate_exudyn
+from .multibody import MultibodyResponse, simulate_exudyn
+from .response import Response
 from .rotating import RotatingArm
 from .shapers import make_shaper
 
@@ -55,7 +56,7 @@ def run_models(
     omega1 at the start for "coupled" and for Exudyn (which gets the coupled command).
     """
     base = command_for(move, move_time, angle_deg)
-    runs = {}
+    runs: dict[str, Response | MultibodyResponse] = {}
     for physics in ("linear", "coupled"):
         w = arm.design_omega(base, physics)
         runs[physics] = arm.simulate(shape(base, make_shaper(shaper, w, 0.0)), physics=physics)

@@ -144,6 +144,6 @@ def shaper_residual_curve(name: str, ratios: ArrayLike, zeta: float = 0.0) -> np
     [0.0, 0.2588]
     """
     check.choice("shaper", name, SHAPERS[1:])
-    return np.array(
-        [float(shaper_residual(make_shaper(name, q, zeta), 1.0, zeta)) for q in ratios]
-    )
+    design = zv_shaper if name == "zv" else zvd_shaper
+    q = np.asarray(ratios, dtype=float).ravel()
+    return np.array([float(shaper_residual(design(float(r), zeta), 1.0, zeta)) for r in q])
