@@ -435,3 +435,11 @@ def test_deformed_shape_ends_at_the_flexible_end_of_arm(arm9):
         np.testing.assert_allclose(r.deformed_shape(i, 1.0)[-1, -1], r.flexible[i], atol=1e-12)
         np.testing.assert_allclose(r.deformed_shape(i, 0.0)[-1, -1], r.rigid[i], atol=1e-12)
         np.testing.assert_allclose(r.deformed_shape(i, 0.0)[0, 0], [0.0, 0.0], atol=1e-15)
+
+
+def test_a_spring_base_is_refused_by_the_time_response():
+    """The hub prescribes theta1(t): a servo's compliance (base='spring') is not modelled in
+    the motion, and saying so beats silently clamping it."""
+    robot = fa.paper_manipulator(base="spring", base_stiffness=1e4)
+    with pytest.raises(ValueError, match="base 'spring'.*clamped"):
+        dyn.RotatingArm(robot, nodes=9)

@@ -131,8 +131,14 @@ class RotatingArm:
         if not isinstance(manipulator, Manipulator):
             raise TypeError(f"manipulator must be a Manipulator, got {type(manipulator).__name__}")
         check.choice("method", method, EIGEN_METHODS)
+        if manipulator.base == "spring":
+            raise ValueError(
+                "base 'spring': the time response prescribes theta1(t) at a base clamped to the "
+                "turning hub (a perfect position servo); servo compliance is modelled only in "
+                "the modal analysis (flexarm.modal): use base 'clamped' here"
+            )
         self.body = manipulator.with_angles((0.0, *manipulator.joint_angles_deg[1:]))
-        if manipulator.base != "clamped":
+        if manipulator.base != "clamped":  # pinned or free: the hub drives the base joint
             self.body = Manipulator(
                 self.body.arms,
                 self.body.joint_angles_deg,
