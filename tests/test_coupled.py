@@ -202,15 +202,18 @@ def test_coupled_residual_matches_exudyn(theta2, move, move_time, tol):
 
 
 @needs_exudyn
-# ZV, 90 deg in 1 s: coupled -2.3 | +0.1 %, linear -72 | -88 % (the 2 s turn with ZV is not
-# asserted: Exudyn's own step error there is still 5-13 % at T1/512)
-@pytest.mark.parametrize(
-    ("theta2", "move", "move_time"), [(-15.0, "rest-to-rest", 1.0), (0.0, "rest-to-rest", 1.0)]
-)
+# ZV designed on the prestressed omega1 (simulate's default), coupled / Exudyn - 1 (theta2 = -15
+# | 0 deg): 90 deg in 1 s -1.1 | +0.1 %, in 0.37 s -2.5 | +4.5 %; linear -64 | -88 % and -19 |
+# -63 %. The 2 s turn with ZV (-20.7 | -0.5 %) is not asserted: Exudyn's own step error there
+# is still 5-13 % at T1/512.
+@pytest.mark.parametrize("theta2", [-15.0, 0.0])
+@pytest.mark.parametrize(("move", "move_time"), [("rest-to-rest", 1.0), ("rest-to-rest", 0.37)])
 def test_zv_residual_matches_exudyn_within_25_percent(theta2, move, move_time):
     linear, coupled, exudyn_amp = _compare(theta2, move, move_time, "zv")
     assert abs(coupled / exudyn_amp - 1) < 0.25 / 2
-    assert linear < 0.5 * exudyn_amp  # the linear ZV floor is 3.5-9 times too low
+    assert abs(coupled / exudyn_amp - 1) < abs(linear / exudyn_amp - 1) / 4
+    if move_time == 1.0:
+        assert linear < 0.5 * exudyn_amp  # the linear ZV floor is 3-9 times too low
 
 
 @pytest.mark.parametrize("theta1", [90.0, 0.0, -135.0])
