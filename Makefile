@@ -1,14 +1,15 @@
-# The two commands of the README: `make reproduce` and `make test`.
+# The three commands of the README: `make reproduce`, `make test` and `make explore`.
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
-# One BLAS thread everywhere: the matrices are small, threads only contend on 2 cores, and the
-# round-off that notebooks 08 and 11 display depends on the thread count.
+# flexarm limits BLAS to one thread inside its own solves (flexarm._threads, threadpoolctl), so
+# its speed does not depend on this variable; it stays as belt and braces for the rest (scipy
+# and numpy calls in notebooks, whose displayed round-off depends on the thread count).
 export OPENBLAS_NUM_THREADS := 1
 # Notebooks show their figures inline, as when they were executed (whatever MPLBACKEND says)
 INLINE := module://matplotlib_inline.backend_inline
 
-.PHONY: reproduce test venv lint format notebooks clean
+.PHONY: reproduce test explore venv lint format notebooks clean
 
 venv: $(VENV)/.installed
 
@@ -30,6 +31,13 @@ test: venv lint
 	$(PY) -m pytest -q
 	MPLBACKEND=$(INLINE) $(PY) -m pytest -q -p nbval --nbval --nbval-current-env \
 		--nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
+
+## The explorer (notebooks/00_explore.ipynb) as a web page at http://localhost:$(PORT), served
+## by Voila with no code shown; Ctrl-C stops the server and its kernels.
+PORT ?= 8866
+explore: venv
+	$(VENV)/bin/voila --no-browser --port=$(PORT) --Voila.port_retries=0 --strip_sources=True \
+		notebooks/00_explore.ipynb
 
 lint: venv
 	$(PY) -m ruff check .
