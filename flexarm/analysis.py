@@ -8,6 +8,7 @@ rigid-body modes, sorts, normalises signs and runs the method's accuracy check.
 from __future__ import annotations
 
 import warnings
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -16,17 +17,12 @@ import numpy as np
 from . import _validate as check
 from . import eigen
 from ._memory import MEMORY_FRACTION, available_bytes, human
+from ._threads import SINGLE_THREAD_DOF, single_blas_thread
 from .assembly import apply_boundary_conditions, global_matrices
+from .dense import DENSE_DOF, clear_topologies, dense_system, topology
 from .elements import ELEMENTS
-from .mesh import (
-    Mesh,
-    element_count,
-    free_motion_summary,
-    massless_free_dofs,
-    mesh_model,
-    rigid_body_count,
-    rigid_body_modes,
-)
+from .mesh import Mesh, element_count, free_motion_summary, mesh_model
+from .model import Manipulator
 from .prestress import prestress_inputs, prestress_matrix, prestressed_rayleigh
 from .references import calculix, exact, opensees, wittrick_williams
 from .results import (
@@ -88,15 +84,14 @@ def _fem(solver: str, prestress=None):
     """A FEM solve; ``prestress`` (sparse, all DOF) is added to K (K + K_G, :mod:`prestress`)."""
 
     def solve(mesh: Mesh, n_modes: int, element: str, shift: float | None) -> RawEigen:
+        if prestress is None and solver != "sparse" and len(mesh.free_dofs) <= DENSE_DOF:
+            return _solve_dense(solver, mesh, n_modes, element, shift)
         K_full, M_full = global_matrices(mesh, element)
         if prestress is not None:
             K_full = (K_full + prestress).tocsr()
         for name, A in (("stiffness", K_full), ("mass", M_full)):
             if not np.all(np.isfinite(A.data)):
-                raise ValueError(
-                    f"model: the {name} matrix overflows double precision (entries beyond "
-                    "1e308 from E, rho, S, I, lengths or point masses): rescale the model"
-                )
+                raise ValueError(OVERFLOW_MESSAGE.format(name))
         K, M = apply_boundary_conditions(K_full, M_full, mesh)
         alpha = _shift_for(solver, K, M, shift, mesh)
         try:
@@ -104,14 +99,46 @@ def _fem(solver: str, prestress=None):
         except (eigen.SingularStiffnessError, np.linalg.LinAlgError) as exc:
             if prestress is not None:
                 raise ValueError(PRESTRESS_UNSTABLE) from None
-            if rigid_body_count(mesh) or not isinstance(exc, eigen.SingularStiffnessError):
-                raise
-            raise SolverCheckError(_precision_message(mesh)) from None
+            _raise_singular(mesh, exc)
         modes = np.zeros((mesh.n_dof, q.shape[1]))
         modes[mesh.free_dofs] = q
         return RawEigen(w2, modes, alpha, K_full, M_full)
 
     return solve
+
+
+def _solve_dense(solver: str, mesh: Mesh, n_modes: int, element: str, shift: float | None):
+    """The lean path of a small model (:mod:`flexarm.dense`): the same solve on the reduced
+    K and M assembled dense from the mesh's cached index arrays; the sparse matrices of all
+    DOF are built only if the result is asked for them."""
+    system = dense_system(mesh, element)
+    K, M = system.K, system.M
+    for name, A in (("stiffness", K), ("mass", M)):
+        if not np.isfinite(A).all():
+            raise ValueError(OVERFLOW_MESSAGE.format(name))
+    alpha = _shift_for(solver, K, M, shift, mesh)
+    try:
+        w2, q = _solve_fem(solver, K, M, n_modes, alpha, mesh, element)
+    except (eigen.SingularStiffnessError, np.linalg.LinAlgError) as exc:
+        _raise_singular(mesh, exc)
+    modes = np.zeros((mesh.n_dof, q.shape[1]))
+    modes[topology(mesh).free] = q
+    return RawEigen(w2, modes, alpha, dense=system)
+
+
+def _raise_singular(mesh: Mesh, exc: Exception):
+    """Re-raise a failed factorization; a fully supported K that is singular in floating
+    point becomes a SolverCheckError that says why (:func:`_precision_message`)."""
+    if topology(mesh).n_rigid or not isinstance(exc, eigen.SingularStiffnessError):
+        raise exc
+    raise SolverCheckError(_precision_message(mesh)) from None
+
+
+#: Why an assembled matrix with an infinite or NaN entry is refused.
+OVERFLOW_MESSAGE = (
+    "model: the {} matrix overflows double precision (entries beyond 1e308 from E, rho, S, I, "
+    "lengths or point masses): rescale the model"
+)
 
 
 def _solve_fem(solver: str, K, M, n_modes: int, alpha: float, mesh: Mesh, element: str):
@@ -121,7 +148,7 @@ def _solve_fem(solver: str, K, M, n_modes: int, alpha: float, mesh: Mesh, elemen
         return eigen.solve_eigh(K, M, n_modes)
     # the rigid-body motions are deflated: Lanczos gets the elastic modes only, and the
     # rigid ones are the geometric basis with their element-energy Rayleigh quotients
-    R = rigid_body_modes(mesh)
+    R = topology(mesh).rigid
     n_rigid = R.shape[1]
     w2, q = eigen.solve_sparse(K, M, max(n_modes - n_rigid, 1), alpha, R[mesh.free_dofs])
     if not n_rigid:
@@ -254,6 +281,12 @@ def modal(
         Steady base rate Omega (rad/s) about the base: adds the centrifugal pair
         ``K_G(N_centrifugal) - Omega^2 M_t`` (no Coriolis); same methods and base as gravity.
 
+    A Manipulator's mesh is cached by value (:data:`MESH_CACHE_SIZE` models), and each mesh
+    keeps its index arrays (:mod:`flexarm.dense`); up to :data:`~flexarm.dense.DENSE_DOF` free
+    DOF "cholesky" and "eigh" assemble dense matrices, and BLAS runs on one thread up to
+    :data:`~flexarm._threads.SINGLE_THREAD_DOF`. ``result.K`` and ``result.M`` are then built
+    when first asked for.
+
     >>> r = modal(paper_manipulator(base="pinned"), nodes=9, n_modes=2)
     >>> r.shift > 0, r.n_rigid, float(r.omega[0])
     (True, 1, 0.0)
@@ -261,16 +294,13 @@ def modal(
     check.choice("method", method, METHODS)
     check.choice("element", element, ELEMENTS)
     solver = METHOD_REGISTRY[method]
-    n_elements = element_count(model, elements_per_arm, nodes)
-    guard_memory(
-        "meshing (nodes, elements_per_arm)", MESH_BYTES_PER_ELEMENT * n_elements, n_elements
-    )
-    mesh = mesh_model(model, elements_per_arm, nodes)
+    mesh = _cached_mesh(model, elements_per_arm, nodes)
+    n_elements = mesh.n_elements
     n_modes = check.n_modes(n_modes, len(mesh.free_dofs))
     if shift is not None:
         shift = check.non_negative("shift", shift, "rad^2/s^2")
     gravity, base_rate = prestress_inputs(gravity, base_rate)
-    lone = massless_free_dofs(mesh)
+    lone = topology(mesh).massless
     if lone:
         raise ValueError(
             f"model: {lone} carry neither stiffness nor mass (no element reaches them): "
@@ -287,13 +317,58 @@ def modal(
             )
         P = prestress_matrix(mesh, gravity, base_rate, element)
         solve, accuracy = _fem(method, P), prestressed_rayleigh(P)
-    raw = solve(mesh, n_modes, element, shift)
-    return finalize(raw, mesh, n_modes, method, element, accuracy)
+    with single_blas_thread(len(mesh.free_dofs) <= SINGLE_THREAD_DOF):
+        raw = solve(mesh, n_modes, element, shift)
+        return finalize(raw, mesh, n_modes, method, element, accuracy)
+
+
+#: Meshes of recently solved Manipulators, by value (a Manipulator is immutable): repeated
+#: solves of one model skip the meshing, and its mesh keeps its cached index arrays.
+_MESHES: OrderedDict = OrderedDict()
+MESH_CACHE_SIZE = 32
+
+
+def clear_caches() -> None:
+    """Forget the cached meshes and their index arrays (a solve then starts cold)."""
+    _MESHES.clear()
+    clear_topologies()
+
+
+def _cached_mesh(model, elements_per_arm, nodes) -> Mesh:
+    """:func:`~flexarm.mesh.mesh_model`, with the memory guard before meshing, and the mesh
+    of a Manipulator cached by its value (a Frame is mutable and is meshed every time)."""
+    key = None
+    if isinstance(model, Manipulator):
+        # typed: 21.0 or True equal 21 or 1 as keys, but must still be refused by meshing
+        key = (model, type(elements_per_arm), elements_per_arm, type(nodes), nodes)
+        try:
+            mesh = _MESHES.get(key)
+        except TypeError:  # an unhashable field (a list where a tuple belongs): no cache
+            key, mesh = None, None
+        if mesh is not None:
+            _MESHES.move_to_end(key)
+            return mesh
+    n_elements = element_count(model, elements_per_arm, nodes)
+    guard_memory(
+        "meshing (nodes, elements_per_arm)", MESH_BYTES_PER_ELEMENT * n_elements, n_elements
+    )
+    mesh = mesh_model(model, elements_per_arm, nodes)
+    if key is not None:
+        _MESHES[key] = mesh
+        if len(_MESHES) > MESH_CACHE_SIZE:
+            _MESHES.popitem(last=False)
+    return mesh
+
+
+#: Needs up to this many bytes pass :func:`guard_memory` without reading /proc/meminfo.
+ALWAYS_FITS = 16 * 2**20
 
 
 def guard_memory(what: str, need: float, n_elements: int, n_free: int | None = None) -> None:
     """Refuse, before allocating, a solve that needs more than :data:`MEMORY_FRACTION` of the
     memory still available, naming what would fit."""
+    if need <= ALWAYS_FITS:
+        return
     have = available_bytes()
     if need <= MEMORY_FRACTION * have:
         return
@@ -312,7 +387,7 @@ def _shift_for(method: str, K, M, shift: float | None, mesh: Mesh) -> float:
     singular (rigid-body modes, counted from the geometry: no pivot threshold decides it)."""
     if method == "eigh":
         return 0.0
-    singular = rigid_body_count(mesh) > 0
+    singular = topology(mesh).n_rigid > 0
     if shift is None:
         return eigen.auto_shift(K, M) if singular else 0.0
     if shift == 0.0 and singular:

@@ -42,22 +42,53 @@ def solve_cholesky_reduction(K, M, n_modes: int, shift: float = 0.0):
 
     Factor ``K + alpha M = C C^T`` (the paper's ``L^T L`` with ``L = C^T``), form the symmetric
     ``H = C^-1 M C^-T`` (Eq. 20), take its largest eigenvalues ``lambda = 1 / (omega^2 + alpha)``
-    (Eq. 22), and recover the modes from ``X = C^T q0`` (Eq. 21).
+    (Eq. 22), and recover the modes from ``X = C^T q0`` (Eq. 21). All of it is one LAPACK call,
+    ``dsygvx`` on ``M x = lambda (K + alpha M) x`` with the ``n_modes`` largest eigenvalues
+    selected (its steps are exactly Eq. 18, 20 and 22: ``dpotrf``, ``dsygst``, ``dsyevx``);
+    the factor it leaves in place is checked for singular pivots (:func:`cholesky_factor`).
 
     >>> K = np.array([[2.0, -1.0], [-1.0, 2.0]]); M = np.eye(2)
     >>> w2, q = solve_cholesky_reduction(K, M, 2)
     >>> np.round(w2, 12).tolist()
     [1.0, 3.0]
     """
-    C, H = cholesky_reduction(K, M, shift)
-    lam, X = _largest_eigenpairs(H, n_modes)
-    if not np.all(lam > 0):
+    M = dense(M)
+    B = dense(K) + shift * M  # a new array: LAPACK factors it in place
+    diag = B.diagonal().copy()
+    n = len(B)
+    w, x, m, _, info = lapack.dsygvx(
+        np.array(M, order="F"),
+        B.T,  # the transpose of a C array is Fortran-ordered: no copy, factored in place
+        itype=1,
+        jobz="V",
+        range="I",
+        il=n - n_modes + 1,
+        iu=n,
+        uplo="L",
+        overwrite_a=1,
+        overwrite_b=1,
+    )
+    if info > n or not np.all(diag > 0):  # the factorization of K + alpha M broke down
+        raise SingularStiffnessError(SINGULAR_MESSAGE)
+    if np.any(np.diagonal(B) ** 2 <= SINGULAR_PIVOT_RTOL * diag):
+        raise SingularStiffnessError(SINGULAR_MESSAGE)
+    if info != 0 or m != n_modes:  # pragma: no cover - dsyevx lost a vector: the long way
+        C, H = cholesky_reduction(K, M, shift)
+        lam, X = _largest_eigenpairs(H, n_modes)
+        return _modes_from(lam, _triangular_solve(C, X, trans=1), shift)
+    return _modes_from(w[:n_modes][::-1], x[:, ::-1], shift)
+
+
+def _modes_from(lam: np.ndarray, X: np.ndarray, shift: float):
+    """omega^2 and M-normalized modes from the eigenpairs ``lambda``, ``x`` (``x^T B x = 1``)."""
+    if not np.all(lam > len(X) * np.finfo(float).eps * lam[0]):
         raise np.linalg.LinAlgError(
-            "H = C^-1 M C^-T (Eq. 20) has a non-positive eigenvalue: round-off has destroyed "
-            "the definiteness of K and M (masses or stiffnesses spread beyond double precision)"
+            "H = C^-1 M C^-T (Eq. 20) has an eigenvalue that is not positive or lies within the "
+            "round-off of its largest (n eps lambda_1, the error bound of a symmetric "
+            "eigensolver): round-off has destroyed the definiteness of K and M (masses or "
+            "stiffnesses spread beyond double precision)"
         )
-    modes = _triangular_solve(C, X, trans=1) / np.sqrt(lam)
-    return 1.0 / lam - shift, modes
+    return 1.0 / lam - shift, X / np.sqrt(lam)
 
 
 def _largest_eigenpairs(H: np.ndarray, k: int):

@@ -9,6 +9,7 @@ in the order the members are walked, so a chain of arms is numbered from the bas
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -32,6 +33,7 @@ class Mesh:
     frame_nodes: np.ndarray  # (n_frame_nodes,) mesh node of each frame node
     fixed: np.ndarray  # (n_dof,) bool, True where a support fixes the DOF
     point_masses: np.ndarray  # (n_nodes, 2) lumped mass (kg) and rotary inertia (kg m^2)
+    point_springs: np.ndarray  # (n_nodes, 3) grounded spring on u, v (N/m), theta (N m/rad)
 
     @property
     def n_nodes(self) -> int:
@@ -46,26 +48,32 @@ class Mesh:
         return 3 * self.n_nodes
 
     @property
-    def free_dofs(self) -> np.ndarray:
-        """Indices of the DOF left free by the supports."""
-        return np.flatnonzero(~self.fixed)
+    def restrained(self) -> np.ndarray:
+        """(n_dof,) bool, True where a support fixes the DOF or a grounded spring holds it:
+        the DOF on which no rigid-body motion can take place."""
+        return self.fixed | (self.point_springs.ravel() > 0.0)
 
-    @property
+    @cached_property
+    def free_dofs(self) -> np.ndarray:
+        """Indices of the DOF left free by the supports (computed once, read-only)."""
+        return _read_only(np.flatnonzero(~self.fixed))
+
+    @cached_property
     def element_dofs(self) -> np.ndarray:
         """(n_elements, 6) global DOF of each element, in local order (u1 v1 t1 u2 v2 t2)."""
-        return (3 * self.connectivity[:, :, None] + np.arange(3)).reshape(-1, 6)
+        return _read_only((3 * self.connectivity[:, :, None] + np.arange(3)).reshape(-1, 6))
 
-    @property
+    @cached_property
     def length(self) -> np.ndarray:
         """Length of each element (m): its member's length over its number of elements."""
         d, count = self._member_chords()
-        return np.hypot(d[:, 0], d[:, 1]) / count
+        return _read_only(np.hypot(d[:, 0], d[:, 1]) / count)
 
-    @property
+    @cached_property
     def beta(self) -> np.ndarray:
         """Angle of each element with the X axis (rad): that of its (straight) member."""
         d, _ = self._member_chords()
-        return np.arctan2(d[:, 1], d[:, 0])
+        return _read_only(np.arctan2(d[:, 1], d[:, 0]))
 
     def _member_chords(self):
         """Per element, the vector from its member's first node to its last, and the member's
@@ -82,6 +90,12 @@ class Mesh:
         chord = self.coords[self.connectivity[ends, 1]] - self.coords[self.connectivity[starts, 0]]
         run = np.repeat(np.arange(len(starts)), ends - starts + 1)
         return chord[run], (ends - starts + 1)[run].astype(float)
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    """``a``, made read-only: a Mesh computes these once and shares them."""
+    a.flags.writeable = False
+    return a
 
 
 def mesh_frame(frame: Frame) -> Mesh:
@@ -124,6 +138,9 @@ def mesh_frame(frame: Frame) -> Mesh:
     masses = np.zeros((n_nodes, 2))
     for fnode, (mass, j) in frame.masses.items():
         masses[mesh_id[fnode]] += (mass, j)
+    springs = np.zeros((n_nodes, 3))
+    for fnode, ks in frame.springs.items():
+        springs[mesh_id[fnode]] += ks
 
     return Mesh(
         coords=np.array(coords, dtype=float),
@@ -138,6 +155,7 @@ def mesh_frame(frame: Frame) -> Mesh:
         frame_nodes=mesh_id.copy(),
         fixed=fixed,
         point_masses=masses,
+        point_springs=springs,
     )
 
 
@@ -172,10 +190,12 @@ def rigid_body_modes(mesh: Mesh) -> np.ndarray:
     """A basis of the rigid-body motions the supports leave free, shape (n_dof, n_rigid).
 
     Every connected piece of the frame has three rigid motions in the plane (two translations
-    and a spin about the piece's centroid); the supports of that piece keep the combinations
-    that vanish on every supported DOF (the null space of the supported rows). Joints are
-    rigid, so nothing else moves without strain. The basis comes from the geometry alone, so
-    solvers' eigenvalues can be checked against it, never the other way round.
+    and a spin about the piece's centroid); the supports and grounded springs of that piece
+    keep the combinations that vanish on every supported or sprung DOF (the null space of
+    those rows: a spring of any stiffness k > 0 stores energy, so its DOF moves no rigid
+    body). Joints are rigid, so nothing else moves without strain. The basis comes from the
+    geometry alone, so solvers' eigenvalues can be checked against it, never the other way
+    round.
     """
     from scipy.sparse.csgraph import connected_components
 
@@ -185,7 +205,7 @@ def rigid_body_modes(mesh: Mesh) -> np.ndarray:
         shape=(n, n),
     )
     n_pieces, piece = connected_components(edges, directed=False)
-    fixed = mesh.fixed.reshape(n, 3)
+    fixed = mesh.restrained.reshape(n, 3)
     basis = []
     for p in range(n_pieces):
         nodes = np.flatnonzero(piece == p)
@@ -213,6 +233,8 @@ def rigid_body_count(mesh: Mesh) -> int:
     >>> [rigid_body_count(mesh_model(paper_manipulator(base=b), nodes=9))
     ...  for b in ("clamped", "pinned", "free")]
     [0, 1, 3]
+    >>> rigid_body_count(mesh_model(paper_manipulator(base="spring", base_stiffness=1e3), nodes=9))
+    0
     """
     return rigid_body_modes(mesh).shape[1]
 

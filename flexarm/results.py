@@ -18,20 +18,21 @@ references) hands its raw ``omega^2`` and vectors to :func:`finalize`. There, an
 
 from __future__ import annotations
 
-import dataclasses
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 import scipy.sparse.linalg as spla
 
 from ._numerics import normalize_signs
-from .assembly import apply_boundary_conditions, global_matrices, local_element_matrices
-from .elements import rotation
-from .mesh import Mesh, rigid_body_count, rigid_body_modes
+from .assembly import apply_boundary_conditions, global_matrices
+from .dense import DenseSystem, topology
+from .mesh import Mesh
+
+if TYPE_CHECKING:  # pandas is imported by table() only: `import flexarm` stays light
+    import pandas as pd
 
 #: A rigid-body eigenvalue must be below this fraction of the first elastic one (omega below 1 %
 #: of it; dense eigh without a shift leaves ~1e-6 on a free base at 100 elements per arm, growing
@@ -65,6 +66,8 @@ class ModalResult:
 
     ``modes`` holds one mode per column in global DOF order (node k: u, v, theta at rows
     3k..3k+2, zeros at supported DOF), normalized so that ``modes.T @ M @ modes = I``.
+    :attr:`K` and :attr:`M` are the sparse matrices of all DOF, built on first use where the
+    solve had dense ones (the lean path of :mod:`flexarm.dense`).
     """
 
     #: The computed eigenvalues omega^2 (rad^2/s^2), ascending, as the solver returned them.
@@ -78,8 +81,9 @@ class ModalResult:
     n_rigid: int = 0
     #: The alpha of Eq. 24 the solver used (0: none).
     shift: float = 0.0
-    K: Any = field(default=None, repr=False)
-    M: Any = field(default=None, repr=False)
+    #: The assembled (K, M) of all DOF (sparse, supports not applied), or the lean path's
+    #: :class:`~flexarm.dense.DenseSystem`, which builds them on first use.
+    matrices: Any = field(default=None, repr=False)
     #: Estimated relative error of each omega (from the method's accuracy check), or None.
     error_estimate: np.ndarray | None = field(default=None, repr=False)
 
@@ -140,14 +144,36 @@ class ModalResult:
 
     def table(self) -> pd.DataFrame:
         """The frequencies as a table: mode (1-based), omega (rad/s), f (Hz)."""
+        import pandas as pd
+
         return pd.DataFrame(
             {"mode": np.arange(1, self.n_modes + 1), "omega_rad_s": self.omega, "freq_hz": self.hz}
         ).set_index("mode")
 
+    @property
+    def K(self):
+        """The global stiffness matrix (sparse CSR, all DOF) the modes solve."""
+        return self._matrices()[0]
+
+    @property
+    def M(self):
+        """The global mass matrix (sparse CSR, all DOF), payloads included."""
+        return self._matrices()[1]
+
     def _matrices(self):
-        if self.K is None:
-            return global_matrices(self.mesh, self.element)
-        return self.K, self.M
+        matrices = self.matrices
+        if isinstance(matrices, DenseSystem):
+            return matrices.full()  # built once, on first use
+        if matrices is None:
+            matrices = global_matrices(self.mesh, self.element)
+            object.__setattr__(self, "matrices", matrices)  # a cache: the result is unchanged
+        return matrices
+
+    def check_mass(self):
+        """M for the checks of :func:`finalize`: the reduced dense M of the lean path (the
+        modes vanish at the supports: every ``q^T M q`` is the same), else :attr:`M`."""
+        matrices = self.matrices
+        return matrices.M if isinstance(matrices, DenseSystem) else self.M
 
     def _checked_modes(self, mode) -> np.ndarray:
         if self.modes is None:
@@ -169,6 +195,9 @@ class RawEigen:
     shift: float = 0.0
     K: Any = None
     M: Any = None
+    #: A :class:`~flexarm.dense.DenseSystem` (the lean path): reduced dense K, M, and the
+    #: sparse ones on demand; used when K is None.
+    dense: Any = None
 
 
 @dataclass(frozen=True)
@@ -201,7 +230,13 @@ def finalize(
             f"method {method!r} returned {len(w2)} eigenvalues for the {n_modes} requested, "
             f"{int((~np.isfinite(w2)).sum())} of them not finite; try method 'cholesky'"
         )
-    K, M = (raw.K, raw.M) if raw.K is not None else global_matrices(mesh, element)
+    if raw.K is not None:
+        matrices, M = (raw.K, raw.M), raw.M
+    elif raw.dense is not None:  # the reduced dense M serves the checks; sparse on demand
+        matrices, M = raw.dense, raw.dense.M
+    else:
+        matrices = global_matrices(mesh, element)
+        M = matrices[1]
     n_rigid = verify_rigid_modes(w2, modes, mesh, M, method)
     result = ModalResult(
         w2[:n_modes],
@@ -211,13 +246,13 @@ def finalize(
         element,
         min(n_rigid, n_modes),
         raw.shift,
-        K,
-        M,
+        matrices,
     )
     check = RAYLEIGH if check is None else check
     estimate = np.asarray(check.estimate(result), dtype=float)
     _warn_if_inaccurate(result, estimate, check)
-    return dataclasses.replace(result, error_estimate=estimate)
+    object.__setattr__(result, "error_estimate", estimate)  # still being built: not shared yet
+    return result
 
 
 def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, method: str):
@@ -230,7 +265,7 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
     exist, the rigid ones must be rigid motions and the elastic ones free of them
     (:data:`RIGID_SHARE`).
     """
-    n_rigid = rigid_body_count(mesh)
+    n_rigid = topology(mesh).n_rigid
     n = len(w2)
     scale = abs(w2[n_rigid]) if n > n_rigid else _stiffness_scale(mesh)
     zero = np.abs(w2) <= ZERO_RTOL * scale
@@ -260,9 +295,10 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
 
 def _rigid_share(modes: np.ndarray, mesh: Mesh, M) -> np.ndarray:
     """Share of each mode's kinetic energy ``q^T M q`` in the rigid motions of the supports."""
-    R = rigid_body_modes(mesh)
+    R = topology(mesh).rigid
     if R.shape[1] == 0:
         return np.zeros(modes.shape[1])
+    R, modes = _in_space_of(M, mesh, R), _in_space_of(M, mesh, modes)
     MR = M @ R
     coef = np.linalg.lstsq(R.T @ MR, MR.T @ modes, rcond=None)[0]
     rigid = np.einsum("rm,rm->m", coef, MR.T @ modes)
@@ -289,17 +325,25 @@ def energy_omega_squared(mesh: Mesh, element: str, modes: np.ndarray, M) -> np.n
 
     In local axes element e's far node moves by ``d = q2 - A q1`` relative to the rigid motion
     ``A q1 = (u1, v1 + L theta1, theta1)`` of its near node, and its energy is exactly
-    ``d^T Ke[3:, 3:] d / 2`` (Ke annihilates rigid motion). Forming d first keeps the large
+    ``d^T Ke[3:, 3:] d / 2`` (Ke annihilates rigid motion); a grounded spring k on DOF i adds
+    ``k q_i^2 / 2``. Forming d first keeps the large
     stiffness entries of a fine mesh from multiplying the nearly equal displacements of
     neighbouring nodes, so the quotient keeps ~1e-12 accuracy where ``q^T K q`` and the
     solvers' own eigenvalues lose many digits; and it is second-order accurate in the mode.
     """
-    k, _ = local_element_matrices(mesh, element)
-    q = rotation(mesh.beta) @ modes[mesh.element_dofs]  # (n_el, 6, n_modes), local axes
-    d = q[:, 3:] - q[:, :3]
-    d[:, 1] -= mesh.length[:, None] * q[:, 2]
-    energy = np.einsum("eim,eij,ejm->m", d, k[:, 3:, 3:], d)
-    return energy / np.einsum("im,im->m", modes, M @ modes)
+    top = topology(mesh)
+    k = top.element_matrices(mesh, element)[2][:, 3:, 3:]
+    d = top.relative @ modes[top.element_dofs]  # (n_el, 3, n_modes): d = T q2 - A T q1
+    energy = np.einsum("eim,eim->m", d, k @ d)
+    energy += top.springs @ (modes * modes)  # grounded springs
+    q = _in_space_of(M, mesh, modes)
+    return energy / np.einsum("im,im->m", q, M @ q)
+
+
+def _in_space_of(M, mesh: Mesh, X: np.ndarray) -> np.ndarray:
+    """The rows of X (all DOF) that M acts on: all, or the free DOF if M is the reduced
+    matrix of the lean path (X vanishes at the supports, so every product is the same)."""
+    return X if M.shape[0] == mesh.n_dof else X[mesh.free_dofs]
 
 
 def rayleigh_check(result: ModalResult) -> np.ndarray:
@@ -308,7 +352,7 @@ def rayleigh_check(result: ModalResult) -> np.ndarray:
     quotient that cannot be formed counts as the whole frequency lost (1)."""
     if result.modes is None:
         raise ValueError(f"method {result.method!r} gives no mode shapes: no Rayleigh quotient")
-    rq = energy_omega_squared(result.mesh, result.element, result.modes, result.M)
+    rq = energy_omega_squared(result.mesh, result.element, result.modes, result.check_mass())
     exact = np.sqrt(np.clip(rq, 0.0, None))
     with np.errstate(divide="ignore", invalid="ignore"):
         err = np.abs(result.omega - exact) / exact

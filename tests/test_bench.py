@@ -89,3 +89,18 @@ def test_cli_bench_json(monkeypatch, capsys, tmp_path):
 def test_cli_bench_rejects_unknown_options(capsys):
     assert cli.main(["bench", "--fast"]) == 2
     assert "flexarm: error:" in capsys.readouterr().err
+
+
+def test_tiny_run_records_blas_threads_and_every_target(tiny):
+    """The BLAS libraries with their default and in-flexarm thread counts (1: threadpoolctl
+    inside the solves), both single solves, and one row per target of issue 13."""
+    blas = tiny["machine"]["blas"]
+    assert blas and all(b["threads_in_flexarm"] == 1 for b in blas)
+    assert tiny["single_solve_9"]["nodes"] == 9 and tiny["single_solve"]["nodes"] == 21
+    names = [t["name"] for t in tiny["targets"]]
+    assert any("21-node" in n for n in names) and any(
+        "configs" in t["target"] for t in tiny["targets"]
+    )
+    equal = next(t for t in tiny["targets"] if "equals fa.modal" in t["name"])
+    assert equal["met"] is True  # not a timing: the sweep's agreement with fa.modal
+    assert "targets (issue 13)" in bench.format_table(tiny)

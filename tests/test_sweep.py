@@ -239,9 +239,45 @@ def test_bad_arguments_are_refused(kwargs, match):
     assert "\n" not in str(info.value) and len(str(info.value)) < 200
 
 
-def test_a_frame_is_not_a_manipulator():
-    with pytest.raises(TypeError, match="manipulator must be a flexarm Manipulator, got Frame"):
-        sweep(fa.Frame(), [[45.0, -15.0]])
+def frame(length):
+    f = fa.Frame()
+    a, b, c = f.add_node(0, 0), f.add_node(length, 0), f.add_node(length, 0.5)
+    f.add_member(a, b, E=71e9, rho=2710, area=0.0012, inertia=9e-8, elements=6)
+    f.add_member(b, c, E=71e9, rho=2710, area=0.0012, inertia=9e-8, elements=3)
+    f.support(a)
+    f.add_mass(c, 0.2)
+    return f
+
+
+def test_a_sweep_over_frames_equals_modal_frame_by_frame():
+    frames = [frame(x) for x in (0.6, 0.8, 1.0)]
+    got = sweep(frames, n_modes=4)
+    want = np.array([fa.modal(f, n_modes=4).omega for f in frames])
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+    assert np.all(np.diff(got[:, 0]) < 0)  # a longer frame is softer
+    np.testing.assert_allclose(sweep(frames[0], n_modes=4), want[:1], rtol=1e-12)
+
+
+def test_a_frame_has_no_joint_angles():
+    with pytest.raises(ValueError, match="a Frame has no joints"):
+        sweep(frame(1.0), [[45.0, -15.0]])
+    with pytest.raises(ValueError, match="nodes and elements_per_arm apply to a Manipulator"):
+        sweep([frame(1.0)], nodes=21)
+    with pytest.raises(TypeError, match="a Frame or a list of Frames, got str"):
+        sweep("robot", [[45.0, -15.0]])
+    with pytest.raises(ValueError, match=r"joint_angles_deg must be .*, got None"):
+        sweep(fa.paper_manipulator())
+
+
+def test_the_benchmark_sweep_equals_modal_to_1e_9():
+    """The 3600 configurations of the bench (theta2 every 0.1 deg, warm-started from their
+    neighbours): every 40th, and its neighbours, against fa.modal."""
+    theta2 = np.linspace(-180.0, 180.0, 3600)
+    angles = np.column_stack([np.full_like(theta2, 45.0), theta2])
+    got = sweep(fa.paper_manipulator(), angles)
+    rows = np.unique(np.r_[np.arange(0, 3600, 40), np.arange(1, 3600, 40), 3599])
+    want = modal_omega(fa.paper_manipulator(), angles[rows], nodes=21, n_modes=3)
+    np.testing.assert_allclose(got[rows], want, rtol=1e-9, atol=0)
 
 
 @pytest.mark.parametrize("mesh", [{"nodes": 2_000_000_001}, {"elements_per_arm": 10**400}])

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis import modal
+from ..analysis import clear_caches, modal
 from ..mesh import mesh_model
 from ..model import paper_manipulator
 from ..results import ACCURACY_RTOL, AccuracyWarning
@@ -21,29 +21,50 @@ from .peers import eigh_omega, exact_omega1, opensees_available, opensees_omega
 from .timing import median_time, peak_memory, timed
 
 
-def single_solve(repeats: int) -> dict:
-    """One 21-node solve (mesh, assembly, eigenproblem), flexarm against OpenSeesPy."""
+def single_solve(repeats: int, nodes: int = 21) -> dict:
+    """One solve of the paper's model (mesh, assembly, eigenproblem, every check), flexarm
+    against OpenSeesPy building its model from the same mesh, interleaved in one process.
+
+    ``flexarm_s``: ``fa.modal(robot, nodes=...)`` on one robot, as a user calls it (the mesh
+    and its index arrays are cached per model); ``flexarm_cold_s``: a robot never solved
+    before each time (the caches emptied: meshing, element matrices, index arrays included).
+    """
     robot = paper_manipulator()
-    ours = lambda: modal(robot, nodes=21, n_modes=3)  # noqa: E731
-    theirs = lambda: opensees_omega(mesh_model(robot, nodes=21), 3)  # noqa: E731
-    if not opensees_available():
-        flexarm_s = median_time(ours, repeats)
-        return {"flexarm_s": flexarm_s, "opensees_s": None, "ratio": None, "repeats": repeats}
-    ours(), theirs()
-    times = np.empty((repeats, 2))
-    for k in range(repeats):  # interleaved, so that both see the same machine load
-        for j, fn in enumerate((ours, theirs)):
+    ours = lambda: modal(robot, nodes=nodes, n_modes=3)  # noqa: E731
+
+    def cold():
+        clear_caches()
+        return modal(robot, nodes=nodes, n_modes=3)
+
+    def theirs():
+        return opensees_omega(mesh_model(robot, nodes=nodes), 3)
+
+    fns = [ours, cold] + ([theirs] if opensees_available() else [])
+    for fn in fns:
+        fn()
+    times = np.empty((repeats, len(fns)))
+    for k in range(repeats):  # interleaved, so that all see the same machine load
+        for j, fn in enumerate(fns):
             t = time.perf_counter()
             fn()
             times[k, j] = time.perf_counter() - t
-    flexarm_s, opensees_s = np.median(times, axis=0)
-    out = {
-        "flexarm_s": float(flexarm_s),
-        "opensees_s": float(opensees_s),
-        "ratio": float(opensees_s / flexarm_s),
+    median = np.median(times, axis=0)
+    out: dict[str, Any] = {
+        "nodes": nodes,
+        "flexarm_s": float(median[0]),
+        "flexarm_cold_s": float(median[1]),
+        "opensees_s": None,
+        "ratio": None,
+        "ratio_cold": None,
         "repeats": repeats,
     }
-    out["max_rel_difference"] = float(np.max(np.abs(theirs() / ours().omega - 1)))
+    if len(fns) == 3:
+        out.update(
+            opensees_s=float(median[2]),
+            ratio=float(median[2] / median[0]),
+            ratio_cold=float(median[2] / median[1]),
+            max_rel_difference=float(np.max(np.abs(theirs() / ours().omega - 1))),
+        )
     return out
 
 
@@ -70,7 +91,10 @@ def sweep_benchmark(n_configs: int, repeats: int, peer_configs: int, progress=No
         "configs_per_s": n_configs / flexarm_s,
         "peer_configs_timed": len(subset),
     }
-    peers = {"eigh": lambda a: eigh_omega(robot, a)}
+    peers = {
+        "modal": lambda a: modal(robot.with_angles(tuple(a)), nodes=21, n_modes=3).omega,
+        "eigh": lambda a: eigh_omega(robot, a),
+    }
     if opensees_available():
         peers["opensees"] = lambda a: opensees_omega(
             mesh_model(robot.with_angles(tuple(a)), 10), 3

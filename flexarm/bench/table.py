@@ -9,26 +9,17 @@ import pandas as pd
 
 def format_table(result: dict) -> str:
     """The benchmark's figures (a :func:`flexarm.bench.run` dict) as readable text."""
-    s, w, sc = result["single_solve"], result["sweep"], result["scaling"]
-    m = result["machine"]
-    lines = [
-        f"flexarm bench ({result['mode']}): {m['nproc']} x {m['cpu']}, numpy {m['numpy']}, "
-        f"scipy {m['scipy']}",
-        "",
-        f"one 21-node modal solve (model building included), median of {s['repeats']} runs",
-        f"  flexarm   {s['flexarm_s'] * 1e3:9.3f} ms",
-    ]
-    if s["opensees_s"] is not None:
-        lines += [
-            f"  OpenSees  {s['opensees_s'] * 1e3:9.3f} ms",
-            f"  flexarm is {s['ratio']:.1f}x faster",
-        ]
+    w, sc = result["sweep"], result["scaling"]
+    lines = [f"flexarm bench ({result['mode']}): {machine_line(result['machine'])}", ""]
+    for key in ("single_solve", "single_solve_9"):
+        if key in result:
+            lines += _single_solve_lines(result[key])
     lines += [
         "",
         f"sweep of omega1-3 over {w['n_configs']} configurations (theta2 -180..180 deg)",
         f"  fa.sweep  {w['flexarm_s']:9.3f} s  = {w['configs_per_s']:10.0f} configs/s",
     ]
-    for peer in ("eigh", "opensees"):
+    for peer in ("modal", "eigh", "opensees"):
         if f"{peer}_configs_per_s" in w:
             lines.append(
                 f"  {peer:<8s} loop {w[f'{peer}_configs_per_s']:10.0f} configs/s "
@@ -64,7 +55,51 @@ def format_table(result: dict) -> str:
     for r in result["formulations"]["rows"]:
         parts = [f"{k[:-6]} {format_error(v)}" for k, v in r.items() if k.endswith("_error")]
         lines.append(f"  {r['elements_per_arm']:>5} el/arm: " + ", ".join(parts))
+    if "targets" in result:
+        lines += ["", "targets (issue 13)"]
+        for t in result["targets"]:
+            verdict = {True: "met", False: "MISSED", None: ""}[t["met"]]
+            lines.append(
+                f"  {t['name']}: {t['shown'] or 'not measured'} (target {t['target']}) {verdict}"
+            )
     return "\n".join(lines)
+
+
+def machine_line(m: dict) -> str:
+    """The machine, NumPy/SciPy and each BLAS library with its default thread count and the
+    one flexarm uses, in one line."""
+    blas = m.get("blas")
+    if isinstance(blas, list):
+        libs = "; ".join(
+            f"{b['internal_api']} {b['version']} ({b['num_threads']} threads by default, "
+            f"{b.get('threads_in_flexarm', '?')} in flexarm)"
+            for b in blas
+        )
+    else:
+        libs = f"{blas.get('name')} {blas.get('version')}" if blas else "BLAS unknown"
+    env = m.get("blas_environment") or {}
+    shown = ", ".join(f"{k}={v}" for k, v in env.items()) or "no BLAS variables set"
+    return (
+        f"{m['nproc']} x {m['cpu']}, numpy {m['numpy']}, scipy {m['scipy']}, BLAS: {libs}; {shown}"
+    )
+
+
+def _single_solve_lines(s: dict) -> list[str]:
+    nodes = s.get("nodes", 21)
+    lines = [
+        f"one {nodes}-node modal solve (model building included), median of {s['repeats']} "
+        "runs, interleaved",
+        f"  flexarm            {s['flexarm_s'] * 1e3:9.3f} ms",
+    ]
+    if "flexarm_cold_s" in s:
+        lines.append(f"  flexarm, new model {s['flexarm_cold_s'] * 1e3:9.3f} ms")
+    if s["opensees_s"] is not None:
+        lines += [
+            f"  OpenSees           {s['opensees_s'] * 1e3:9.3f} ms",
+            f"  flexarm is {s['ratio']:.1f}x faster"
+            + (f" ({s['ratio_cold']:.1f}x on a new model)" if s.get("ratio_cold") else ""),
+        ]
+    return [*lines, ""]
 
 
 def format_error(x: float | None) -> str:
@@ -146,5 +181,120 @@ def formulation_accuracy(result: dict) -> pd.DataFrame:
         }
         for method, label in FORMULATIONS.items():
             row[label] = roundoff(r.get(f"{method}_error"), ref)
+        rows.append(row)
+    return pd.DataFrame(rows).set_index("elements/arm")
+
+
+def readme_block(result: dict) -> str:
+    """The README's performance block (``<!-- bench -->``), from one saved run: the machine,
+    its BLAS and thread counts, each timing against its peer, each target met or missed."""
+    w, sc = result["sweep"], result["scaling"]
+    m = result["machine"]
+    lines = [
+        f"From one `python -m flexarm bench` run ({result['mode']}, `data/results/bench.json`), "
+        f"on {machine_line(m)}. Medians over repetitions, flexarm and its peer interleaved in "
+        "one process.",
+        "",
+        "| measurement | flexarm | peer | ratio | target |",
+        "| --- | ---: | ---: | ---: | --- |",
+    ]
+    verdict = {t["name"]: t for t in result.get("targets", [])}
+
+    def target(fragment: str) -> str:
+        t = next((v for k, v in verdict.items() if fragment in k), None)
+        if t is None:
+            return ""
+        met = {True: "met", False: "**missed**", None: ""}[t["met"]]
+        return f"{t['target']} {met}".strip()
+
+    for key in ("single_solve", "single_solve_9"):
+        r = result.get(key)
+        if r is None or r["opensees_s"] is None:
+            continue
+        lines.append(
+            f"| one {r['nodes']}-node modal solve, model building included "
+            f"(a model never solved before) | {_ms(r['flexarm_s'])} ({_ms(r['flexarm_cold_s'])}) "
+            f"| OpenSeesPy {_ms(r['opensees_s'])} | {r['ratio']:.1f}× ({r['ratio_cold']:.1f}×) "
+            f"| {target('21-node') if r['nodes'] == 21 else ''} |"
+        )
+    peers = ", ".join(
+        f"{label} loop {_rate(w[f'{p}_configs_per_s'])}/s"
+        for p, label in (("modal", "`fa.modal`"), ("opensees", "OpenSeesPy"), ("eigh", "eigh"))
+        if f"{p}_configs_per_s" in w
+    )
+    ratios = ", ".join(
+        f"{w[f'ratio_vs_{p}']:.0f}×"
+        for p in ("modal", "opensees", "eigh")
+        if w.get(f"ratio_vs_{p}") is not None
+    )
+    lines.append(
+        f"| ω1–ω3 of {w['n_configs']:,} configurations (θ2 from −180° to 180°), one core "
+        f"| {w['flexarm_s']:.2g} s ({_rate(w['configs_per_s'])}/s) | {peers} | {ratios} "
+        f"| {target('one core')} |"
+    )
+    if "max_rel_difference_vs_modal" in w:
+        lines.append(
+            "| the same, largest relative difference to `fa.modal` "
+            f"| {w['max_rel_difference_vs_modal']:.0e} | | | {target('equals fa.modal')} |"
+        )
+    big = sc["rows"][-1]
+    if "opensees_s" in big:
+        lines.append(
+            f"| lowest 6 modes, {big['elements_per_arm']:,} elements per arm "
+            f"({big['n_dof']:,} DOF) | `fa.sweep` {big['sweep_s']:.2g} s, error of ω1 "
+            f"{format_error(big['sweep_error'])} | OpenSeesPy {big['opensees_s']:.2g} s, error "
+            f"{format_error(big.get('opensees_error'))} | | |"
+        )
+    if result.get("collect_only_s") is not None:
+        lines.append(
+            f"| `pytest --collect-only` | {result['collect_only_s']:.1f} s | | "
+            f"| {target('collect-only')} |"
+        )
+    lines += ["", _accuracy_sentence(result)]
+    return "\n".join(lines)
+
+
+def _accuracy_sentence(result: dict) -> str:
+    """Where round-off takes omega1 from each assembled solver, from the formulations rows."""
+    rows = result["formulations"]["rows"]
+    finest = {}
+    for r in rows:
+        for method in ("eigh", "cholesky", "sparse"):
+            if f"{method}_error" in r:
+                finest[method] = r
+    parts = [
+        f"{FORMULATIONS[mth]} is off the mesh's own value by "
+        f"{abs(r[mth] / r['sweep'] - 1):.1e} at {r['elements_per_arm']} elements per arm"
+        for mth, r in finest.items()
+    ]
+    return (
+        "`fa.sweep` (relative coordinates) keeps ω1 to the mesh's own discretization error "
+        "at every size; " + "; ".join(parts) + " (round-off, the distance to `fa.sweep` on "
+        f"the same mesh). The slope of log time against log DOF is "
+        f"{format_slope(result['scaling']['slope_sweep'])} for `fa.sweep`."
+    )
+
+
+def _ms(seconds: float) -> str:
+    return f"{seconds * 1e3:.2g} ms"
+
+
+def _rate(x: float) -> str:
+    """A rate to 2 significant digits with a thousands separator: 6347.7 -> '6,300'."""
+    return f"{float(f'{x:.2g}'):,.0f}"
+
+
+def formulation_roundoff(result: dict) -> pd.DataFrame:
+    """Each formulation's distance to the mesh's own omega1 (fa.sweep on the same mesh):
+    round-off, not discretization, by its order of magnitude (the formulations rows)."""
+    rows = []
+    for r in result["formulations"]["rows"]:
+        row: dict = {"elements/arm": r["elements_per_arm"]}
+        for method, label in FORMULATIONS.items():
+            if method in r:
+                off = abs(r[method] / r["sweep"] - 1)
+                row[label] = "< 1e-11" if off < 1e-11 else f"< 1e{int(np.ceil(np.log10(off)))}"
+            else:
+                row[label] = "-"
         rows.append(row)
     return pd.DataFrame(rows).set_index("elements/arm")

@@ -1,6 +1,6 @@
 """``python -m flexarm bench``: the command line of :mod:`flexarm.bench`.
 
-python -m flexarm bench --quick --json --output data/results/bench_quick.json
+python -m flexarm bench --json --output data/results/bench.json   (the run notebook 11 reads)
 """
 
 from __future__ import annotations

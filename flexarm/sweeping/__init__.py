@@ -41,16 +41,18 @@ import numpy as np
 
 from .. import _validate as check
 from .._memory import MEMORY_FRACTION, available_bytes, human
+from .._threads import single_blas_thread
 from ..analysis import modal
 from ..elements import ELEMENTS
 from ..model import Manipulator
 from ..results import ACCURACY_RTOL, AccuracyWarning
 from .chain import Chain, Configurations
-from .subspace import largest_eigenvalues
+from .frames import is_frames, sweep_frames
+from .subspace import block_size, largest_eigenvalues
 
 #: Configurations times nodes solved together (bounds the memory: ~0.25 kB per node,
 #: configuration and iteration vector).
-CHUNK_NODES = 40_000
+CHUNK_NODES = 8_000
 #: Memory planned per element of the mesh and chain, and per node, configuration and vector
 #: of a chunk (measured: up to 0.53 kB and 0.27 kB), with a margin.
 BYTES_PER_ELEMENT = 1_000
@@ -60,8 +62,8 @@ FALLBACK_METHODS = ("cholesky", "sparse")
 
 
 def sweep(
-    manipulator: Manipulator,
-    joint_angles_deg,
+    manipulator,
+    joint_angles_deg=None,
     nodes: int | None = None,
     elements_per_arm: int | None = None,
     n_modes: int = 3,
@@ -71,8 +73,10 @@ def sweep(
 
     Parameters
     ----------
-    manipulator : Manipulator
-        Arms, base and payload; its own joint angles are not used.
+    manipulator : Manipulator, or Frame(s)
+        Arms, base and payload; its own joint angles are not used. A Frame, or a list of
+        Frames (one per configuration, no ``joint_angles_deg``), is solved Frame by Frame by
+        :func:`flexarm.modal` (:mod:`~flexarm.sweeping.frames`).
     joint_angles_deg : array_like, shape (n_configs, n_arms)
         Relative joint angles theta_i (deg) of each configuration, one row per configuration;
         real numbers (not bools or strings) within +-3600 deg.
@@ -97,9 +101,14 @@ def sweep(
     >>> sweep(paper_manipulator(), [[45.0, -15.0]]).round(1).tolist()
     [[39.3, 236.5, 683.6]]
     """
+    if is_frames(manipulator):
+        return sweep_frames(
+            manipulator, joint_angles_deg, nodes, elements_per_arm, n_modes, element
+        )
     if not isinstance(manipulator, Manipulator):
         raise TypeError(
-            f"manipulator must be a flexarm Manipulator, got {type(manipulator).__name__}"
+            "manipulator must be a flexarm Manipulator, a Frame or a list of Frames, got "
+            f"{type(manipulator).__name__}"
         )
     angles = joint_angles(joint_angles_deg, manipulator.n_arms)
     check.choice("element", element, ELEMENTS)
@@ -115,10 +124,11 @@ def sweep(
     w2 = np.empty((len(unique), n_modes))
     error = np.empty((len(unique), n_modes))
     n_chunks = -(-len(unique) * chain.n_nodes // CHUNK_NODES)
-    for idx in np.array_split(np.arange(len(unique)), max(n_chunks, 1)):
-        if len(idx):
-            w2[idx], error[idx] = omega_squared(chain, unique[idx], n_modes)
-    _resolve_failed(chain, unique, w2, error, angles, inverse.ravel())
+    with single_blas_thread():  # stacks of tiny matrices: BLAS threads only contend
+        for idx in np.array_split(np.arange(len(unique)), max(n_chunks, 1)):
+            if len(idx):
+                w2[idx], error[idx] = omega_squared(chain, unique[idx], n_modes)
+        _resolve_failed(chain, unique, w2, error, angles, inverse.ravel())
     return np.sqrt(w2)[inverse.ravel()].reshape(len(angles), n_modes)
 
 
@@ -211,12 +221,41 @@ def omega_squared(chain: Chain, angles_deg: np.ndarray, n_modes: int):
     if n_elastic <= 0:
         return w2, error
     batch = Configurations(chain, angles_deg)
-    lam, X, converged = largest_eigenvalues(batch.apply, n_cfg, chain.n_dof, n_elastic)
+    lam, X, converged = _warm_started(batch, n_cfg, chain.n_dof, n_elastic)
     with np.errstate(divide="ignore", invalid="ignore"):
         w2[:, chain.n_rigid :] = 1.0 / lam
         error[:, chain.n_rigid :] = rayleigh_error(lam, X, batch.kinetic(X))
     error[~converged] = np.inf
     return w2, error
+
+
+def _warm_started(batch: Configurations, n_cfg: int, n: int, k: int):
+    """Subspace iteration on every :data:`WARM_STRIDE`-th configuration from a fixed random
+    start, then on the others from the converged block of the nearest of those (plus a small
+    fixed random part, so that no direction is missing from the start): the configurations
+    come sorted (np.unique), so neighbours are a fraction of a degree apart and converge in
+    about 5 iterations instead of 8. Each configuration still stops by the same test."""
+    coarse = np.arange(0, n_cfg, WARM_STRIDE)
+    rest = np.setdiff1d(np.arange(n_cfg), coarse)
+    lam, X = np.zeros((n_cfg, k)), np.zeros((n_cfg, n, k))
+    converged = np.ones(n_cfg, dtype=bool)
+    lam[coarse], X[coarse], converged[coarse], blocks = largest_eigenvalues(
+        lambda Z, idx: batch.apply(Z, coarse[idx]), len(coarse), n, k
+    )
+    if len(rest):
+        near = np.minimum(np.rint(rest / WARM_STRIDE).astype(int), len(coarse) - 1)
+        rng = np.random.default_rng(1)  # fixed: deterministic results
+        start = blocks[near] + WARM_NOISE * rng.standard_normal((1, n, block_size(n, k)))
+        lam[rest], X[rest], converged[rest], _ = largest_eigenvalues(
+            lambda Z, idx: batch.apply(Z, rest[idx]), len(rest), n, k, start
+        )
+    return lam, X, converged
+
+
+#: Every WARM_STRIDE-th configuration is solved from a random start, the others from it.
+WARM_STRIDE = 8
+#: Share of a fixed random block added to a warm start.
+WARM_NOISE = 1e-4
 
 
 def rayleigh_error(lam: np.ndarray, X: np.ndarray, kinetic: np.ndarray) -> np.ndarray:

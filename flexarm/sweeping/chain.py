@@ -35,6 +35,11 @@ class Chain:
 
     def __init__(self, manipulator: Manipulator, elements_per_arm: int, element: str):
         mesh = mesh_model(manipulator, elements_per_arm)
+        if mesh.point_springs.any():
+            raise ValueError(
+                "sweep does not model a spring base (base='spring'): use fa.modal for each "
+                "configuration"
+            )
         n_el = mesh.n_elements
         chain = np.column_stack([np.arange(n_el), np.arange(1, n_el + 1)])
         if not np.array_equal(mesh.connectivity, chain):  # pragma: no cover - by construction

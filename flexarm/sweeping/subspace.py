@@ -29,29 +29,40 @@ LOCK_RATIO = 1e4
 Apply = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
-def largest_eigenvalues(apply: Apply, n_cfg: int, n: int, n_wanted: int):
+def block_size(n: int, n_wanted: int) -> int:
+    """Vectors iterated for ``n_wanted`` eigenpairs of an n x n problem (3 guard vectors)."""
+    return min(n, n_wanted + 3)
+
+
+def largest_eigenvalues(apply: Apply, n_cfg: int, n: int, n_wanted: int, start=None):
     """The ``n_wanted`` largest eigenpairs of symmetric positive H, per configuration.
 
     ``apply(Z, idx)`` returns ``H Z`` for the configurations ``idx`` (Z: (len(idx), n, p)).
-    Returns ``lam`` (n_cfg, n_wanted) descending, the unit Ritz vectors ``X``
-    (n_cfg, n, n_wanted) and a bool array ``converged``; eigenvalues far above the others
+    ``start`` (n_cfg, n, :func:`block_size`), optional, is each configuration's start block
+    (a warm start: the converged block of a neighbouring configuration); by default a fixed
+    random one. Returns ``lam`` (n_cfg, n_wanted) descending, the unit Ritz vectors ``X``
+    (n_cfg, n, n_wanted), a bool array ``converged`` and the whole final Ritz block of the
+    first pass (n_cfg, n, p), a warm start for neighbours; eigenvalues far above the others
     are locked (:data:`LOCK_RATIO`) and the others solved again without them.
     """
     lam = np.zeros((n_cfg, n_wanted))
     X = np.zeros((n_cfg, n, n_wanted))
     converged = np.ones(n_cfg, dtype=bool)
-    pending = [(0, np.arange(n_cfg), None)]  # (locked, configurations, start block)
+    pending = [(0, np.arange(n_cfg), start)]  # (locked, configurations, start block)
+    blocks = None
     while pending:
         n_locked, idx, start = pending.pop()
         k = n_wanted - n_locked
         mu, V, ok = _iterate(apply, idx, n, k, X[idx, :, :n_locked], start)
+        if blocks is None:
+            blocks = V
         lam[idx, n_locked:], X[idx, :, n_locked:] = mu[:, :k], V[:, :, :k]
         converged[idx] &= ok
         heavy = np.where(ok, np.sum(mu[:, :k] > LOCK_RATIO * mu[:, k - 1 : k], axis=1), 0)
         for n_heavy in np.unique(heavy[heavy > 0]):
             sel = heavy == n_heavy
             pending.append((n_locked + int(n_heavy), idx[sel], V[sel][:, :, n_heavy:]))
-    return lam, X, converged
+    return lam, X, converged, blocks
 
 
 def _iterate(apply: Apply, idx, n: int, k: int, locked: np.ndarray, start):
@@ -62,7 +73,7 @@ def _iterate(apply: Apply, idx, n: int, k: int, locked: np.ndarray, start):
     or by the round-off floor, ``FLOOR_ULPS`` ulps of the largest one.
     """
     m, n_locked = len(idx), locked.shape[-1]
-    p = min(n - n_locked, k + 3)
+    p = block_size(n - n_locked, k)
     if start is None:
         rng = np.random.default_rng(0)  # a fixed start block: deterministic results
         Z = np.broadcast_to(np.linalg.qr(rng.standard_normal((n, p)))[0], (m, n, p))
