@@ -62,11 +62,20 @@ def point_mass_matrix(mesh: Mesh) -> sp.dia_matrix:
     return sp.diags(np.column_stack([m, m, j]).ravel())
 
 
+def point_spring_matrix(mesh: Mesh) -> sp.dia_matrix:
+    """Diagonal stiffness of the grounded springs at the nodes (:meth:`Frame.add_spring`)."""
+    return sp.diags(mesh.point_springs.ravel())
+
+
 def global_matrices(mesh: Mesh, element: str = "euler-bernoulli", boolean: bool = False):
-    """Global K and M (sparse CSR, all DOF, supports not yet applied), payloads included."""
+    """Global K and M (sparse CSR, all DOF, supports not yet applied), grounded springs and
+    payloads included."""
     ke, me = element_matrices(mesh, element)
     build = assemble_boolean if boolean else assemble
-    return build(mesh, ke), (build(mesh, me) + point_mass_matrix(mesh)).tocsr()
+    K = build(mesh, ke)
+    if mesh.point_springs.any():
+        K = (K + point_spring_matrix(mesh)).tocsr()
+    return K, (build(mesh, me) + point_mass_matrix(mesh)).tocsr()
 
 
 def apply_boundary_conditions(K, M, mesh: Mesh):

@@ -6,6 +6,9 @@
      "joint_angles_deg": [45, -15], "base": "clamped", "tip_mass": 0.0, "tip_inertia": 0.0,
      "hub_inertia": 0.0, "elements_per_arm": 10}
 
+A servo-driven base between clamped and pinned is ``"base": "spring"`` with its rotational
+stiffness ``"base_stiffness"`` in N m/rad (required with that base, refused with any other).
+
 A file is refused in one line, naming it, before anything is read from it if its path is empty
 or it is not a regular file (a directory, a FIFO, a device), and before it is parsed if it is
 larger than :data:`MAX_CONFIG_BYTES`; then if it is not UTF-8, not JSON (``NaN`` and
@@ -26,7 +29,14 @@ from .model import Arm, Manipulator
 
 ARM_FIELDS = ("length", "E", "rho", "area", "inertia")
 ARM_OPTIONAL = ("poisson", "shear_coefficient")
-ROBOT_OPTIONAL = ("base", "tip_mass", "tip_inertia", "hub_inertia", "elements_per_arm")
+ROBOT_OPTIONAL = (
+    "base",
+    "base_stiffness",
+    "tip_mass",
+    "tip_inertia",
+    "hub_inertia",
+    "elements_per_arm",
+)
 #: Largest robot file read (bytes): a robot description is a few hundred bytes.
 MAX_CONFIG_BYTES = 1 << 20
 #: Deepest nesting of JSON objects and lists accepted (a robot file nests 3 deep).

@@ -21,7 +21,9 @@ import numpy as np
 
 from . import _validate as check
 
-BASES = ("clamped", "pinned", "free")
+BASES = ("clamped", "pinned", "free", "spring")
+#: The degrees of freedom of a node, in order, as :meth:`Frame.add_spring` names them.
+NODE_DOFS = ("u", "v", "theta")
 #: Table I of the paper, shipped inside the package (read with importlib.resources).
 TABLE1_CSV = "table1_properties.csv"
 
@@ -109,7 +111,7 @@ class Member:
 
 
 class Frame:
-    """A general planar frame: nodes, members, supports and point masses.
+    """A general planar frame: nodes, members, supports, grounded springs and point masses.
 
     Every node has three degrees of freedom in global X-Y: u, v and theta. Members are
     divided into ``elements`` equal beam elements when the frame is meshed.
@@ -123,11 +125,12 @@ class Frame:
     (2, 1)
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.nodes: list[tuple[float, float]] = []
         self.members: list[Member] = []
         self.supports: dict[int, tuple[bool, bool, bool]] = {}
         self.masses: dict[int, tuple[float, float]] = {}
+        self.springs: dict[int, tuple[float, float, float]] = {}
 
     @property
     def n_nodes(self) -> int:
@@ -178,6 +181,23 @@ class Frame:
         m0, j0 = self.masses.get(node, (0.0, 0.0))
         self.masses[node] = (m0 + m, j0 + j)
 
+    def add_spring(self, node: int, dof: str, stiffness: float) -> None:
+        """Restrain DOF ``dof`` ("u", "v" or "theta") of ``node`` by a grounded linear spring of
+        ``stiffness`` (N/m for u and v, N m/rad for theta); it adds ``stiffness`` to the
+        diagonal of K (Eq. 4). Springs on the same DOF add up.
+
+        >>> f = Frame(); a = f.add_node(0.0, 0.0); f.add_spring(a, "theta", 500.0)
+        >>> f.springs
+        {0: (0.0, 0.0, 500.0)}
+        """
+        self._check_node("Frame.add_spring node", node)
+        check.choice("Frame.add_spring dof", dof, NODE_DOFS)
+        unit = "N m/rad" if dof == "theta" else "N/m"
+        k = check.positive("Frame.add_spring stiffness", stiffness, unit)
+        ks = list(self.springs.get(node, (0.0, 0.0, 0.0)))
+        ks[NODE_DOFS.index(dof)] += k
+        self.springs[node] = (ks[0], ks[1], ks[2])
+
     def _check_node(self, name, node):
         if isinstance(node, bool) or not isinstance(node, int | np.integer):
             raise ValueError(f"{name} must be a node index (int), got {check.shown(node)}")
@@ -199,13 +219,18 @@ class Manipulator:
     joint_angles_deg : sequence of float
         Relative joint angles theta_i in degrees; arm i points along
         ``beta_i = theta_1 + ... + theta_i`` (Eq. 10).
-    base : {"clamped", "pinned", "free"}
+    base : {"clamped", "pinned", "free", "spring"}
         "clamped" fixes u, v, theta at the base; "pinned" is a free revolute base (u, v fixed);
-        "free" fixes nothing (a floating robot).
+        "free" fixes nothing (a floating robot); "spring" fixes u, v and restrains theta by a
+        grounded rotational spring of ``base_stiffness`` (a servo's stiffness), between the
+        pinned (k -> 0) and the clamped (k -> infinity) base.
     tip_mass, tip_inertia : float
         Payload at the end of the last arm (kg, kg m^2).
     hub_inertia : float
         Rotary inertia of the hub at the base (kg m^2); it matters only when the base can turn.
+    base_stiffness : float or None
+        Rotational stiffness of the base (N m/rad): required with ``base="spring"`` (positive,
+        finite), refused with any other base.
 
     >>> robot = paper_manipulator()
     >>> [round(b, 1) for b in robot.beta_deg]
@@ -218,6 +243,7 @@ class Manipulator:
     tip_mass: float = 0.0
     tip_inertia: float = 0.0
     hub_inertia: float = 0.0
+    base_stiffness: float | None = None
 
     def __post_init__(self):
         arms = tuple(self.arms) if not isinstance(self.arms, Arm) else (self.arms,)
@@ -245,6 +271,19 @@ class Manipulator:
         ):
             value = check.non_negative(f"Manipulator.{name}", getattr(self, name), unit)
             object.__setattr__(self, name, value)
+        if self.base == "spring":
+            if self.base_stiffness is None:
+                raise ValueError(
+                    "Manipulator.base_stiffness is required with base='spring': give the "
+                    "rotational stiffness of the base in N m/rad (a positive finite number)"
+                )
+            k = check.positive("Manipulator.base_stiffness", self.base_stiffness, "N m/rad")
+            object.__setattr__(self, "base_stiffness", k)
+        elif self.base_stiffness is not None:
+            raise ValueError(
+                f"Manipulator.base_stiffness applies to base='spring' only, got "
+                f"{check.shown(self.base_stiffness)} with base={self.base!r}"
+            )
 
     @property
     def n_arms(self) -> int:
@@ -307,9 +346,13 @@ class Manipulator:
         ids = [frame.add_node(x, y) for x, y in self.joints]
         for k, arm in enumerate(self.arms):
             frame.add_member(ids[k], ids[k + 1], elements=n, **arm.section())
-        fixed = {"clamped": (True, True, True), "pinned": (True, True, False)}.get(self.base)
-        if fixed is not None:
-            frame.support(ids[0], *fixed)
+        fixed = {"clamped": (True, True, True), "pinned": (True, True, False)}
+        fixed["spring"] = fixed["pinned"]
+        if self.base in fixed:
+            frame.support(ids[0], *fixed[self.base])
+        if self.base == "spring":
+            assert self.base_stiffness is not None  # validated in __post_init__
+            frame.add_spring(ids[0], "theta", self.base_stiffness)
         if self.hub_inertia:
             frame.add_mass(ids[0], 0.0, self.hub_inertia)
         if self.tip_mass or self.tip_inertia:

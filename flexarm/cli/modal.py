@@ -50,7 +50,9 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(
         f"flexarm modal: {result.n_nodes} nodes, {result.n_dof} DOF ({result.n_free_dof} free), "
-        f"base {robot.base}, method {result.method}, element {result.element}"
+        f"base {robot.base}"
+        + (f" (k = {robot.base_stiffness:g} N m/rad)" if robot.base == "spring" else "")
+        + f", method {result.method}, element {result.element}"
         + (
             f", prestress: gravity {gravity:g} m/s^2, base rate {base_rate:g} rad/s"
             if gravity or base_rate

@@ -1,8 +1,9 @@
 """The options every model-building subcommand shares, and the robot they describe.
 
 ``--config robot.json`` (see :mod:`flexarm.config`) gives the arms, joint angles, base, payload
-and mesh; ``--theta1``, ``--theta2``, ``--base`` and ``--tip-mass`` override it (or the Table I
-robot), and ``--nodes`` or ``--elements-per-arm`` the mesh.
+and mesh; ``--theta1``, ``--theta2``, ``--base`` (with ``--base-stiffness`` for a spring base),
+``--hub-inertia`` and ``--tip-mass`` override it (or the Table I robot), and ``--nodes`` or
+``--elements-per-arm`` the mesh.
 """
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ MODEL_HELP = {
     "theta2": "joint angle theta2 (deg)",
     "base": f"base support: {', '.join(BASES)}",
     "tip_mass": "payload mass at the tip (kg)",
+    "base_stiffness": "rotational stiffness of a spring base (N m/rad; with --base spring)",
+    "hub_inertia": "rotary inertia of the hub at the base (kg m^2)",
 }
 
 
@@ -45,6 +48,8 @@ def add_model_options(p: argparse.ArgumentParser, **helps: str) -> None:
     p.add_argument("--theta2", type=float, help=text["theta2"])
     p.add_argument("--base", help=text["base"])
     p.add_argument("--tip-mass", type=float, help=text["tip_mass"])
+    p.add_argument("--base-stiffness", type=float, help=text["base_stiffness"])
+    p.add_argument("--hub-inertia", type=float, help=text["hub_inertia"])
 
 
 def add_prestress_options(p: argparse.ArgumentParser) -> None:
@@ -82,14 +87,33 @@ def robot_from_args(
             raise CLIError(f"--theta{k + 1} given, but the robot has {robot.n_arms} arm(s)")
         angles[k] = value
         robot = _replace(robot, f"--theta{k + 1}", joint_angles_deg=tuple(angles))
-    if args.base is not None:
-        robot = _replace(robot, "--base", base=args.base)
+    base = _base_change(robot, args)
+    if base:
+        given = (("--base", args.base), ("--base-stiffness", args.base_stiffness))
+        option = " with ".join(name for name, value in given if value is not None)
+        robot = _replace(robot, option, **base)
+    if args.hub_inertia is not None:
+        robot = _replace(robot, "--hub-inertia", hub_inertia=args.hub_inertia)
     if args.tip_mass is not None:
         robot = _replace(robot, "--tip-mass", tip_mass=args.tip_mass)
     n = args.elements_per_arm
     if n is None and args.nodes is None:
         n = n_config
     return robot, robot.elements_per_arm(n, args.nodes)
+
+
+def _base_change(robot: Manipulator, args: argparse.Namespace) -> dict:
+    """The base fields that ``--base`` and ``--base-stiffness`` change, applied together (a
+    spring base needs its stiffness at once; leaving a config's spring base drops its
+    stiffness)."""
+    change: dict = {}
+    if args.base is not None:
+        change["base"] = args.base
+        if args.base != "spring":
+            change["base_stiffness"] = None
+    if args.base_stiffness is not None:
+        change["base_stiffness"] = args.base_stiffness
+    return change
 
 
 def _replace(robot: Manipulator, option: str, **change) -> Manipulator:

@@ -23,7 +23,13 @@ import scipy.linalg as la
 from .. import _validate as check
 from .. import elements as el
 from .._numerics import dense
-from ..assembly import apply_boundary_conditions, assemble, global_matrices, point_mass_matrix
+from ..assembly import (
+    apply_boundary_conditions,
+    assemble,
+    global_matrices,
+    point_mass_matrix,
+    point_spring_matrix,
+)
 from ..mesh import Mesh, mesh_model, rigid_body_count
 from ..model import Manipulator, paper_manipulator, read_table1
 from ..references.calculix import rectangle
@@ -113,7 +119,7 @@ def _rigid_eigenvalues(w2: np.ndarray, finite: np.ndarray, n_rigid: int) -> np.n
 
 def pencil(mesh: Mesh, stiffness="correct", mass="consistent", element_length=None):
     """K and M of ``mesh`` (supports applied) with the element matrices a reading changes
-    swapped in; everything else, point masses included, is :func:`global_matrices`'.
+    swapped in; everything else, point masses and springs included, is :func:`global_matrices`'.
 
     Parameters
     ----------
@@ -134,6 +140,7 @@ def pencil(mesh: Mesh, stiffness="correct", mass="consistent", element_length=No
         lk = arm if element_length in ("arm", "k") else mesh.length
         build_k = el.stiffness if stiffness == "correct" else printed_stiffness
         K = assemble(mesh, el.to_global(build_k(mesh.E, mesh.area, mesh.inertia, lk), mesh.beta))
+        K = (K + point_spring_matrix(mesh)).tocsr()  # the grounded springs, as global_matrices
     if mass != "identity" and (mass != "consistent" or element_length in ("arm", "m")):
         lm = arm if element_length in ("arm", "m") else mesh.length
         me = _MASS_BUILDERS[mass](mesh.rho, mesh.area, lm)

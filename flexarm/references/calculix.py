@@ -149,6 +149,11 @@ def write_deck(
             "CalculiX 2.20 has no rotary inertia for point masses (no *ROTARY INERTIA): "
             "set tip_inertia and hub_inertia to 0 for a CalculiX model"
         )
+    if np.any(mesh.point_springs > 0):
+        raise ValueError(
+            "the CalculiX reference does not model grounded springs (base='spring'): "
+            "use method 'exact', 'opensees' or 'cholesky' for a spring base"
+        )
     if planar and np.any(mesh.point_masses[:, 0] > 0):
         raise ValueError(
             "planar=True cannot be combined with point masses: CalculiX 2.20 rejects a "

@@ -62,6 +62,7 @@ class ExactFrame:
     dofs: np.ndarray
     mass: np.ndarray  # (n_free,) point mass or rotary inertia on each free DOF
     static: np.ndarray  # (n_free,) diagonal of the static stiffness K(0)
+    spring: np.ndarray | None = None  # (n_free,) grounded spring on each free DOF, None: none
     shear: np.ndarray | None = None  # kappa G S of each piece (Timoshenko), None: Euler-Bernoulli
     n_rigid: int = 0  # rigid-body modes the supports leave free (flexarm.mesh.rigid_body_count)
 
@@ -105,6 +106,8 @@ class ExactFrame:
         np.add.at(K, (idx[:, :, None], idx[:, None, :]), d)
         K = K[:-1, :-1]
         K[np.diag_indices(self.n_free)] -= omega**2 * self.mass
+        if self.spring is not None:
+            K[np.diag_indices(self.n_free)] += self.spring
         return K
 
     def stiffness(self, omega: float, s: np.ndarray | None = None) -> np.ndarray:
@@ -240,8 +243,14 @@ def exact_frame(mesh: Mesh, split=SPLIT, element: str = "euler-bernoulli") -> Ex
     keep |= ~in_element
     interior = np.flatnonzero(~keep)
     fixed = mesh.fixed.reshape(-1, 3)
-    if fixed[interior].any() or mesh.point_masses[interior].any():
-        raise ValueError("supports and point masses must sit on frame nodes (member ends)")
+    if (
+        fixed[interior].any()
+        or mesh.point_masses[interior].any()
+        or mesh.point_springs[interior].any()
+    ):
+        raise ValueError(
+            "supports, springs and point masses must sit on frame nodes (member ends)"
+        )
 
     kept_dofs = (3 * np.flatnonzero(keep)[:, None] + np.arange(3)).ravel()
     free = ~mesh.fixed[kept_dofs]
@@ -257,6 +266,10 @@ def exact_frame(mesh: Mesh, split=SPLIT, element: str = "euler-bernoulli") -> Ex
     pm = mesh.point_masses
     mass = np.column_stack([pm[:, 0], pm[:, 0], pm[:, 1]]).ravel()[kept_dofs[free]]
     mass = np.concatenate([mass, np.zeros(3 * n_m * (split - 1))])
+    spring = None
+    if mesh.point_springs.any():  # a grounded spring adds k to K(omega)'s diagonal
+        spring = mesh.point_springs.ravel()[kept_dofs[free]]
+        spring = np.concatenate([spring, np.zeros(3 * n_m * (split - 1))])
 
     def each(a):
         return np.repeat(a, split)
@@ -271,6 +284,7 @@ def exact_frame(mesh: Mesh, split=SPLIT, element: str = "euler-bernoulli") -> Ex
         beta=each(np.arctan2(span[:, 1], span[:, 0])),
         dofs=dofs,
         mass=mass,
+        spring=spring,
     )
     if element == "timoshenko":
         G = shear_modulus(mesh.E[first], mesh.poisson[first])

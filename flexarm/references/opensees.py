@@ -171,6 +171,7 @@ def build_model(
     for k, (m, j) in enumerate(mesh.point_masses):
         if m or j:
             ops.mass(k + 1, float(m), float(m), float(j))
+    _springs(ops, mesh)
     G = shear_modulus(mesh.E, mesh.poisson)
     for e, (i, j) in enumerate(mesh.connectivity):
         ops.geomTransf("Linear", e + 1)
@@ -199,6 +200,19 @@ def build_model(
                 e + 1,
                 *line_mass,
             )
+
+
+def _springs(ops, mesh: Mesh) -> None:
+    """Each grounded spring as a ``zeroLength`` element (an ``Elastic`` material of stiffness k
+    in direction 1, 2 or 3: u, v, theta) from its node to a fixed ground node at the same
+    place; ground nodes, materials and elements are tagged after the mesh's."""
+    base = mesh.n_nodes + mesh.n_elements + 1
+    for tag, (node, dof) in enumerate(np.argwhere(mesh.point_springs > 0.0), start=base):
+        x, y = mesh.coords[node]
+        ops.node(tag, float(x), float(y))
+        ops.fix(tag, 1, 1, 1)
+        ops.uniaxialMaterial("Elastic", tag, float(mesh.point_springs[node, dof]))
+        ops.element("zeroLength", tag, tag, int(node) + 1, "-mat", tag, "-dir", int(dof) + 1)
 
 
 def _normalize(mesh, modes, element, mass):
