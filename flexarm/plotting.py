@@ -1,4 +1,9 @@
-"""The house style for figures: one place for sizes, fonts, colours, and a byte-stable save."""
+"""The house style for figures: one place for sizes, fonts, colours, and a byte-stable save.
+
+Mode shapes are drawn at a physical scale: the largest nodal displacement drawn is
+:data:`ARM_FRACTION` of the arm length, and u and v (axial and transverse) share that one
+magnification, so the axial component is drawn true to scale relative to the bending one.
+"""
 
 from __future__ import annotations
 
@@ -9,7 +14,7 @@ import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .shapes import deformed_shape, element_points, mode_scale
+from .shapes import deformed_shape, element_displacements, element_points
 
 STYLE: dict[Any, Any] = {  # matplotlib types rcParams keys as literals
     "figure.figsize": (6.4, 4.4),
@@ -21,7 +26,11 @@ STYLE: dict[Any, Any] = {  # matplotlib types rcParams keys as literals
     "axes.spines.top": False,
     "axes.spines.right": False,
     "svg.hashsalt": "flexarm",
+    "savefig.bbox": "tight",  # no clipped labels, no wide margins
+    "savefig.pad_inches": 0.05,
 }
+#: Largest nodal displacement drawn in a mode figure, as a fraction of the arm length.
+ARM_FRACTION = 0.10
 UNDEFORMED = "0.6"
 DEFORMED = "C0"
 NODES = "C3"
@@ -61,8 +70,8 @@ def plot_mode(
     """Draw mode ``mode`` (0-based) of a :class:`~flexarm.ModalResult` over the undeformed robot.
 
     The shape is interpolated inside each element with its shape functions and magnified by
-    ``scale`` (default: largest nodal displacement = 15 % of the robot's size); returns the
-    axes and the scale used.
+    ``scale`` (default :func:`mode_scale`: largest nodal displacement drawn = 10 % of the arm
+    length); returns the axes and the scale used.
     """
     if ax is None:
         _, ax = plt.subplots()
@@ -121,18 +130,73 @@ def spy(matrix, ax=None, title: str = ""):
     return ax
 
 
-def mode_figure(result, mode: int, scale: float | None = None, figsize=(6.4, 4.4)):
-    """A figure of mode ``mode`` (0-based) with omega, f and the magnification in its title."""
+def arm_length(mesh) -> float:
+    """Length of the longest member (arm) of a mesh (m)."""
+    return float(np.bincount(mesh.member, weights=mesh.length).max())
+
+
+def mode_scale(mesh, q: np.ndarray, fraction: float = ARM_FRACTION) -> float:
+    """The magnification that draws the largest nodal displacement of ``q`` as ``fraction``
+    of the arm length (a mode's amplitude is arbitrary; its drawing needs a stated scale)."""
+    disp = float(np.hypot(q[0::3], q[1::3]).max())
+    return fraction * arm_length(mesh) / disp if disp > 0 else 1.0
+
+
+def scale_note(mesh, fraction: float = ARM_FRACTION) -> str:
+    """The scale of a mode figure in words (for its title)."""
+    return (
+        f"largest displacement drawn = {fraction:.0%} of the arm length "
+        f"({fraction * arm_length(mesh):.2g} m); u and v to one scale"
+    )
+
+
+def mode_figure(result, mode: int, scale: float | None = None, figsize=(6.4, 4.0)):
+    """A figure of mode ``mode`` (0-based): omega, f and the physical scale in its title."""
     fig, ax = plt.subplots(figsize=figsize)
     _, scale = plot_mode(result, mode, ax=ax, scale=scale)
     w, f = result.omega[mode], result.hz[mode]
+    drawn = scale * float(np.hypot(*result.modes[:, mode].reshape(-1, 3)[:, :2].T).max())
+    fraction = drawn / arm_length(result.mesh)
     ax.set_title(
         f"Mode {mode + 1}, {result.n_nodes} nodes: ω = {w:.2f} rad/s ({f:.2f} Hz)\n"
-        f"displacements × {scale:.3g} (mass-normalized mode)",
-        fontsize=10,
+        f"{scale_note(result.mesh, fraction)}",
+        fontsize=9,
     )
     ax.legend(loc="best", fontsize=8)
     return fig, ax, scale
+
+
+def displacement_along(mesh, q: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """Interpolated global (dx, dy) at stations ``step`` apart along the chain, from the base.
+
+    Every element length must be a multiple of ``step``, so that two meshes of the same
+    robot give the same stations. Returns (s, d) with s the arc length (m), d shape (n, 2).
+    """
+    per = np.rint(mesh.length / step).astype(int)
+    if not np.allclose(per * step, mesh.length) or len(set(per.tolist())) != 1:
+        raise ValueError(f"step must divide every element length, got {step!r}")
+    d = element_displacements(mesh, q, int(per[0]) + 1)  # (n_el, points, 2)
+    d = np.vstack([d[0, :1], d[:, 1:].reshape(-1, 2)])
+    s = np.arange(len(d)) * step
+    return s, d
+
+
+def shape_difference(fine, coarse, mode: int, step: float):
+    """Arc length s and |q_coarse - q_fine| / max |q_fine| of mode ``mode`` along the chain.
+
+    Both modes are M-normalised by their own meshes; the coarse one's sign is aligned on the
+    fine one's tip (a mode's sign is arbitrary).
+    """
+    from .shapes import aligned_sign, tip_displacement
+
+    q_fine = fine.modes[:, mode]
+    q_coarse = aligned_sign(
+        tip_displacement(fine.mesh, q_fine), coarse.mesh, coarse.modes[:, mode]
+    )
+    s, d_fine = displacement_along(fine.mesh, q_fine, step)
+    _, d_coarse = displacement_along(coarse.mesh, q_coarse, step)
+    size = np.hypot(*d_fine.T).max()
+    return s, np.hypot(*(d_coarse - d_fine).T) / size
 
 
 def animate_mode(result, mode: int, path, frames: int = 24, fps: int = 12, scale=None):
@@ -152,7 +216,9 @@ def animate_mode(result, mode: int, path, frames: int = 24, fps: int = 12, scale
     ax.set(
         xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), aspect="equal", xlabel="X (m)", ylabel="Y (m)"
     )
-    ax.set_title(f"Mode {mode + 1}: ω = {result.omega[mode]:.2f} rad/s (× {scale:.3g})")
+    ax.set_title(
+        f"Mode {mode + 1}: ω = {result.omega[mode]:.2f} rad/s\n{scale_note(mesh)}", fontsize=9
+    )
 
     def draw(k):
         line.set_data(
@@ -165,3 +231,66 @@ def animate_mode(result, mode: int, path, frames: int = 24, fps: int = 12, scale
     anim.save(path, writer=PillowWriter(fps=fps))
     plt.close(fig)
     return Path(path)
+
+
+def difference_figure(fine, coarse, step: float, figsize=(6.4, 3.4)):
+    """|q_coarse - q_fine| / max |q_fine| of every mode along the chain, on a log scale (the
+    magnified difference of two meshes' shapes, :func:`shape_difference`); returns the figure
+    and the largest difference of each mode (1-based keys)."""
+    fig, ax = plt.subplots(figsize=figsize)
+    worst = {}
+    for k in range(min(fine.n_modes, coarse.n_modes)):
+        s, d = shape_difference(fine, coarse, k, step)
+        ax.semilogy(s, np.maximum(d, 1e-9), label=f"mode {k + 1}")
+        worst[k + 1] = float(d.max())
+    ax.axvline(
+        float(np.bincount(fine.mesh.member, weights=fine.mesh.length)[0]), color="0.6", lw=0.8
+    )
+    ax.set(xlabel="arc length s from the base (m); the joint is the grey line", ylim=(1e-9, 1e-1),
+           ylabel=f"|q{coarse.n_nodes} − q{fine.n_nodes}| / max |q{fine.n_nodes}|",
+           title=f"{coarse.n_nodes}-node mode minus {fine.n_nodes}-node mode")  # fmt: skip
+    ax.legend(fontsize=8)
+    return fig, worst
+
+
+def omega_against_theta1(theta1, curves: dict, title: str, figsize=(6.4, 3.6)):
+    """ω1 (rad/s) against θ1 (deg), one line per entry of ``curves`` (label: values)."""
+    fig, ax = plt.subplots(figsize=figsize)
+    styles: list[dict[str, Any]] = [{"color": "0.4", "lw": 2}, {"color": DEFORMED}]
+    for k, (label, values) in enumerate(curves.items()):
+        ax.plot(theta1, values, label=label, **styles[min(k, 1)])
+    ax.set(xlabel="θ1 (deg)", ylabel="ω1 (rad/s)", xticks=range(0, 361, 90), title=title)
+    ax.legend(fontsize=8, loc="upper left")
+    return fig
+
+
+def end_of_arm_figure(theta1, rigid, sag, magnification: float, title: str, arrows=(0, 45, 180)):
+    """The end of the arm, rigid (dashed circle) against flexible (sag × ``magnification``,
+    arrows at the ``arrows`` angles), and the sag split across and along the arm (mm)."""
+    theta1 = np.asarray(theta1, dtype=float)
+    radial_dir = rigid / np.linalg.norm(rigid, axis=1)[:, None]
+    tangent = np.column_stack([-np.sin(np.radians(theta1)), np.cos(np.radians(theta1))])
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    ax = axes[0]
+    ax.plot(*rigid.T, "--", color="0.4", lw=1.5, label="rigid (Eq. 7, R = 0)")
+    ax.plot(
+        *(rigid + magnification * sag).T,
+        color=DEFORMED,
+        label=f"flexible, sag × {magnification:g}",
+    )
+    for t in arrows:
+        i = int(np.argmin(np.abs(theta1 - t)))
+        tip = rigid[i] + magnification * sag[i]
+        ax.annotate("", tip, rigid[i], arrowprops=dict(arrowstyle="->", color="C1"))
+    ax.set(aspect="equal", xlabel="X (m)", ylabel="Y (m), gravity along −Y",
+           title="end of arm 2, θ1 = 0…360°")  # fmt: skip
+    ax.legend(fontsize=8, loc="center")
+    axes[1].plot(theta1, 1e3 * np.einsum("ij,ij->i", sag, tangent), color=DEFORMED,
+                 label="across the arm (tangent)")  # fmt: skip
+    axes[1].plot(theta1, 1e3 * np.einsum("ij,ij->i", sag, radial_dir), ":", color="C1",
+                 label="along the arm (radial)")  # fmt: skip
+    axes[1].set(xlabel="θ1 (deg)", ylabel="r_flexible − r_rigid (mm)", title="static sag",
+                xticks=range(0, 361, 90))  # fmt: skip
+    axes[1].legend(fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    return fig

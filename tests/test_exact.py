@@ -229,7 +229,7 @@ def test_paper_configuration_exact_frequencies():
 
 def test_fine_fem_agrees_with_the_exact_solution():
     """200 elements per arm: agreement to 5e-7 (not 1e-8). Two limits, both measured in
-    notebooks/08_verification.ipynb: round-off in the FEM eigensolution grows like h^-4 (the
+    notebooks/08a_convergence.ipynb: round-off in the FEM eigensolution grows like h^-4 (the
     condition number of K) and is ~1e-7 on omega_1 here; and the linear axial interpolation
     of the frame element converges only as h^2, ~7e-8 on omega_6 here."""
     exact = ww.exact_frequencies(fa.paper_manipulator(), 6)

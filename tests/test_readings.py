@@ -201,7 +201,8 @@ def test_solve_rejects_unknown_options(kwargs, match):
 
 def test_every_erratum_check_holds_for_flexarm():
     table = er.errata_table()
-    assert len(table) == len(er.ERRATA) >= 12
+    assert len(table) == len(er.ERRATA) >= 11
+    assert "eq18" not in table.index  # a convention, not a misprint
     assert set(table["flexarm corrected"]) == {True, "n/a"}
     assert (table["flexarm corrected"] == "n/a").sum() == 1  # the equation numbering
 
@@ -219,6 +220,21 @@ def test_erratum_checks_measure_the_printed_form_too():
 
 def _check(key):
     return er.ERRATA[[e.key for e in er.ERRATA].index(key)].check()
+
+
+def test_eq18_is_a_valid_convention_cholesky_in_reverse_order():
+    """K = L^T L with L lower triangular exists: L = J C^T J with J K J = C C^T (issue 11).
+    On a random SPD matrix too, and it is not the plain Cholesky factor."""
+    eq18 = er.CONVENTIONS[0].check()
+    assert eq18["holds"] and eq18["L lower triangular"]
+    assert eq18["max |L^T L - K| / max |K|, L lower (reverse order)"] < 1e-15
+    rng = np.random.default_rng(11)
+    A = rng.standard_normal((7, 7))
+    K = A @ A.T + 7 * np.eye(7)
+    J = np.eye(7)[::-1]
+    L = J @ np.linalg.cholesky(J @ K @ J).T @ J
+    assert np.array_equal(L, np.tril(L)) and np.allclose(L.T @ L, K, rtol=1e-13, atol=0)
+    assert not np.allclose(L, np.linalg.cholesky(K))  # K = C C^T is another factor
 
 
 def test_eq10_check_measures_the_mesh_geometry():

@@ -1,5 +1,6 @@
 """flexarm.verification: the FEM convergence table, the closed forms of the Timoshenko beam,
-the mode-shape comparison (MAC) and the shear studies of notebook 08."""
+the mode-shape comparison (MAC), the crossings of a mode shape and the shear studies of
+notebooks 05, 06, 08a and 08b."""
 
 import numpy as np
 import pytest
@@ -166,3 +167,19 @@ def test_exact_and_fem_mode_shapes_agree_on_the_paper_mesh():
     fem = fa.modal(robot, nodes=9, n_modes=3)
     assert (1 - mac(exact.modes, fem.modes, fem.M) < 1e-6).all()
     assert (max_nodal_difference(exact.modes, fem.modes) < 1e-2).all()
+
+
+def test_refinement_never_rises_beyond_the_stated_round_off_floor():
+    """Rayleigh-Ritz: the frequencies fall with refinement; the Cholesky solve may rise only
+    within its own floor (which grows with the mesh), the sweep falls strictly (notebook 04)."""
+    from flexarm.verification.convergence import refinement
+
+    ref = refinement(fa.paper_manipulator(), (1, 2, 4, 10, 50, 200), n_modes=3)
+    assert np.all(ref.rise <= ref.floor[1:])
+    assert np.all(np.diff(ref.swept, axis=0) < 0)
+    assert ref.floor[:-1].max() < 1e-9 and ref.floor[-1].max() < 1e-6
+    assert ref.floor[-1].max() > ref.floor[0].max()  # round-off grows with the mesh (h^-4)
+    assert np.abs(ref.omega / ref.swept - 1).max() <= 1.01 * ref.floor.max()
+    table = ref.table()
+    assert list(table.index) == [3, 5, 9, 21, 101, 401]
+    assert table["round-off floor"].iloc[-1] == "< 1e-6"

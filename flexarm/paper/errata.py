@@ -21,6 +21,7 @@ from ..eigen import cholesky_factor
 from ..mesh import Mesh, mesh_model
 from ..model import paper_manipulator, read_table1
 from ..references.calculix import rectangle
+from ..verification.mode_counts import crossings
 from .readings import solve
 from .table2 import read_paper_table2
 
@@ -39,17 +40,14 @@ class Erratum:
 
 def bending_sign_changes(mesh: Mesh, q: np.ndarray) -> int:
     """Sign changes of the bending deflection of mode ``q`` (full global DOF vector) along
-    the chain of elements: the local transverse displacement v (Eq. 9's T) at both nodes of
-    each element, base to tip, values below 1e-9 of the largest (the clamp) skipped.
+    the chain: the local transverse displacement v (Eq. 9's T) inside every element, base to
+    tip (:func:`flexarm.verification.mode_counts.crossings`).
 
     >>> r = modal(paper_manipulator(), nodes=9, n_modes=2)
     >>> [bending_sign_changes(r.mesh, r.modes[:, k]) for k in range(2)]
     [0, 1]
     """
-    local = np.einsum("eij,ej->ei", el.rotation(mesh.beta), q[mesh.element_dofs])
-    v = local[:, [1, 4]].ravel()
-    s = np.sign(v[np.abs(v) > 1e-9 * np.abs(v).max()])
-    return int(np.sum(s[1:] != s[:-1]))
+    return int(crossings(mesh, q).size)
 
 
 def _table1_element(nodes=9):
@@ -131,14 +129,23 @@ def _check_eq11():
 
 
 def _check_eq18():
+    """Eq. 18, K = L^T L with L lower triangular, is Cholesky in reverse order: with J the
+    exchange matrix (ones on the anti-diagonal), J K J = C C^T with C lower triangular, so
+    K = L^T L with L = J C^T J, lower triangular. MATLAB's ``chol`` gives the upper R of
+    K = R^T R instead; both are valid, the paper's is a convention, not a misprint."""
     mesh = mesh_model(paper_manipulator(), nodes=9)
     K_full, M_full = global_matrices(mesh)
     K = apply_boundary_conditions(K_full, M_full, mesh)[0].toarray()
-    upper = cholesky_factor(K).T  # the paper's [L] with K = L^T L
-    err = np.abs(upper.T @ upper - K).max() / np.abs(K).max()
-    is_upper = bool(np.allclose(upper, np.triu(upper)))
-    return {"max |L^T L - K| / max |K|": err, "L upper triangular": is_upper,
-            "holds": bool(err < 1e-14 and is_upper)}  # fmt: skip
+    J = np.eye(len(K))[::-1]
+    lower = J @ cholesky_factor(J @ K @ J).T @ J  # the paper's [L]
+    err = np.abs(lower.T @ lower - K).max() / np.abs(K).max()
+    upper = cholesky_factor(K).T  # MATLAB's chol: K = R^T R
+    err_upper = np.abs(upper.T @ upper - K).max() / np.abs(K).max()
+    is_lower = bool(np.array_equal(lower, np.tril(lower)))
+    return {"max |L^T L - K| / max |K|, L lower (reverse order)": err,
+            "L lower triangular": is_lower,
+            "max |R^T R - K| / max |K|, R upper (MATLAB chol)": err_upper,
+            "holds": bool(err < 1e-14 and is_lower and err_upper < 1e-14)}  # fmt: skip
 
 
 def _check_inertia():
@@ -204,9 +211,6 @@ ERRATA = (
             "sum_{j=1}^{i-1} psi_j(L_j); psi = 0 undeformed, so beta_i = theta_1 + ... + theta_i",
             _check_eq10),
     Erratum("eq11", "Eq. 11", "q'' + k q = 0", "M q'' + K q = 0", _check_eq11),
-    Erratum("eq18", "Eq. 18", "K = L^T L, L lower triangular",
-            "K = L^T L with L upper triangular (MATLAB's chol), i.e. K = C C^T, C = L^T lower",
-            _check_eq18),
     Erratum("numbering", "Eq. numbers", "no (5), (6), (14) printed unnumbered, no (23)",
             "K_des display is Eq. 5-6; K q0 = w^2 M q0 is Eq. 14", _check_numbering),
     Erratum("table1", "Table I", "I = 9 x 10-8 m^4",
@@ -217,6 +221,14 @@ ERRATA = (
             "Eq. 2-3 are Euler-Bernoulli (no shear); flexarm offers both", _check_timoshenko),
     Erratum("twenty", "Section V.B", "'Twenty nodes' (title, Figs. 6-8)",
             "twenty-one nodes (20 elements)", _check_twenty),
+)  # fmt: skip
+
+
+#: Statements that read like misprints but are valid conventions (checked the same way).
+CONVENTIONS = (
+    Erratum("eq18", "Eq. 18", "K = L^T L, L lower triangular",
+            "valid as printed: Cholesky in reverse order (L = J C^T J, J the exchange matrix); "
+            "MATLAB's chol gives the upper R of K = R^T R instead", _check_eq18),
 )  # fmt: skip
 
 
@@ -231,13 +243,14 @@ def errata_table() -> pd.DataFrame:
 
 
 def check_erratum(key: str) -> pd.Series:
-    """The measured values behind the check of erratum ``key`` (see :data:`ERRATA`), as
+    """The measured values behind the check of erratum ``key`` (:data:`ERRATA`, or a
+    convention of :data:`CONVENTIONS`), as
     strings stable across BLAS builds: 6 significant digits, round-off shown as "< 1e-12".
 
     >>> check_erratum("eq2").tolist()
     ['1', '0', 'True']
     """
-    found = {e.key: e for e in ERRATA}
+    found = {e.key: e for e in ERRATA + CONVENTIONS}
     if key not in found:
         raise ValueError(f"key must be one of {', '.join(found)}, got {key!r}")
     return pd.Series({k: _stable(v) for k, v in found[key].check().items()}, name=key)

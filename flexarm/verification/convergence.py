@@ -11,6 +11,7 @@ read the order off it.
 from __future__ import annotations
 
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -108,3 +109,57 @@ def local_orders(table: pd.DataFrame) -> pd.DataFrame:
     p[~(ok.to_numpy()[:-1] & ok.to_numpy()[1:])] = np.nan
     labels = [f"{a}->{b}" for a, b in zip(e.index[:-1], e.index[1:], strict=True)]
     return pd.DataFrame(p, index=pd.Index(labels, name="elements_per_arm"), columns=e.columns)
+
+
+@dataclass(frozen=True)
+class Refinement:
+    """The lowest frequencies of a Manipulator mesh by mesh (notebook 04): the paper's Cholesky
+    solve (``omega``) with its own round-off floor (``floor``, the result's ``error_estimate``)
+    and the configuration solver :func:`flexarm.sweep` (``swept``, round-off ~1e-12).
+    Rows: ``elements_per_arm``; columns: modes."""
+
+    elements_per_arm: tuple[int, ...]
+    omega: np.ndarray
+    floor: np.ndarray
+    swept: np.ndarray
+
+    @property
+    def rise(self) -> np.ndarray:
+        """Relative change of each frequency from one mesh to the next finer one (> 0: a rise,
+        which Rayleigh-Ritz forbids beyond round-off)."""
+        return np.diff(self.omega, axis=0) / self.omega[1:]
+
+    def table(self, n_arms: int = 2) -> pd.DataFrame:
+        """omega by number of nodes; the floor printed as a bound (it depends on the machine)."""
+        nodes = pd.Index([n_arms * n + 1 for n in self.elements_per_arm], name="nodes")
+        cols = [f"omega{k} (rad/s)" for k in range(1, self.omega.shape[1] + 1)]
+        bound = [_bound(f) for f in self.floor.max(axis=1)]
+        return (
+            pd.DataFrame(self.omega, index=nodes, columns=cols)
+            .round(4)
+            .assign(**{"round-off floor": bound})
+        )
+
+
+def refinement(robot, elements_per_arm, n_modes: int = 3) -> Refinement:
+    """Solve ``robot`` on each mesh with ``fa.modal`` (Eq. 16-22) and ``fa.sweep``."""
+    from ..sweeping import sweep
+
+    sizes = tuple(int(n) for n in elements_per_arm)
+    runs = [modal(robot, elements_per_arm=n, n_modes=n_modes) for n in sizes]
+    angles = [robot.joint_angles_deg]
+    swept = np.array([sweep(robot, angles, elements_per_arm=n, n_modes=n_modes)[0] for n in sizes])
+    return Refinement(
+        sizes,
+        np.array([r.omega for r in runs]),
+        np.array([r.error_estimate for r in runs]),
+        swept,
+    )
+
+
+def _bound(value: float) -> str:
+    """A round-off level as a coarse bound ("< 1e-9", "< 1e-6"): stable across BLAS builds."""
+    for limit in (1e-9, 1e-6, 1e-3):
+        if value < limit:
+            return f"< {limit:.0e}".replace("e-0", "e-")
+    return f"{value:.0e}"

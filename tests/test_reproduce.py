@@ -1,0 +1,160 @@
+"""tools/reproduce.py: which notebooks run and in what order, ``-p`` names checked against the
+notebook's parameters cell (one line, exit 2), and a failed run that leaves the committed
+notebook byte for byte untouched (issue 11, item 7)."""
+
+from __future__ import annotations
+
+import functools
+import importlib
+import importlib.util
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@functools.cache
+def _nbformat():
+    """nbformat, imported on first use: it takes seconds to import (jsonschema's format
+    checkers), and collecting the tests must stay fast."""
+    return importlib.import_module("nbformat")
+
+
+@functools.cache
+def _reproduce():
+    """tools/reproduce.py as a module, loaded on first use (it imports papermill)."""
+    spec = importlib.util.spec_from_file_location("reproduce", ROOT / "tools" / "reproduce.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def new_code_cell(*args, **kwargs):
+    return _nbformat().v4.new_code_cell(*args, **kwargs)
+
+
+def new_notebook(*args, **kwargs):
+    return _nbformat().v4.new_notebook(*args, **kwargs)
+
+
+def tiny_notebook(path: Path) -> Path:
+    """A parameters cell (tuple unpacking included) and a cell that checks the value."""
+    parameters = new_code_cell(
+        "x = 1.0\ntheta1, theta2 = 45.0, -15.0", metadata={"tags": ["parameters"]}
+    )
+    check = new_code_cell(
+        "from flexarm.report import check_parameters\n"
+        "check_parameters(theta1=theta1, theta2=theta2)\n"
+        "assert x > 0, 'x must be positive'\nprint(x)"
+    )
+    metadata = {
+        "kernelspec": {"name": "python3", "language": "python", "display_name": "Python 3"},
+        "language_info": {"name": "python"},
+    }
+    _nbformat().write(new_notebook(cells=[parameters, check], metadata=metadata), path)
+    return path
+
+
+def test_run_order_accepts_split_notebooks_sorted(tmp_path):
+    names = [
+        "09_errata.ipynb",
+        "08b_codes.ipynb",
+        "08a_convergence.ipynb",
+        "07_static.ipynb",
+        "10_dynamics.ipynb",
+        "12_payload_and_hub.ipynb",
+        "README.md",
+        ".08a_x.tmp.ipynb",
+        "8_short.ipynb",
+        "08ab_two_letters.ipynb",
+    ]
+    for name in names:
+        (tmp_path / name).write_text("{}")
+    assert [p.name for p in _reproduce().notebooks(tmp_path)] == [
+        "07_static.ipynb",
+        "08a_convergence.ipynb",
+        "08b_codes.ipynb",
+        "09_errata.ipynb",
+        "10_dynamics.ipynb",
+        "12_payload_and_hub.ipynb",
+    ]
+
+
+def test_repository_run_order_is_sorted_and_complete():
+    found = _reproduce().notebooks()
+    assert found == sorted(found) and len(found) >= 12
+    assert all(_reproduce().NOTEBOOK_NAME.fullmatch(p.name) for p in found)
+
+
+def test_parameter_names_include_tuple_unpacking(tmp_path):
+    path = tiny_notebook(tmp_path / "01_tiny.ipynb")
+    assert _reproduce().parameter_names(path) == ["x", "theta1", "theta2"]
+
+
+@pytest.mark.parametrize(
+    "text, value",
+    [
+        ("9", 9),
+        ("-15.0", -15.0),
+        ("1e3", 1000.0),
+        ("(9, 21)", (9, 21)),
+        ("abc", "abc"),
+        ("'c'", "c"),
+    ],
+)
+def test_values_are_python_literals_or_text(text, value):
+    assert _reproduce()._value(text) == value and type(_reproduce()._value(text)) is type(value)
+
+
+def test_unknown_parameter_is_one_line_exit_2(tmp_path):
+    path = tiny_notebook(tmp_path / "01_tiny.ipynb")
+    before = path.read_bytes()
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "tools" / "reproduce.py"), str(path), "-p", "thetta1", "3"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 2 and done.stdout == ""
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "thetta1" in lines[0] and "theta1" in lines[0], lines
+    assert path.read_bytes() == before
+
+
+def test_failed_run_leaves_the_notebook_untouched_and_no_temporary(tmp_path):
+    path = tiny_notebook(tmp_path / "01_tiny.ipynb")
+    before = path.read_bytes()
+    with pytest.raises(Exception, match="theta2 must be a finite angle"):
+        _reproduce().run(path, {"theta2": "abc"})
+    assert path.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["01_tiny.ipynb"]
+
+
+def test_successful_run_replaces_the_notebook_with_its_outputs(tmp_path):
+    path = tiny_notebook(tmp_path / "01_tiny.ipynb")
+    _reproduce().run(path, {"x": 2.5})
+    nb = _nbformat().read(path, as_version=4)
+    text = "".join(o.get("text", "") for c in nb.cells for o in c.get("outputs", []))
+    assert "2.5" in text and "papermill" not in nb.metadata
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["01_tiny.ipynb"]
+
+
+def test_failed_claim_or_parameter_is_reported_in_one_error_line(tmp_path):
+    path = tiny_notebook(tmp_path / "01_tiny.ipynb")
+    before = path.read_bytes()
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "tools" / "reproduce.py"), str(path), "-p", "theta2", "abc"],
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
+    assert done.returncode == 1
+    errors = [line for line in done.stderr.splitlines() if line.startswith("reproduce.py: error")]
+    assert errors == [
+        "reproduce.py: error: 01_tiny.ipynb: ValueError: theta2 must be a finite angle "
+        "within +-3600 deg, got 'abc'"
+    ]
+    assert path.read_bytes() == before
