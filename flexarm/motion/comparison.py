@@ -147,9 +147,12 @@ def deflection_range(
     return table
 
 
-def readme_summary(table: pd.DataFrame, terms: pd.DataFrame, points: pd.DataFrame) -> str:
+def readme_summary(
+    table: pd.DataFrame, terms: pd.DataFrame, points: pd.DataFrame, upright: float
+) -> str:
     """The README's dynamics paragraph, with the numbers of :func:`compare_models`,
-    :func:`attribution` (by move) and :func:`deflection_range` (notebook 10a writes it)."""
+    :func:`attribution` (by move) and :func:`deflection_range`, and ``upright``, the relative
+    change of omega1 by the weight's prestress with the arm up (notebook 10a writes it)."""
     moves = list(dict.fromkeys(table.index.get_level_values("move")))
     none = table.xs("none", level="shaper")
     off = none.vs_exudyn_percent.abs().unstack("model")
@@ -160,7 +163,8 @@ def readme_summary(table: pd.DataFrame, terms: pd.DataFrame, points: pd.DataFram
     small = points[points.deflection_ratio <= 0.10].coupled_vs_exudyn_percent.abs().max()
     minor = change.loc[["linear + Coriolis", "linear + alpha x u"]].abs().max().max()
     return (
-        f"A {turn} moves the end of the arm up to "
+        f"The weight's prestress changes ω1 by {100 * upright:+.2f} % with the straight arm "
+        f"pointing up. A {turn} moves the end of the arm up to "
         f"{1e3 * none.peak_error_m[turn, 'coupled']:.1f} mm off the rigid path and leaves a "
         f"{1e3 * res[turn, 'none', 'coupled']:.2f} mm vibration at ω1. flexarm's coupled model "
         f"(the default) puts the residual vibration after the 90° moves in 1 s and 0.37 s and "
