@@ -6,9 +6,9 @@ the direct Newmark check (notebooks ``10a_end_of_arm_dynamics`` and
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from numpy.typing import ArrayLike
 
 from .. import _validate as check
@@ -18,6 +18,9 @@ from .coupled import DEFAULT_PHYSICS
 from .integrators import newmark
 from .rotating import RotatingArm
 from .shapers import SHAPERS, make_shaper
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def residual_sweep(
@@ -30,6 +33,8 @@ def residual_sweep(
 ) -> pd.DataFrame:
     """Residual amplitude and peak error of rest-to-rest moves for each move time (DataFrame);
     the shaper is designed on ``design_omega`` or :meth:`RotatingArm.design_omega`."""
+    import pandas as pd  # on first use: `import flexarm` stays light
+
     rows = []
     for T in np.atleast_1d(move_times):
         base = command_for("rest-to-rest", T, angle_deg)
@@ -49,6 +54,8 @@ def design_sensitivity(
     """Residual of ``command`` shaped by a ``shaper`` designed for ``ratio * omega_1`` (omega_1
     of :meth:`RotatingArm.design_omega`; measured by simulation), relative to the unshaped
     residual, for each ratio (DataFrame)."""
+    import pandas as pd
+
     check.choice("shaper", shaper, SHAPERS[1:])
     plain = arm.simulate(command, physics=physics).residual_amplitude
     w1 = arm.design_omega(command, physics)
@@ -77,6 +84,8 @@ def modal_convergence(
     ``peak_error_m``, ``residual_m`` (:class:`~flexarm.motion.Response`) and ``max_diff_m``, the
     largest difference of the end-of-arm deflection from the reference over the record.
     """
+    import pandas as pd
+
     full = RotatingArm(manipulator, elements_per_arm, nodes, damping=damping, g=g)
     reference = full.simulate(command, physics=physics)
     ks = [check.n_modes(k, full.n_free) for k in modes if k != full.n_modes] + [full.n_modes]
@@ -131,6 +140,8 @@ def compare_newmark(
     between samples); each ``dt`` must be a multiple of ``dt_ref``. Returns a DataFrame with the
     largest end-of-arm difference (m) and the observed order between successive steps.
     """
+    import pandas as pd
+
     dt_ref = check.positive("dt_ref", dt_ref, "s")
     ref = arm.simulate(command, dt=dt_ref, settle=settle, physics="linear")
     free = list(arm.mesh.free_dofs)

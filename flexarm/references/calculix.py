@@ -42,9 +42,9 @@ import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from .. import _validate as check
 from ..elements import ELEMENTS
@@ -57,6 +57,9 @@ from .calculix_output import (
     z_fractions,
 )
 from .errors import ReferenceSolverError
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 CCX = "ccx"
 INSTALL_HINT = "install CalculiX: apt-get install calculix-ccx (provides the ccx binary)"

@@ -5,11 +5,14 @@ the ``.frd`` file, and the messages and model size ccx prints (used by
 from __future__ import annotations
 
 import re
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from .errors import one_line
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 _EIGEN_LINE = re.compile(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$")
 
@@ -60,6 +63,8 @@ def parse_eigenvalues(dat: str) -> pd.DataFrame:
             break
     if not rows:
         raise ValueError("the eigenvalue section of the .dat text has no mode lines")
+    import pandas as pd  # on first use: `import flexarm` stays light
+
     return pd.DataFrame(rows, columns=["mode", "eigenvalue", "omega_rad_s", "freq_hz"])
 
 

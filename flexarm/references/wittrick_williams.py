@@ -33,7 +33,6 @@ from __future__ import annotations
 from functools import partial
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .. import _validate as check
 from ..elements import ELEMENTS
@@ -160,6 +159,8 @@ def _brent(frame, m, lo, hi, rtol, spend=lambda: None):
     Between poles the eigenvalues of K(omega) decrease with omega (dK/d omega^2 is minus a
     kinetic-energy matrix), so the sign change in the bracket is the k-th frequency.
     """
+
+    from scipy.optimize import brentq  # on first use: `import flexarm` stays light
 
     def f(w):
         spend()
