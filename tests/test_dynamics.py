@@ -443,3 +443,21 @@ def test_a_spring_base_is_refused_by_the_time_response():
     robot = fa.paper_manipulator(base="spring", base_stiffness=1e4)
     with pytest.raises(ValueError, match="base 'spring'.*clamped"):
         dyn.RotatingArm(robot, nodes=9)
+
+
+def test_impulse_and_shaping_tables():
+    """The tables of notebook 10b: each shaper's amplitudes sum to 1 (the shaped move ends at
+    the same angle), and the unshaped row's reduction is zero while a ZV run's is its own."""
+    shapers = {"zv": dyn.zv_shaper(10.0), "zvd": dyn.zvd_shaper(10.0, 0.05)}
+    impulses = dyn.impulse_table(shapers)
+    assert impulses.amplitude.groupby(level="shaper").sum().tolist() == pytest.approx([1, 1])
+    assert impulses.loc["zvd"].time_s.tolist() == shapers["zvd"].times.tolist()
+    arm9 = dyn.RotatingArm(fa.paper_manipulator(joint_angles_deg=(0, 0)), nodes=9, n_modes=4)
+    move = dyn.command_for("rest-to-rest", 1.0, 90.0)
+    runs = {"none": arm9.simulate(move)}
+    runs["zv"] = arm9.simulate(dyn.shape(move, dyn.zv_shaper(arm9.design_omega(move))))
+    table = dyn.shaping_table(runs)
+    assert table.reduction_percent["none"] == 0.0
+    ratio = runs["zv"].residual_amplitude / runs["none"].residual_amplitude
+    assert table.reduction_percent["zv"] == pytest.approx(100 * (1 - ratio), rel=1e-12)
+    assert table.reduction_percent["zv"] > 90

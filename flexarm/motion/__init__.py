@@ -43,8 +43,10 @@ from .studies import (
     compare_newmark,
     design_sensitivity,
     dominant_frequency,
+    impulse_table,
     modal_convergence,
     residual_sweep,
+    shaping_table,
     spectrum,
 )
 
@@ -71,6 +73,7 @@ __all__ = [
     "design_sensitivity",
     "dominant_frequency",
     "gyroscopic_matrix",
+    "impulse_table",
     "integrate_coupled",
     "integrate_modal",
     "load_coefficients",
@@ -83,6 +86,7 @@ __all__ = [
     "shape",
     "shaper_residual",
     "shaper_residual_curve",
+    "shaping_table",
     "simulate",
     "spectrum",
     "tolerance_band",

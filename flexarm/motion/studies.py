@@ -161,3 +161,33 @@ def compare_newmark(
     e, h = table["max_tip_difference_m"].to_numpy(), table["dt_s"].to_numpy()
     table["observed_order"] = np.r_[np.nan, np.log(e[1:] / e[:-1]) / np.log(h[1:] / h[:-1])]
     return table
+
+
+def impulse_table(shapers: dict):
+    """The impulses of each shaper, indexed by (shaper, impulse): time (s) and amplitude."""
+    import pandas as pd
+
+    rows = [
+        (name, i + 1, t, a)
+        for name, s in shapers.items()
+        for i, (t, a) in enumerate(zip(s.times, s.amplitudes, strict=True))
+    ]
+    table = pd.DataFrame(rows, columns=["shaper", "impulse", "time_s", "amplitude"])
+    return table.set_index(["shaper", "impulse"])
+
+
+def shaping_table(runs: dict):
+    """Move end, peak error, residual (mm) and reduction (% of the ``"none"`` run's residual)
+    of responses by shaper name (the unshaped one under ``"none"``)."""
+    import pandas as pd
+
+    plain = runs["none"].residual_amplitude
+    return pd.DataFrame(
+        {
+            "move_end_s": [r.move_end for r in runs.values()],
+            "peak_error_mm": [1e3 * r.peak_error for r in runs.values()],
+            "residual_mm": [1e3 * r.residual_amplitude for r in runs.values()],
+            "reduction_percent": [100 * (1 - r.residual_amplitude / plain) for r in runs.values()],
+        },
+        index=pd.Index(list(runs), name="shaper"),
+    )
