@@ -12,6 +12,7 @@ from shared import ARM, RHO, E, I, S, rel
 import flexarm as fa
 from flexarm import motion as dyn
 from flexarm.motion import payload as pl
+from flexarm.motion import payload_tables as pt
 
 
 def tip_mass_roots(mu, j=0.0, n=3):
@@ -156,4 +157,122 @@ def test_tolerated_payload_interpolates_both_ends():
 def test_bad_inputs_are_one_line(quick, call, message):
     with pytest.raises(ValueError, match=message) as info:
         call(quick)
+    assert "\n" not in str(info.value)
+
+
+# --- the tables and README block of notebook 12 (flexarm.motion.payload_tables) ---
+
+#: The ZV band at 5 %: |cos(pi q / 2)| <= 0.05 for |q - 1| <= 2 arcsin(0.05) / pi.
+ZV_HALF_WIDTH = 2 * np.arcsin(0.05) / np.pi
+
+
+def synthetic_robustness(masses, w0=40.0, m_eff=3.0, design=None):
+    """A robustness table of the one-mode closed form: omega1 = w0 / sqrt(1 + m / m_eff) (a
+    point mass on a spring), V_ZV = |cos(pi r / 2)|, V_ZVD = V_ZV^2 at r = omega1 / omega_d."""
+    m = np.asarray(masses, dtype=float)
+    w1 = w0 / np.sqrt(1 + m / m_eff)
+    r = w1 / (w0 if design is None else design)
+    zv = np.abs(np.cos(0.5 * np.pi * r))
+    return pd.DataFrame(
+        {
+            "tip_mass_kg": m,
+            "omega1_rad_s": w1,
+            "frequency_ratio": r,
+            "unshaped_residual_m": 1e-3 * (1 + m),
+            "zv_relative": zv + 1e-4,
+            "zv_closed_form": zv,
+            "zvd_relative": zv**2,
+            "zvd_closed_form": zv**2,
+        }
+    )
+
+
+def test_payload_grid_and_the_zv_band():
+    grid = pt.payload_grid(2.0, 0.05)
+    assert len(grid) == 41 and grid[0] == 0.0 and grid[-1] == 2.0 and 0.5 in grid
+    lo, hi = pt.zv_band()
+    assert abs(1 - lo - ZV_HALF_WIDTH) < 2e-4 and abs(hi - 1 - ZV_HALF_WIDTH) < 2e-4
+
+
+def test_inertia_change_lowers_omega2_more_than_omega1():
+    """The tip turns in mode 2, hardly in mode 1 (the notebook's claim, on 9 nodes)."""
+    table = pl.payload_frequencies(fa.paper_manipulator(), (0.0, 0.5), (0.0, 0.01), nodes=9)
+    change = pt.inertia_change(table)
+    assert list(change.index) == [0.0, 0.5]
+    assert list(change.columns) == ["omega1_change", "omega2_change"]
+    assert (change.to_numpy() < 0).all()
+    assert (-change.omega2_change > -5 * change.omega1_change).all()
+
+
+def test_spring_base_tables():
+    ks = [10.0, 1e3, 1e6]
+    hubs = {J: fa.paper_manipulator(hub_inertia=J) for J in (0.0, 1.0)}
+    sweeps = {J: pl.stiffness_sweep(r, ks, nodes=9) for J, r in hubs.items()}
+    stacked = pt.stiffness_table(sweeps)
+    assert len(stacked) == 6 and list(stacked.hub_inertia_kg_m2) == [0.0] * 3 + [1.0] * 3
+    limits = pt.limits_table({J: pl.base_limits(r, nodes=9) for J, r in hubs.items()})
+    a, b = limits["J = 0 kg m^2"], limits["J = 1 kg m^2"]
+    assert a["clamped omega1"] == b["clamped omega1"]  # J does not move in a clamped base
+    assert rel(b["J_base (kg m^2)"] - a["J_base (kg m^2)"], 1.0) < 1e-12
+    assert (
+        a["clamped omega1"] < b["pinned omega (first elastic)"] < a["pinned omega (first elastic)"]
+    )
+
+
+def test_servo_stiffness_table_reaches_its_fractions():
+    robot = fa.paper_manipulator()
+    servo = pt.servo_stiffness_table(robot, (0.5, 0.9), nodes=9)
+    arm = robot.arms[0]
+    k = servo["k (N m/rad)"]
+    assert (np.diff(k) > 0).all()
+    assert rel(servo["k / (EI / L)"] * arm.E * arm.inertia / arm.length, k).max() < 1e-12
+    clamped = fa.modal(robot, nodes=9, n_modes=1).omega[0]
+    w1 = fa.modal(pl.spring_base(robot, k.loc[0.9]), nodes=9, n_modes=1).omega[0]
+    assert rel(w1, 0.9 * clamped) < 1e-5
+
+
+def test_tolerance_and_design_tables_of_the_closed_form():
+    table = synthetic_robustness(np.linspace(0.0, 2.0, 201))
+    tol = pt.tolerance_table(table)
+    assert 1 - tol.loc["zv", "omega1 / omega_d there"] == pytest.approx(ZV_HALF_WIDTH, abs=2e-3)
+    # V_ZVD = V_ZV^2 <= 0.05 reaches |cos| = sqrt(0.05): a wider band
+    wide = 2 * np.arccos(np.sqrt(0.05)) / np.pi
+    assert tol.loc["zvd", "omega1 / omega_d there"] == pytest.approx(wide, abs=2e-3)
+    assert tol.loc["zvd", "payload tolerated (kg)"] > tol.loc["zv", "payload tolerated (kg)"]
+    assert pt.closed_form_gap(table) == pytest.approx(1e-4)
+    w = table.omega1_rad_s.iloc[50]
+    assert pt.payload_at(w, table) == pytest.approx(table.tip_mass_kg.iloc[50])
+    mid = synthetic_robustness(table.tip_mass_kg, design=w)
+    summary = pt.design_summary({"0 kg": (40.0, table), "0.5 kg": (w, mid)})
+    assert list(summary.index) == ["ZV at 0 kg", "ZVD at 0 kg", "ZV at 0.5 kg", "ZVD at 0.5 kg"]
+    delay = summary["delay (s)"]
+    assert delay.iloc[0] == pytest.approx(np.pi / 40.0) and delay.iloc[1] == 2 * delay.iloc[0]
+    worst = summary["worst V over the range"]
+    assert worst.iloc[3] < worst.iloc[1]  # designed mid-range, ZVD's worst case is smaller
+    with pytest.raises(ValueError, match="shaper must be one of"):
+        pt.design_summary({"0 kg": (40.0, table)}, shapers=("none",))
+
+
+def test_move_residual_table_and_readme_block():
+    masses = [0.0, 0.5, 1.0]
+    zero, mid = synthetic_robustness(masses), synthetic_robustness(masses, design=35.0)
+    moves = pt.move_residual_table(masses, zero, mid, 0.5)
+    assert list(moves.columns[1:]) == ["unshaped", "ZV at 0 kg", "ZVD at 0 kg", "ZVD at 0.50 kg"]
+    assert np.allclose(moves["ZVD at 0 kg"], zero.unshaped_residual_m * zero.zvd_relative)
+    by_mass = pl.payload_frequencies(fa.paper_manipulator(), masses, nodes=9)
+    sweep = pl.stiffness_sweep(fa.paper_manipulator(), [10.0, 1e6], nodes=9)
+    servo = pd.DataFrame({"k (N m/rad)": [1e5], "k / (EI / L)": [20.0]}, index=[0.95])
+    tolerance = pd.DataFrame({"payload tolerated (kg)": {"zv": 0.1, "zvd": 0.6}})
+    worst = pd.Series([0.4, 0.2, 0.3, 0.08])
+    text = pt.readme_block(by_mass, sweep, servo, tolerance, worst, 0.5, 1.0)
+    lines = text.splitlines()
+    assert len(lines) == 8 and all(line.startswith("|") and line.endswith("|") for line in lines)
+    assert f"{by_mass.omega1_rad_s.iloc[0]:.2f} / " in text and "0.10 / 0.60 kg" in text
+    assert "40 % / 8.0 %" in text and "1e+05 N m/rad (20 EI/L)" in text
+
+
+@pytest.mark.parametrize("name", ["max_payload", "payload_step", "quick_move_time"])
+def test_notebook_parameter_rules_refuse_non_positive(name):
+    with pytest.raises(ValueError, match=f"{name} must be a positive") as info:
+        fa.report.check_parameters(**{name: 0.0}, rules=pt.PARAMETER_RULES)
     assert "\n" not in str(info.value)
