@@ -360,3 +360,10 @@ def paragraph(text: str, width: int = 96, indent: str = "") -> str:
     import textwrap
 
     return textwrap.fill(" ".join(text.split()), width, subsequent_indent=indent)
+
+
+def wide_display(rows: int = 200, width: int = 200, colwidth: int = 90) -> None:
+    """Let pandas show long, wide tables whole (the notebooks' tables of readings)."""
+    pd.set_option("display.max_rows", rows)
+    pd.set_option("display.width", width)
+    pd.set_option("display.max_colwidth", colwidth)

@@ -12,6 +12,7 @@ import pandas as pd
 
 from ..analysis import modal
 from ..model import paper_manipulator
+from ..report import paragraph, sci
 from ..sweeping import sweep
 from .calculix_cache import paper_results
 
@@ -69,3 +70,45 @@ def calculix_columns(n_modes: int = 3) -> pd.DataFrame:
     ):
         cols[label] = planar[planar.run == run].omega_rad_s.to_numpy()[:n_modes]
     return pd.DataFrame(cols, index=pd.RangeIndex(1, n_modes + 1, name="mode"))
+
+
+def table2_errors(table2: pd.DataFrame, printed_columns) -> dict[str, float]:
+    """Relative errors ``|omega / omega_exact - 1|`` behind notebook 04's claims: the 21-node FEM
+    for modes 1 and 3, OpenSeesPy against the 21-node FEM, CalculiX's worst (when cached) and the
+    paper's printed columns' best."""
+
+    def rel(col):
+        return (table2[col] / table2["exact"] - 1).abs()
+
+    errors = {
+        "21 nodes, mode 1": rel("flexarm 21 nodes")[1],
+        "21 nodes, mode 3": rel("flexarm 21 nodes")[3],
+        "opensees": (table2["opensees (21 nodes)"] / table2["flexarm 21 nodes"] - 1).abs().max(),
+        "printed": min(rel(c).min() for c in printed_columns),
+    }
+    if "CalculiX fine" in table2:
+        errors["calculix"] = max(rel("CalculiX fine").max(), rel("CalculiX (21 nodes)").max())
+    return errors
+
+
+def table2_findings(spread9: float, drop9to21: float, factor: float, straight: float) -> str:
+    """The README's summary of notebook 04: the computed columns agree; the printed ones do not
+    follow from the model (9-node ``spread9``, consistent-mass drop ``drop9to21`` from 9 to 21
+    nodes, ``factor`` below the straight 2 m cantilever's ``straight`` rad/s)."""
+    return paragraph(
+        "Every column computed from the stated model — both meshes, a converged mesh, the exact "
+        "solution, "
+        "OpenSeesPy on the same mesh and CalculiX's 3-D model — agrees with the others to the "
+        "accuracy of its "
+        "discretization. **The paper's printed values do not follow from its model**: its modes "
+        "are not in "
+        f"ascending order, its 9-node column has three values within {spread9:.2%} of each other, "
+        "refinement "
+        "from 9 to 21 nodes halves its second frequency (consistent-mass frequencies decrease "
+        "monotonically, by "
+        f"{sci(drop9to21)} here), and its magnitude is {factor:.1f} times below a "
+        "closed-form bound "
+        f"(a straight 2 m cantilever: {straight:.2f} rad/s). Notebook 04 shows the evidence; "
+        "notebook 09 tests "
+        "every plausible reading of the printed numbers. Nothing in flexarm is tuned toward them."
+    )

@@ -17,7 +17,9 @@ import numpy as np
 import pandas as pd
 
 from ..analysis import modal
+from ..model import Arm, Manipulator
 from ..references.wittrick_williams import exact_frequencies
+from ..report import paragraph, sci
 from ..results import AccuracyWarning
 
 #: Shifts (rad^2/s^2) of the repeated solves whose spread measures the FEM's round-off.
@@ -163,3 +165,71 @@ def _bound(value: float) -> str:
         if value < limit:
             return f"< {limit:.0e}".replace("e-0", "e-")
     return f"{value:.0e}"
+
+
+def exact_table(robots: dict, n_modes: int = 6) -> pd.DataFrame:
+    """The exact frequencies (rad/s, dynamic stiffness and Wittrick-Williams) of each named
+    robot of ``robots``, one column each, by mode; rigid modes come out as 0."""
+    return pd.DataFrame(
+        {b: modal(r, n_modes=n_modes, method="exact").omega for b, r in robots.items()},
+        index=pd.RangeIndex(1, n_modes + 1, name="mode"),
+    )
+
+
+def rounded_table(conv: pd.DataFrame) -> pd.DataFrame:
+    """The published columns of :func:`convergence_table`: ``rel_error`` to two significant
+    digits and NaN where the round-off dominates."""
+    table = conv.assign(rel_error=conv.rel_error.map(lambda e: float(f"{e:.2g}")))
+    table.loc[table.regime == "round-off", "rel_error"] = np.nan
+    return table[["elements_per_arm", "mode", "omega_exact", "rel_error", "regime"]]
+
+
+def axial_variants(robot, joint_angles) -> dict:
+    """The paper's robot, its straight-armed version, and the kinked robot with a ten times
+    faster axial wave (density / 100, area x 100: same ``rho S`` and ``EI``)."""
+    arm = robot.arms[0]
+    stiff = Arm(arm.length, arm.E, arm.rho / 100, arm.area * 100, arm.inertia)
+    return {
+        "paper's robot (kinked)": robot,
+        "straight arms": robot.with_angles((0.0, 0.0)),
+        "kinked, axial wave x10": Manipulator((stiff, stiff), joint_angles),
+    }
+
+
+def variant_orders(variants: dict, meshes=(32, 64, 128), mode: int = 6) -> pd.DataFrame:
+    """The local order of convergence of ``mode`` between successive ``meshes`` for each of
+    ``variants`` (:func:`local_orders`), one row per variant."""
+    rows = {}
+    for name, model in variants.items():
+        rows[name] = local_orders(convergence_table(model, list(meshes), n_modes=6))[mode]
+    return pd.DataFrame(rows).T
+
+
+def exact_findings(
+    exact_omega, err21, fit_range, order: pd.Series, resolved1: int, resolved23: int
+) -> str:
+    """The README's summary of notebook 08a: the exact frequencies ``exact_omega`` (rad/s), the
+    21-node FEM's relative errors ``err21``, the observed ``order`` over ``fit_range`` and the
+    finest resolved meshes for omega1 and omega2-3."""
+    return paragraph(
+        "- **Exact** (`method='exact'`, `flexarm/references/`: dynamic stiffness and "
+        "Wittrick–Williams): the "
+        "closed-form dynamic stiffness of every arm (bar + Euler–Bernoulli beam, or Timoshenko "
+        "with "
+        "`element='timoshenko'`), assembled like the FEM, its roots counted by the "
+        "Wittrick–Williams algorithm "
+        "(none missed, none counted twice) and converged by Brent's method to about 1e-12; exact "
+        "mode shapes too. "
+        f"For Table I: ω = {', '.join(f'{w:.6g}' for w in exact_omega)} rad/s. The "
+        "21-node FEM is within "
+        f"{sci(err21[0])} (ω1) to {sci(err21[-1])} (ω6) of it; on "
+        f"{fit_range[0]}–{fit_range[1]} "
+        f"elements per arm the error falls at the Hermite-cubic order (measured {order[1]:.2f}, "
+        f"{order[2]:.2f}, "
+        f"{order[3]:.2f} on ω1–ω3); on fine meshes the modes that stretch the arms drop to order "
+        "2 (linear axial "
+        f"shape functions), and past about {resolved1} elements per arm for ω1 ({resolved23} for "
+        "ω2, ω3) "
+        "round-off dominates (notebook 08a).",
+        indent="  ",
+    )

@@ -8,6 +8,7 @@ scaling and sign (Allemang and Brown, 1982, with the mass matrix as weight).
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 
 
 def mac(a: np.ndarray, b: np.ndarray, mass) -> np.ndarray:
@@ -30,3 +31,14 @@ def max_nodal_difference(reference: np.ndarray, other: np.ndarray) -> np.ndarray
     """Largest nodal difference of the paired columns, relative to each reference column's
     largest entry: ``max |ref - other| / max |ref|`` per mode (same scaling and signs)."""
     return np.abs(reference - other).max(axis=0) / np.abs(reference).max(axis=0)
+
+
+def shape_table(mac_values: np.ndarray, difference: np.ndarray) -> pd.DataFrame:
+    """``1 - MAC`` and the largest nodal difference of each mode, as rounded text by mode."""
+    return pd.DataFrame(
+        {
+            "1 - MAC": [f"{1 - m:.1e}" if 1 - m > 1e-10 else "< 1e-10" for m in mac_values],
+            "max nodal difference": [f"{d:.1e}" for d in difference],
+        },
+        index=pd.RangeIndex(1, len(difference) + 1, name="mode"),
+    )

@@ -76,3 +76,45 @@ def slenderness_ratios(robot: Manipulator, slenderness, n_modes: int = 6) -> np.
             for sl in slenderness
         ]
     )
+
+
+def timoshenko_table(
+    robot: Manipulator, n_modes: int = 6, fine_elements: int = 80
+) -> pd.DataFrame:
+    """Exact Euler-Bernoulli and Timoshenko frequencies (rad/s) of ``robot``, the Timoshenko
+    FEM at ``fine_elements`` per arm, the exact Rayleigh beam (rotary inertia only,
+    ``kappa = 1e9``) and the two relative changes (%) against Euler-Bernoulli, by mode."""
+
+    def exact_omega(model, element="euler-bernoulli"):
+        return modal(model, n_modes=n_modes, method="exact", element=element).omega
+
+    eb_exact = exact_omega(robot)
+    timo = exact_omega(robot, "timoshenko")
+    timo_fem = modal(
+        robot,
+        elements_per_arm=fine_elements,
+        n_modes=n_modes,
+        method="sparse",
+        element="timoshenko",
+    ).omega
+    rotary_only = exact_omega(with_arms(robot, shear_coefficient=RIGID_SHEAR), "timoshenko")
+    return pd.DataFrame(
+        {
+            "Euler-Bernoulli exact": eb_exact,
+            "Timoshenko exact": timo,
+            "Timoshenko FEM": timo_fem,
+            "rotary inertia only": rotary_only,
+            "Timoshenko change (%)": 100 * (timo / eb_exact - 1),
+            "of which rotary inertia (%)": 100 * (rotary_only / eb_exact - 1),
+        },
+        index=pd.RangeIndex(1, n_modes + 1, name="mode"),
+    )
+
+
+def slenderness_table(robot: Manipulator, slenderness, n_modes: int = 6) -> pd.DataFrame:
+    """:func:`slenderness_ratios` and ``1 - ratio``, indexed by the slenderness ``L/r``."""
+    ratio = slenderness_ratios(robot, slenderness, n_modes)
+    return pd.DataFrame(
+        {"omega1_T / omega1_EB": ratio, "1 - ratio": 1 - ratio},
+        index=pd.Index(slenderness, name="L/r"),
+    )
