@@ -460,3 +460,101 @@ def test_without_locking_the_heavy_payload_is_caught_by_the_check(monkeypatch):
         got = sweep(robot, ANGLES, n_modes=5)
     fixed = np.abs(got[:, 2:] / limit - 1.0) <= 1e-6
     assert fixed.all() or any(w.category is AccuracyWarning for w in caught)
+
+
+def test_one_angle_operator_is_a_degree_4_trigonometric_polynomial():
+    """H(theta2) of a clamped two-arm chain (Eq. 20) is recovered exactly from 9 samples."""
+    from flexarm.sweeping import one_angle
+    from flexarm.sweeping.chain import Chain
+    from flexarm.sweeping.one_angle import N_SAMPLES, weights
+
+    chain = Chain(fa.paper_manipulator(), 4, "euler-bernoulli")
+    n = chain.n_dof
+    eye = np.broadcast_to(np.eye(n), (N_SAMPLES, n, n)).copy()
+    samples = 2.0 * np.pi * np.arange(N_SAMPLES) / N_SAMPLES
+    H = one_angle.apply_at(chain, None, eye, samples).reshape(N_SAMPLES, -1)
+    theta = np.radians([-179.0, -33.3, 0.7, 91.0, 150.0])
+    direct = one_angle.apply_at(chain, None, np.broadcast_to(np.eye(n), (5, n, n)).copy(), theta)
+    interpolated = (weights(theta) @ H).reshape(5, n, n)
+    np.testing.assert_allclose(interpolated, direct, rtol=0, atol=1e-12 * np.abs(direct).max())
+
+
+def _count_paths(monkeypatch):
+    """Record each subspace iteration (started or cold, number of H products) and how many
+    configurations one_angle.settled accepts."""
+    calls, accepted = [], []
+    iterate, settle = subspace._iterate, sweeping.settled
+
+    def counted(apply, idx, n, k, locked, start):
+        n_applied = [0]
+
+        def counting(Z, i):
+            n_applied[0] += 1
+            return apply(Z, i)
+
+        out = iterate(counting, idx, n, k, locked, start)
+        calls.append((start is not None, n_applied[0]))
+        return out
+
+    def counted_settle(*args):
+        out = settle(*args)
+        accepted.append((int(out[0].sum()), len(out[0])))
+        return out
+
+    monkeypatch.setattr(subspace, "_iterate", counted)
+    monkeypatch.setattr(sweeping, "settled", counted_settle)
+    return calls, accepted
+
+
+@pytest.mark.parametrize("span, settled_share", [(60.0, 0.8), (360.0, 0.0)])
+def test_dense_one_angle_sweep_equals_modal_mostly_without_iterating(
+    monkeypatch, span, settled_share
+):
+    """A theta2 sweep of the clamped robot: the Rayleigh-Ritz pairs on the exactly
+    interpolated H (one_angle.py) meet the residual bound for most configurations of a
+    dense sweep (0.3 deg apart; 1.9 deg over the full circle, where the few cold-solved
+    configurations span a coarser basis, fewer do), the others converge in at most 3
+    iterations from them, and omega equals fa.modal's either way."""
+    calls, accepted = _count_paths(monkeypatch)
+    theta2 = np.linspace(-span / 2, span / 2, 3 * sweeping.RITZ_STRIDE)
+    angles = np.column_stack([np.full_like(theta2, 20.0), theta2])
+    assert_matches_modal(fa.paper_manipulator(), angles, n_modes=4)
+    n_ok, n_tried = map(sum, zip(*accepted, strict=True))
+    assert n_tried > 0.9 * len(angles) and n_ok >= settled_share * n_tried
+    warm = [n for started, n in calls if started]
+    assert not warm or max(warm) <= 3
+
+
+def test_wide_spectrum_keeps_the_chain_operator_with_ritz_starts(monkeypatch):
+    """10 modes span omega10^2 / omega1^2 > DENSE_SPREAD: no dense H and no residual
+    acceptance, but Ritz starts on the exact chain operator; still equal to fa.modal."""
+    calls, accepted = _count_paths(monkeypatch)
+    theta2 = np.linspace(-90.0, 90.0, 2 * sweeping.RITZ_STRIDE)
+    angles = np.column_stack([np.zeros_like(theta2), theta2])
+    assert_matches_modal(fa.paper_manipulator(), angles, n_modes=10)
+    assert not accepted
+    warm = [n for started, n in calls if started]
+    assert warm and max(warm) <= 3
+
+
+def test_residual_bound_accepts_converged_pairs_only():
+    """one_angle.settled on a symmetric matrix with known spectrum: its exact eigenvectors
+    pass, vectors 1e-4 off (eigenvalue error ~1e-8, above the 1e-12 tolerance) do not."""
+    from flexarm.sweeping.one_angle import N_SAMPLES, Ritz, settled
+
+    rng = np.random.default_rng(3)
+    n, p, k = 30, 6, 3
+    lam = np.geomspace(1.0, 1e-3, n)
+    Q = np.linalg.qr(rng.standard_normal((n, n)))[0]
+    H = (Q * lam) @ Q.T  # the same at every angle: each sample is H itself
+    HQ = np.broadcast_to(H.ravel(), (N_SAMPLES, n * n))
+    for V, passes in ((Q[None, :, :p], True), (_off(Q[None, :, :p], rng), False)):
+        ritz = Ritz(lam[None, :p], V, V, HQ)  # basis I: Z = V
+        ok, rho, _ = settled(ritz, np.zeros(1), k, subspace.tolerance)
+        assert ok.all() == passes and ok.any() == passes
+        if passes:
+            np.testing.assert_allclose(rho[0], lam[:k], rtol=1e-14)
+
+
+def _off(V, rng):
+    return np.linalg.qr(V + 1e-4 * rng.standard_normal(V.shape))[0]

@@ -2,7 +2,8 @@
 
 Figure 9 of the paper sweeps theta1, a designer sweeps theta2, materials or payloads: the same
 free-vibration problem (Eq. 14) solved for thousands of joint configurations. :func:`sweep`
-solves all of them at once, exactly (not by interpolation or model reduction):
+solves all of them at once, to round-off (no frequency is interpolated, and a reduced basis
+serves only as a start, or where a residual bound proves its Ritz values):
 
 * each node's DOF are taken in the local axes of its arm (an orthogonal change of basis, node
   by node, that keeps the eigenvalues). There every element matrix is its local Ke, Me (Eq. 2-3),
@@ -17,6 +18,9 @@ solves all of them at once, exactly (not by interpolation or model reduction):
 * the lowest modes are the largest eigenvalues ``lambda = 1 / omega^2`` of H (Eq. 22), found
   by subspace iteration (:mod:`~flexarm.sweeping.subspace`); eigenvalues far above the
   others (a heavy payload's slow modes) are locked and the others iterated without them.
+  Over one joint angle of a clamped chain H is a trigonometric polynomial of degree 4, exact
+  from 9 samples (:mod:`~flexarm.sweeping.one_angle`): a few configurations' converged blocks
+  give Rayleigh-Ritz pairs for all, accepted by a residual bound or iterated from there.
 * every returned frequency is checked: the element-energy Rayleigh quotient of its Ritz vector
   (strain energy ``|z|^2`` in these coordinates, kinetic energy from the full M, rigid motion
   and payload included, like :func:`flexarm.results.energy_omega_squared`) must agree with
@@ -35,6 +39,7 @@ paper's robot (they were 1 % and 20 % off before the locking and the exact conde
 from __future__ import annotations
 
 import warnings
+from functools import partial
 from numbers import Real
 
 import numpy as np
@@ -48,7 +53,15 @@ from ..model import Manipulator
 from ..results import ACCURACY_RTOL, AccuracyWarning
 from .chain import Chain, Configurations
 from .frames import is_frames, sweep_frames
-from .subspace import block_size, largest_eigenvalues
+from .one_angle import (
+    DENSE_MAX_DOF,
+    apply_at,
+    dense_samples,
+    operator,
+    ritz_pairs,
+    settled,
+)
+from .subspace import block_size, largest_eigenvalues, tolerance
 
 #: Configurations times nodes solved together (bounds the memory: ~0.25 kB per node,
 #: configuration and iteration vector).
@@ -201,6 +214,8 @@ def guard_memory(n_elements: int, n_nodes: int, n_configs: int, n_modes: int) ->
         + BYTES_PER_NODE_VECTOR * chunk * (modes + 3)
         + 24.0 * n_configs * modes
     )
+    if 3.0 * (nodes - 1) <= DENSE_MAX_DOF:  # dense H of a chunk, and a copy (one_angle)
+        need += 2 * 8.0 * chunk / nodes * (3.0 * nodes) ** 2
     have = available_bytes()
     if need > MEMORY_FRACTION * have:
         raise MemoryError(
@@ -230,28 +245,70 @@ def omega_squared(chain: Chain, angles_deg: np.ndarray, n_modes: int):
 
 
 def _warm_started(batch: Configurations, n_cfg: int, n: int, k: int):
-    """Subspace iteration on every :data:`WARM_STRIDE`-th configuration from a fixed random
-    start, then on the others from the converged block of the nearest of those (plus a small
-    fixed random part, so that no direction is missing from the start): the configurations
-    come sorted (np.unique), so neighbours are a fraction of a degree apart and converge in
-    about 5 iterations instead of 8. Each configuration still stops by the same test."""
-    coarse = np.arange(0, n_cfg, WARM_STRIDE)
+    """Subspace iteration on a few configurations from a fixed random start, then the others
+    from a warm start (plus a small fixed random part, so that no direction is missing from
+    it), each stopping by the same test; or, on one joint angle, by the residual bound.
+
+    Over one joint angle of a clamped chain (:mod:`~flexarm.sweeping.one_angle`) every
+    :data:`RITZ_STRIDE`-th configuration is solved cold, and the others start from the
+    Rayleigh-Ritz pairs on the span of those ones' wanted Ritz vectors and first guard
+    vector (12 or 13 vectors per chunk of the 3 600-configuration theta2 sweep at 21 nodes).
+    On small meshes whose eigenvalues span at most
+    :data:`~flexarm.sweeping.one_angle.DENSE_SPREAD`, H is then the dense matrix interpolated
+    exactly from 9 samples, and a configuration whose Ritz pairs meet the residual bound of
+    :func:`~flexarm.sweeping.one_angle.settled` (eigenvalue error below the iteration's own
+    tolerance) is not iterated at all (3 528 of 3 530 there); the others converge in 2 or 3
+    iterations. Otherwise every
+    :data:`WARM_STRIDE`-th one is solved cold, and the others start from the converged block
+    of the nearest (the configurations come sorted, np.unique: neighbours are a fraction of
+    a degree apart and converge in about 5 iterations instead of 8).
+    """
+    one_angle = batch.cs.shape[1] == 1 and batch.chain.n_rigid == 0
+    ritz = one_angle and n_cfg >= 2 * RITZ_STRIDE
+    stride = RITZ_STRIDE if ritz else WARM_STRIDE
+    coarse = np.unique(np.linspace(0, n_cfg - 1, -(-n_cfg // stride) + 1).round().astype(int))
     rest = np.setdiff1d(np.arange(n_cfg), coarse)
+    theta = np.arctan2(batch.cs[:, 0, 1], batch.cs[:, 0, 0]) if one_angle else None
+    samples = dense_samples(batch.chain, k) if one_angle else None
     lam, X = np.zeros((n_cfg, k)), np.zeros((n_cfg, n, k))
     converged = np.ones(n_cfg, dtype=bool)
     lam[coarse], X[coarse], converged[coarse], blocks = largest_eigenvalues(
-        lambda Z, idx: batch.apply(Z, coarse[idx]), len(coarse), n, k
+        operator(batch, coarse, theta, samples), len(coarse), n, k
     )
-    if len(rest):
-        near = np.minimum(np.rint(rest / WARM_STRIDE).astype(int), len(coarse) - 1)
-        rng = np.random.default_rng(1)  # fixed: deterministic results
-        start = blocks[near] + WARM_NOISE * rng.standard_normal((1, n, block_size(n, k)))
-        lam[rest], X[rest], converged[rest], _ = largest_eigenvalues(
-            lambda Z, idx: batch.apply(Z, rest[idx]), len(rest), n, k, start
-        )
+    if not len(rest):
+        return lam, X, converged
+    p = block_size(n, k)
+    start = pairs = None
+    if ritz and theta is not None:
+        # the basis: the wanted vectors and the first guard (whose Ritz value bounds the gap
+        # below the smallest wanted one), not the whole blocks: a smaller eigenproblem
+        basis = blocks[:, :, : k + 1]
+        pairs = ritz_pairs(partial(apply_at, batch.chain, samples), theta[rest], basis, p)
+    if pairs is not None and samples is not None and theta is not None:  # one_angle.DENSE_SPREAD
+        start = pairs.Z
+        ok, rho, Xr = settled(pairs, theta[rest], k, tolerance)
+        lam[rest[ok]], X[rest[ok]] = rho[ok], Xr[ok]
+        rest, start = rest[~ok], start[~ok]
+        if not len(rest):
+            return lam, X, converged
+    elif pairs is not None:
+        start = pairs.Z
+    noise = RITZ_NOISE
+    if start is None:
+        near = np.abs(rest[:, None] - coarse[None]).argmin(axis=1)
+        start, noise = blocks[near], WARM_NOISE
+    rng = np.random.default_rng(1)  # fixed: deterministic results
+    start = start + noise * rng.standard_normal((1, n, p))
+    lam[rest], X[rest], converged[rest], _ = largest_eigenvalues(
+        operator(batch, rest, theta, samples), len(rest), n, k, start
+    )
     return lam, X, converged
 
 
+#: Over one joint angle, every RITZ_STRIDE-th configuration is solved from a random start.
+RITZ_STRIDE = 64
+#: Share of a fixed random block added to a Rayleigh-Ritz start (accurate to ~1e-9).
+RITZ_NOISE = 1e-8
 #: Every WARM_STRIDE-th configuration is solved from a random start, the others from it.
 WARM_STRIDE = 8
 #: Share of a fixed random block added to a warm start.

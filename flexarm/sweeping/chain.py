@@ -45,6 +45,8 @@ class Chain:
         if not np.array_equal(mesh.connectivity, chain):  # pragma: no cover - by construction
             raise ValueError("sweep needs a chain mesh numbered from the base to the tip")
         self.manipulator = manipulator
+        #: what a sweep derives once per chain (sweeping._dense_samples)
+        self.cache: dict = {}
         self.n = elements_per_arm
         self.element = element
         self.n_arms = manipulator.n_arms

@@ -94,8 +94,7 @@ def _iterate(apply: Apply, idx, n: int, k: int, locked: np.ndarray, start):
         mu, V = np.linalg.eigh(0.5 * (Hp + np.swapaxes(Hp, -1, -2)))
         mu, V = mu[:, ::-1], V[:, :, ::-1]
         wanted = mu[:, :k]
-        floor = FLOOR_ULPS * np.finfo(float).eps * wanted[:, :1]
-        ok = np.all(np.abs(wanted - previous) <= RTOL * wanted + floor, axis=1)
+        ok = np.all(np.abs(wanted - previous) <= tolerance(wanted), axis=1)
         mu_out[active[ok]] = mu[ok]
         V_out[active[ok]] = Z[ok] @ V[ok]
         done[active[ok]] = True
@@ -108,6 +107,12 @@ def _iterate(apply: Apply, idx, n: int, k: int, locked: np.ndarray, start):
         Z = np.linalg.qr(W[keep] @ V[keep])[0]  # H times the Ritz vectors, orthonormalized
         active, previous = active[keep], wanted[keep]
     return mu_out, V_out, done
+
+
+def tolerance(wanted: np.ndarray) -> np.ndarray:
+    """Accepted change of each wanted eigenvalue (n_cfg, k), descending: ``RTOL`` relative
+    or ``FLOOR_ULPS`` ulps of the largest, whichever is more."""
+    return RTOL * wanted + FLOOR_ULPS * np.finfo(float).eps * wanted[:, :1]
 
 
 def _deflate(Y: np.ndarray, locked: np.ndarray) -> np.ndarray:
