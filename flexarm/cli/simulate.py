@@ -147,19 +147,11 @@ def run(args: argparse.Namespace) -> int:
         f"{summary['physics']} physics",
         file=out,
     )
-    angles = robot.joint_angles_deg[1:]
-    bends = "".join(f", theta{k} = {a:g}" for k, a in enumerate(angles, start=2))
-    print(f"omega1 = {summary['omega1_rad_s']:.4f} rad/s (clamped at the hub{bends})", file=out)
-    _print_design(args, summary, out)
-    print(f"move ends at t = {summary['move_end_s']:.4f} s", file=out)
     print(
-        f"peak end-of-arm error     = {summary['peak_error_m']:.6e} m (static sag included)",
+        f"omega1 = {summary['omega1_rad_s']:.4f} rad/s (clamped at the hub{_bends(robot)})",
         file=out,
     )
-    print(
-        f"residual vibration (peak) = {summary['residual_amplitude_m']:.6e} m after the move",
-        file=out,
-    )
+    _print_result(args, summary, out)
     return 0
 
 
@@ -196,11 +188,22 @@ def run_exudyn(args: argparse.Namespace, robot: Manipulator, n: int, out) -> int
         f"{summary['shaper']}, {len(history.t)} samples, {history.wall_time:.2f} s in Exudyn",
         file=out,
     )
-    angles = robot.joint_angles_deg[1:]
-    bends = "".join(f", theta{k} = {a:g}" for k, a in enumerate(angles, start=2))
     print(
-        f"omega1 = {summary['omega1_rad_s']:.4f} rad/s (about the sag at --start{bends})", file=out
+        f"omega1 = {summary['omega1_rad_s']:.4f} rad/s (about the sag at --start{_bends(robot)})",
+        file=out,
     )
+    _print_result(args, summary, out)
+    return 0
+
+
+def _bends(robot: Manipulator) -> str:
+    """``", theta2 = -15"`` ...: the joint angles after the base's, for the text output."""
+    angles = robot.joint_angles_deg[1:]
+    return "".join(f", theta{k} = {a:g}" for k, a in enumerate(angles, start=2))
+
+
+def _print_result(args: argparse.Namespace, summary: dict, out) -> None:
+    """The lines both methods print after omega1: the design, the move's end, peak, residual."""
     _print_design(args, summary, out)
     print(f"move ends at t = {summary['move_end_s']:.4f} s", file=out)
     print(
@@ -211,7 +214,6 @@ def run_exudyn(args: argparse.Namespace, robot: Manipulator, n: int, out) -> int
         f"residual vibration (peak) = {summary['residual_amplitude_m']:.6e} m after the move",
         file=out,
     )
-    return 0
 
 
 def _print_design(args: argparse.Namespace, summary: dict, out) -> None:

@@ -25,7 +25,7 @@ from ..references.exudyn import (
 )
 from .commands import Command, command_for, shape
 from .rotating import MAX_SAMPLES, SETTLE_PERIODS, RotatingArm
-from .shapers import SHAPERS, make_shaper
+from .shapers import check_design, make_shaper
 
 #: Default time step of the Exudyn integration (s), ~T1/160 for the paper's robot. Measured (90 deg
 #: in 1 s, theta2 = 0): the residual amplitude is 2.7811e-3, 2.8121e-3, 2.8185e-3 m at dt = 2e-3,
@@ -152,14 +152,7 @@ def simulate_exudyn(
             f"base {manipulator.base!r}, tip_mass {manipulator.tip_mass:g} kg, "
             f"tip_inertia {manipulator.tip_inertia:g} kg m^2"
         )
-    check.choice("shaper", shaper, SHAPERS)
-    if design_omega is not None:
-        design_omega = check.positive("design_omega", design_omega, "rad/s")
-        if shaper == "none":
-            raise ValueError(
-                f"design_omega ({design_omega:g} rad/s) is the design frequency of an input "
-                "shaper: give it with shaper 'zv' or 'zvd', not with shaper 'none'"
-            )
+    design_omega = check_design(shaper, design_omega)
     dt = EXUDYN_DT if dt is None else check.positive("dt", dt, "s")
     g = check.non_negative("g", g, "m/s^2")
     n = ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm

@@ -47,7 +47,7 @@ from .commands import Command, Cycloidal, ShapedCommand, command_for, shape
 from .coupled import DEFAULT_PHYSICS, PHYSICS, CoupledModel, Coupling, integrate_coupled
 from .integrators import damping_ratio, integrate_modal
 from .response import SMALL_DEFLECTION, Response, SmallDeflectionWarning
-from .shapers import SHAPERS, cycloidal_residual, make_shaper
+from .shapers import check_design, cycloidal_residual, make_shaper
 
 #: Samples per period of the first mode for the default time step.
 SAMPLES_PER_PERIOD = 64
@@ -387,14 +387,7 @@ def simulate(
     >>> round(r.arm.omega1, 2), bool(r.residual_amplitude > 1e-4)
     (38.96, True)
     """
-    check.choice("shaper", shaper, SHAPERS)
-    if design_omega is not None:
-        design_omega = check.positive("design_omega", design_omega, "rad/s")
-        if shaper == "none":
-            raise ValueError(
-                f"design_omega ({design_omega:g} rad/s) is the design frequency of an input "
-                "shaper: give it with shaper 'zv' or 'zvd', not with shaper 'none'"
-            )
+    design_omega = check_design(shaper, design_omega)
     if dt is not None:
         dt = check.positive("dt", dt, "s")
     if settle is not None:

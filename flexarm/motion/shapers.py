@@ -68,6 +68,21 @@ def zvd_shaper(omega: float, zeta: float = 0.0) -> Shaper:
     return Shaper("zvd", np.array([0.0, half, 2 * half]), amplitudes, omega, zeta)
 
 
+def check_design(shaper: str, design_omega: float | None) -> float | None:
+    """Validate a shaper name and its optional design frequency (rad/s): one ValueError line,
+    also when a design frequency comes without a shaper. Returns the frequency (or None)."""
+    check.choice("shaper", shaper, SHAPERS)
+    if design_omega is None:
+        return None
+    design_omega = check.positive("design_omega", design_omega, "rad/s")
+    if shaper == "none":
+        raise ValueError(
+            f"design_omega ({design_omega:g} rad/s) is the design frequency of an input "
+            "shaper: give it with shaper 'zv' or 'zvd', not with shaper 'none'"
+        )
+    return design_omega
+
+
 def make_shaper(name: str, omega: float, zeta: float = 0.0) -> Shaper | None:
     """The shaper ``name`` ("none", "zv", "zvd") for ``omega`` and ``zeta``; None for "none"."""
     check.choice("shaper", name, SHAPERS)
