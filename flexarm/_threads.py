@@ -66,11 +66,14 @@ def single_blas_thread(enabled: bool = True) -> Iterator[None]:
 
 
 def blas_threads() -> list[dict]:
-    """Each loaded BLAS library: its name, version and current thread count (for the bench)."""
+    """Each loaded BLAS library: its name, version, the CPU kernel it runs (OpenBLAS's
+    ``architecture``, e.g. SkylakeX or Haswell: round-off differs between kernels) and its
+    current thread count (for the bench and the notebooks' versions line)."""
     return [
         {
             "internal_api": lib.internal_api,
             "version": lib.version,
+            "architecture": getattr(lib, "architecture", None),
             "num_threads": lib.get_num_threads(),
             "library": lib.filepath.rsplit("/", 1)[-1],
         }

@@ -36,6 +36,37 @@ DEFORMED = "C0"
 NODES = "C3"
 
 
+#: Plotted data is rounded to this fraction of its span (or of a decade, on a log axis): far
+#: below a pixel, far above the round-off that differs between BLAS kernels, so a figure
+#: regenerated on another machine has the same pixels.
+PLOT_RESOLUTION = 1e-5
+
+
+def quantized(values, span: float | None = None) -> np.ndarray:
+    """``values`` rounded to :data:`PLOT_RESOLUTION` of ``span`` (default: their own range).
+
+    >>> quantized([0.0, 1.0 + 1e-9, 2.0]).tolist()
+    [0.0, 1.0, 2.0]
+    """
+    values = np.asarray(values, dtype=float)
+    if span is None:
+        span = float(np.ptp(values)) if values.size else 0.0
+    step = PLOT_RESOLUTION * span
+    return np.round(values / step) * step if step > 0 else values
+
+
+def quantized_log(values, floor: float) -> np.ndarray:
+    """Positive ``values`` clipped at ``floor`` and rounded to :data:`PLOT_RESOLUTION` x 100
+    of a decade (a log axis spans several decades).
+
+    >>> [f"{v:.3g}" for v in quantized_log([1e-12, 2.0000001e-3], floor=1e-7)]
+    ['1e-07', '0.002']
+    """
+    logs = np.log10(np.maximum(np.asarray(values, dtype=float), floor))
+    step = 100 * PLOT_RESOLUTION
+    return 10.0 ** (np.round(logs / step) * step)
+
+
 def use_style() -> None:
     """Apply the house style to matplotlib (call once at the top of a notebook)."""
     mpl.rcParams.update(STYLE)
@@ -233,6 +264,11 @@ def animate_mode(result, mode: int, path, frames: int = 24, fps: int = 12, scale
     return Path(path)
 
 
+#: The bottom of a shape-difference plot: differences below it are round-off or nodes where
+#: both meshes agree exactly.
+DIFFERENCE_FLOOR = 1e-7
+
+
 def difference_figure(fine, coarse, step: float, figsize=(6.4, 3.4)):
     """|q_coarse - q_fine| / max |q_fine| of every mode along the chain, on a log scale (the
     magnified difference of two meshes' shapes, :func:`shape_difference`); returns the figure
@@ -241,12 +277,14 @@ def difference_figure(fine, coarse, step: float, figsize=(6.4, 3.4)):
     worst = {}
     for k in range(min(fine.n_modes, coarse.n_modes)):
         s, d = shape_difference(fine, coarse, k, step)
-        ax.semilogy(s, np.maximum(d, 1e-9), label=f"mode {k + 1}")
+        ax.semilogy(s, quantized_log(d, DIFFERENCE_FLOOR), label=f"mode {k + 1}")
         worst[k + 1] = float(d.max())
     ax.axvline(
         float(np.bincount(fine.mesh.member, weights=fine.mesh.length)[0]), color="0.6", lw=0.8
     )
-    ax.set(xlabel="arc length s from the base (m); the joint is the grey line", ylim=(1e-9, 1e-1),
+    top = 10.0 ** np.ceil(np.log10(max(worst.values())))
+    ax.set(xlabel="arc length s from the base (m); the joint is the grey line",
+           ylim=(DIFFERENCE_FLOOR, top),
            ylabel=f"|q{coarse.n_nodes} − q{fine.n_nodes}| / max |q{fine.n_nodes}|",
            title=f"{coarse.n_nodes}-node mode minus {fine.n_nodes}-node mode")  # fmt: skip
     ax.legend(fontsize=8)
@@ -272,22 +310,27 @@ def end_of_arm_figure(theta1, rigid, sag, magnification: float, title: str, arro
     tangent = np.column_stack([-np.sin(np.radians(theta1)), np.cos(np.radians(theta1))])
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
     ax = axes[0]
+    radius = float(np.abs(rigid).max())
+    flexible = quantized(rigid + magnification * sag, radius)
     ax.plot(*rigid.T, "--", color="0.4", lw=1.5, label="rigid (Eq. 7, R = 0)")
     ax.plot(
-        *(rigid + magnification * sag).T,
+        *flexible.T,
         color=DEFORMED,
         label=f"flexible, sag × {magnification:g}",
     )
     for t in arrows:
         i = int(np.argmin(np.abs(theta1 - t)))
-        tip = rigid[i] + magnification * sag[i]
+        tip = flexible[i]
         ax.annotate("", tip, rigid[i], arrowprops=dict(arrowstyle="->", color="C1"))
     ax.set(aspect="equal", xlabel="X (m)", ylabel="Y (m), gravity along −Y",
            title="end of arm 2, θ1 = 0…360°")  # fmt: skip
     ax.legend(fontsize=8, loc="center")
-    axes[1].plot(theta1, 1e3 * np.einsum("ij,ij->i", sag, tangent), color=DEFORMED,
+    across = 1e3 * np.einsum("ij,ij->i", sag, tangent)
+    along = 1e3 * np.einsum("ij,ij->i", sag, radial_dir)
+    span = float(np.abs(across).max())
+    axes[1].plot(theta1, quantized(across, span), color=DEFORMED,
                  label="across the arm (tangent)")  # fmt: skip
-    axes[1].plot(theta1, 1e3 * np.einsum("ij,ij->i", sag, radial_dir), ":", color="C1",
+    axes[1].plot(theta1, quantized(along, span), ":", color="C1",
                  label="along the arm (radial)")  # fmt: skip
     axes[1].set(xlabel="θ1 (deg)", ylabel="r_flexible − r_rigid (mm)", title="static sag",
                 xticks=range(0, 361, 90))  # fmt: skip

@@ -52,9 +52,12 @@ def exact_vs_fem_modes(exact, fem, n: int = 3, figsize=(10.5, 3.6)):
 
 def convergence_figure(conv: pd.DataFrame, order: pd.Series, fit_range, modes=(1, 2, 3)):
     """Relative error of ``modes`` against elements per arm (log-log) from
-    :func:`flexarm.verification.convergence.convergence_table`: resolved points (filled) with
-    the fitted ``h^-order`` line over ``fit_range``, round-off ones (hollow) and the round-off
-    level (dotted)."""
+    :func:`flexarm.verification.convergence.convergence_table`: resolved points with the
+    fitted ``h^-order`` line over ``fit_range``, and the unresolved range below
+    :data:`~flexarm.verification.convergence.RESOLVED_ERROR` as a grey band (no round-off
+    value is plotted: it differs from one machine's BLAS to another's)."""
+    from .verification.convergence import RESOLVED_ERROR
+
     meshes = sorted(conv.elements_per_arm.unique())
     fig, ax = plt.subplots()
     for k, color in zip(modes, ("C0", "C1", "C2"), strict=True):
@@ -62,17 +65,17 @@ def convergence_figure(conv: pd.DataFrame, order: pd.Series, fit_range, modes=(1
         ok = m.regime == "discretization"
         n, e = m.elements_per_arm, m.rel_error.abs()
         ax.loglog(n[ok], e[ok], "o-", color=color, label=rf"$\omega_{k}$, order {order[k]:.2f}")
-        ax.loglog(n[~ok], e[~ok], "o", mfc="none", color=color)
-        ax.loglog(n, m.roundoff_spread.clip(lower=1e-16), ":", color=color, lw=1)
         fit = m[m.elements_per_arm.between(*fit_range)]
         c = np.exp(np.mean(np.log(fit.rel_error) + order[k] * np.log(fit.elements_per_arm)))
         nn = np.array([meshes[0], meshes[-1]], dtype=float)
         ax.loglog(nn, c * nn ** -order[k], "-", color=color, lw=0.6, alpha=0.5)
+    bottom = RESOLVED_ERROR / 100
+    ax.axhspan(bottom, RESOLVED_ERROR, color="0.85", zorder=0)
+    ax.set_ylim(bottom=bottom)
     ax.set_xlabel("elements per arm")
     ax.set_ylabel(r"relative error $|\omega_h - \omega| / \omega$")
     ax.set_title("FEM against the exact solution (paper's robot, clamped)")
-    ax.plot([], [], "ko", mfc="none", label="round-off dominated")
-    ax.plot([], [], "k:", lw=1, label="round-off level (spread of shifted solves)")
+    ax.fill_between([], [], color="0.85", label=f"not resolved (error < {RESOLVED_ERROR:.0e})")
     fig.set_size_inches(6.4, 5.6)
     ax.legend(fontsize=8, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.13))
     fig.subplots_adjust(bottom=0.3)

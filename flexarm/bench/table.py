@@ -71,7 +71,7 @@ def machine_line(m: dict) -> str:
     blas = m.get("blas")
     if isinstance(blas, list):
         libs = "; ".join(
-            f"{b['internal_api']} {b['version']} ({b['num_threads']} threads by default, "
+            f"{b['internal_api']} {b['version']}{_kernel(b)} ({b['num_threads']} threads by default, "
             f"{b.get('threads_in_flexarm', '?')} in flexarm)"
             for b in blas
         )
@@ -82,6 +82,11 @@ def machine_line(m: dict) -> str:
     return (
         f"{m['nproc']} x {m['cpu']}, numpy {m['numpy']}, scipy {m['scipy']}, BLAS: {libs}; {shown}"
     )
+
+
+def _kernel(blas: dict) -> str:
+    """`` kernel Haswell`` for a library that names its CPU kernel, else nothing."""
+    return f" kernel {blas['architecture']}" if blas.get("architecture") else ""
 
 
 def _single_solve_lines(s: dict) -> list[str]:

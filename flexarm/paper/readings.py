@@ -161,12 +161,20 @@ def solve(mesh: Mesh, stiffness="correct", mass="consistent", element_length=Non
 
 
 def solve_model(robot, nodes, n_modes=3, element="euler-bernoulli") -> Spectrum:
-    """The correct model (flexarm's K and M, :func:`global_matrices`) of ``robot`` solved by
-    :func:`frequencies`, its rigid-body modes counted from the supports."""
+    """The correct model (flexarm's K and M) of ``robot`` solved by :func:`flexarm.sweep`,
+    which keeps round-off near 1e-12 where a reading makes K ill-conditioned (I in cm^4 gives
+    EI / (EA h^2) ~ 1e-6; QZ then loses three digits, differently on every BLAS); its
+    rigid-body modes, counted from the supports, are 0. A spring base, which the sweep does
+    not model, is solved by :func:`frequencies` (QZ)."""
+    from ..sweeping import sweep
+
     mesh = mesh_model(robot, nodes=nodes)
-    K, M = global_matrices(mesh, element)
-    K, M = apply_boundary_conditions(K, M, mesh)
-    return frequencies(K, M, n_modes, rigid_body_count(mesh))
+    n_rigid = rigid_body_count(mesh)
+    if robot.base == "spring":
+        K, M = global_matrices(mesh, element)
+        return frequencies(*apply_boundary_conditions(K, M, mesh), n_modes, n_rigid)
+    omega = sweep(robot, [robot.joint_angles_deg], nodes=nodes, n_modes=n_modes, element=element)
+    return Spectrum(omega[0], 0, n_zero=min(n_rigid, n_modes))
 
 
 # --- the readings ------------------------------------------------------------------------

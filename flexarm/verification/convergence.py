@@ -3,14 +3,13 @@
 The consistent-mass FEM is a Rayleigh-Ritz method: its frequencies lie above the exact ones
 (:func:`flexarm.references.wittrick_williams.exact_frequencies`) and fall with refinement, at
 the order of the shape functions (Hermite cubics: ``h^4``; the linear axial ones: ``h^2``)
-until the round-off of the solve, which grows like the condition number of K (``h^-4``), takes
-over. :func:`convergence_table` measures both; :func:`observed_order` and :func:`local_orders`
-read the order off it.
+down to the round-off level. :func:`convergence_table` measures the error with
+:func:`flexarm.sweep` (round-off ~1e-12 at every mesh, so the resolved range does not depend
+on the machine's BLAS); :func:`observed_order` and :func:`local_orders` read the order off it.
 """
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,63 +19,53 @@ from ..analysis import modal
 from ..model import Arm, Manipulator
 from ..references.wittrick_williams import exact_frequencies
 from ..report import paragraph, sci
-from ..results import AccuracyWarning
 
-#: Shifts (rad^2/s^2) of the repeated solves whose spread measures the FEM's round-off.
-ROUNDOFF_SHIFTS = (1e4, 1e6)
-#: A FEM error is "round-off" when the shifted solves spread by more than this share of it.
-ROUNDOFF_SHARE = 0.1
+#: A FEM error below this is not resolved: fa.sweep's round-off is ~1e-12 at every mesh size
+#: (tests/test_sweep.py), and so is the exact solution's, so an error above 1e-9 is known to
+#: 0.1 % or better on every machine; below it the table says "round-off".
+RESOLVED_ERROR = 1e-9
 
 
 def convergence_table(
     model,
     elements_per_arm,
     n_modes: int = 6,
-    method: str = "sparse",
     element: str = "euler-bernoulli",
     reference=None,
 ) -> pd.DataFrame:
-    """FEM frequencies against the exact ones, mesh by mesh, with their round-off level.
+    """FEM frequencies against the exact ones, mesh by mesh.
 
-    For each mesh the FEM is solved three times, without shift and with the
-    :data:`ROUNDOFF_SHIFTS` of Eq. 24: in exact arithmetic the three agree, so their spread
-    measures the round-off of the solve. An error that the spread does not dwarf (spread above
-    :data:`ROUNDOFF_SHARE` of it) or that is negative (below the exact value, which Rayleigh-Ritz
-    forbids) is labelled "round-off", else "discretization". ``reference`` (rad/s) replaces
-    the exact Euler-Bernoulli values, e.g. for a Timoshenko element.
+    Each mesh is solved by :func:`flexarm.sweep` (the FEM's own K and M, with round-off near
+    1e-12 at any mesh size, where the assembled solvers lose digits as ``h^-4``: notebook 11).
+    An error above :data:`RESOLVED_ERROR` is labelled "discretization"; one below it, or a
+    negative one (below the exact value, which Rayleigh-Ritz forbids), "round-off".
+    ``reference`` (rad/s) replaces the exact Euler-Bernoulli values, e.g. for a Timoshenko
+    element.
 
     Returns one row per mesh and mode: elements_per_arm, mode (1-based), omega_exact,
-    omega_fem, rel_error, roundoff_spread, regime.
+    omega_fem, rel_error, regime.
 
     >>> t = convergence_table(paper_manipulator(), [4, 8], n_modes=2)
     >>> t.regime.tolist(), bool((t.rel_error > 0).all())
     (['discretization', 'discretization', 'discretization', 'discretization'], True)
     """
+    from ..sweeping import sweep
+
     exact = exact_frequencies(model, n_modes) if reference is None else np.asarray(reference)
+    angles = [model.joint_angles_deg]
     rows = []
     for n in elements_per_arm:
-        kw = dict(elements_per_arm=n, n_modes=n_modes, method=method, element=element)
-        # this table measures round-off on purpose: modal()'s accuracy warning would repeat it
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", AccuracyWarning)
-            runs = [modal(model, **kw)] + [modal(model, **kw, shift=s) for s in ROUNDOFF_SHIFTS]
-        # raw omega^2: ModalResult.omega reports |omega^2| below its rigid-body tolerance
-        # (~ 1e-12 tr K / tr M, which grows like h^-4) as 0, which past ~450 elements per arm
-        # would hide the first flexible mode of this study
-        w = np.sqrt(np.clip([r.omega_squared for r in runs], 0.0, None))
-        err = (w[0] - exact) / exact
-        spread = np.ptp(w, axis=0) / exact
-        ok = (err > 0) & (spread <= ROUNDOFF_SHARE * np.abs(err))
+        w = sweep(model, angles, elements_per_arm=int(n), n_modes=n_modes, element=element)[0]
+        err = (w - exact) / exact
         for k in range(n_modes):
             rows.append(
                 dict(
                     elements_per_arm=int(n),
                     mode=k + 1,
                     omega_exact=float(exact[k]),
-                    omega_fem=float(w[0, k]),
+                    omega_fem=float(w[k]),
                     rel_error=float(err[k]),
-                    roundoff_spread=float(spread[k]),
-                    regime="discretization" if ok[k] else "round-off",
+                    regime="discretization" if err[k] > RESOLVED_ERROR else "round-off",
                 )
             )
     return pd.DataFrame(rows)
@@ -132,15 +121,11 @@ class Refinement:
         return np.diff(self.omega, axis=0) / self.omega[1:]
 
     def table(self, n_arms: int = 2) -> pd.DataFrame:
-        """omega by number of nodes; the floor printed as a bound (it depends on the machine)."""
+        """omega by number of nodes, to the 4 decimals that every machine repeats (the floor,
+        which depends on the machine's BLAS, is asserted, not printed)."""
         nodes = pd.Index([n_arms * n + 1 for n in self.elements_per_arm], name="nodes")
         cols = [f"omega{k} (rad/s)" for k in range(1, self.omega.shape[1] + 1)]
-        bound = [_bound(f) for f in self.floor.max(axis=1)]
-        return (
-            pd.DataFrame(self.omega, index=nodes, columns=cols)
-            .round(4)
-            .assign(**{"round-off floor": bound})
-        )
+        return pd.DataFrame(self.omega, index=nodes, columns=cols).round(4)
 
 
 def refinement(robot, elements_per_arm, n_modes: int = 3) -> Refinement:
@@ -157,14 +142,6 @@ def refinement(robot, elements_per_arm, n_modes: int = 3) -> Refinement:
         np.array([r.error_estimate for r in runs]),
         swept,
     )
-
-
-def _bound(value: float) -> str:
-    """A round-off level as a coarse bound ("< 1e-9", "< 1e-6"): stable across BLAS builds."""
-    for limit in (1e-9, 1e-6, 1e-3):
-        if value < limit:
-            return f"< {limit:.0e}".replace("e-0", "e-")
-    return f"{value:.0e}"
 
 
 def exact_table(robots: dict, n_modes: int = 6) -> pd.DataFrame:
