@@ -16,3 +16,19 @@ def rel(a, b):
     """Relative difference |a - b| / |b|, elementwise."""
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     return np.abs(a - b) / np.abs(b)
+
+
+#: Round-off of a well-conditioned relative comparison: a few eps of the values themselves.
+EPS_SLACK = 16 * np.finfo(float).eps
+
+
+def within_estimates(got, want, *estimates, k: float = 10.0):
+    """The suite's tolerance rule: ``|got - want| <= (k * sum(estimates) + EPS_SLACK) |want|``,
+    elementwise, where each estimate is a result's own relative error estimate (a
+    ``ModalResult.error_estimate``, a residual bound) and never a fixed constant.
+
+    Returns the worst ratio of the difference to its allowance (``<= 1`` passes), so a failing
+    assert shows by how much."""
+    got, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
+    allowance = k * sum(np.asarray(e, dtype=float) for e in estimates) + EPS_SLACK
+    return float(np.max(np.abs(got - want) / (allowance * np.abs(want))))

@@ -17,6 +17,7 @@ from flexarm.assembly import apply_boundary_conditions, global_matrices
 from flexarm.elements import ELEMENTS
 from flexarm.mesh import mesh_model
 from flexarm.references import opensees
+from shared import within_estimates
 
 pytestmark = pytest.mark.skipif(
     not opensees.available(),
@@ -49,17 +50,19 @@ def eigenvalue_bound(K, M, w2, q):
 @pytest.mark.parametrize("robot", ROBOTS)
 @pytest.mark.parametrize("nodes", [9, 21])
 def test_opensees_solves_flexarms_eigenproblem_to_round_off(nodes, robot, element):
-    mesh = mesh_model(fa.paper_manipulator(**ROBOTS[robot]), nodes=nodes)
+    model = fa.paper_manipulator(**ROBOTS[robot])
+    mesh = mesh_model(model, nodes=nodes)
     w2, modes = opensees.modal_opensees(mesh, 6, element)
     K, M = reduced(mesh, element)
     q = modes[mesh.free_dofs]
     r = np.linalg.norm(K @ q - (M @ q) * w2, axis=0)
     backward = r / ((la.norm(K, 1) + w2 * la.norm(M, 1)) * np.linalg.norm(q, axis=0))
     assert backward.max() < 1e-13
-    ours = la.eigh(K, M, eigvals_only=True, subset_by_index=[0, 5])
     bound = eigenvalue_bound(K, M, w2, q)
-    assert np.all(np.abs(w2 - ours) <= 4 * bound + 1e-12 * ours)
-    np.testing.assert_allclose(np.sqrt(w2), np.sqrt(ours), rtol=1e-9)
+    # flexarm's own solve, at its own error estimate plus OpenSees's residual bound (relative
+    # on omega: half the bound's on omega^2); a raw rtol would test the slower side's round-off
+    ours = fa.modal(model, nodes=nodes, n_modes=6, element=element)
+    assert within_estimates(np.sqrt(w2), ours.omega, ours.error_estimate, bound / (2 * w2)) <= 1
 
 
 def test_modal_method_opensees_gives_the_reference_frequencies():
@@ -74,9 +77,11 @@ def test_modal_method_opensees_gives_the_reference_frequencies():
 @pytest.mark.parametrize("solver", opensees.SOLVERS)
 def test_both_opensees_solvers_agree(solver):
     mesh = mesh_model(fa.paper_manipulator(), nodes=9)
-    w2, _ = opensees.modal_opensees(mesh, 5, solver=solver)
-    ours = fa.modal(fa.paper_manipulator(), nodes=9, n_modes=5, method="eigh").omega_squared
-    np.testing.assert_allclose(w2, ours, rtol=1e-9)
+    w2, modes = opensees.modal_opensees(mesh, 5, solver=solver)
+    ours = fa.modal(fa.paper_manipulator(), nodes=9, n_modes=5)
+    K, M = reduced(mesh, "euler-bernoulli")
+    bound = eigenvalue_bound(K, M, w2, modes[mesh.free_dofs]) / w2
+    assert within_estimates(w2, ours.omega_squared, 2 * ours.error_estimate, bound) <= 1
 
 
 @pytest.mark.parametrize(("base", "n_rigid"), [("pinned", 1), ("free", 3)])
@@ -87,9 +92,13 @@ def test_singular_stiffness_gives_round_off_rigid_body_eigenvalues(base, n_rigid
     sign), followed by the flexible modes of flexarm's shifted solve (Eq. 24)."""
     robot = fa.paper_manipulator(base=base, hub_inertia=0.02)
     ours = fa.modal(robot, nodes=9, n_modes=n_rigid + 4)
-    w2, _ = opensees.modal_opensees(ours.mesh, n_rigid + 4, solver=solver)
+    w2, modes = opensees.modal_opensees(ours.mesh, n_rigid + 4, solver=solver)
     assert np.all(np.abs(w2[:n_rigid]) < 1e-8 * w2[n_rigid])
-    np.testing.assert_allclose(w2[n_rigid:], ours.omega_squared[n_rigid:], rtol=1e-9)
+    K, M = reduced(ours.mesh, "euler-bernoulli")
+    q = modes[ours.mesh.free_dofs][:, n_rigid:]
+    bound = eigenvalue_bound(K, M, w2[n_rigid:], q) / w2[n_rigid:]
+    e = 2 * ours.error_estimate[n_rigid:]
+    assert within_estimates(w2[n_rigid:], ours.omega_squared[n_rigid:], e, bound) <= 1
 
 
 def test_lumped_mass_is_a_different_element_and_fails_the_round_off_check():

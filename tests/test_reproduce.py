@@ -158,3 +158,37 @@ def test_failed_claim_or_parameter_is_reported_in_one_error_line(tmp_path):
         "within +-3600 deg, got 'abc'"
     ]
     assert path.read_bytes() == before
+
+
+def test_consecutive_stream_outputs_are_merged():
+    """One cell's print can reach the notebook as two stream outputs, depending on Jupyter's
+    timing; the committed notebook must not depend on it."""
+    nbf = _nbformat()
+    out = nbf.v4.new_output
+    outputs = [
+        out("stream", name="stdout", text="a\n"),
+        out("stream", name="stdout", text="b\n"),
+        out("stream", name="stderr", text="w\n"),
+        out("stream", name="stdout", text="c\n"),
+    ]
+    merged = _reproduce().merge_streams(outputs)
+    assert [(o["name"], o["text"]) for o in merged] == [
+        ("stdout", "a\nb\n"),
+        ("stderr", "w\n"),
+        ("stdout", "c\n"),
+    ]
+
+
+def test_machine_dependent_cells_keep_their_committed_outputs(tmp_path):
+    """The main job does not rewrite timings, BLAS names or round-off measurements (cells
+    marked NBVAL_IGNORE_OUTPUT); everything else is regenerated."""
+    nbf = _nbformat()
+    machine = "# NBVAL_IGNORE_OUTPUT\nprint('kernel')"
+    committed = new_notebook(cells=[new_code_cell(machine), new_code_cell("print(1)")])
+    committed.cells[0].outputs = [nbf.v4.new_output("stream", name="stdout", text="SkylakeX\n")]
+    fresh = new_notebook(cells=[new_code_cell(machine), new_code_cell("print(1)")])
+    fresh.cells[0].outputs = [nbf.v4.new_output("stream", name="stdout", text="Haswell\n")]
+    fresh.cells[1].outputs = [nbf.v4.new_output("stream", name="stdout", text="1\n")]
+    _reproduce().keep_machine_outputs(fresh, committed)
+    assert fresh.cells[0].outputs[0]["text"] == "SkylakeX\n"
+    assert fresh.cells[1].outputs[0]["text"] == "1\n"

@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pytest
 import scipy.optimize as so
-from shared import ARM, RHO, E, I, S, rel
+from shared import ARM, EPS_SLACK, RHO, E, I, S, rel
 
 import flexarm as fa
 from flexarm.assembly import global_matrices
@@ -217,7 +217,11 @@ def test_exact_and_fem_agree_on_a_spring_base_with_payload():
     exact = omega(robot, 3, nodes=9, method="exact")
     fem = omega(robot, 3, nodes=81)
     assert rel(fem, exact).max() < 1e-6
-    assert (fem >= exact * (1 - 1e-12)).all()  # the FEM is an upper bound
+    # the FEM is an upper bound: asserted on 9 nodes, where the margin (>= 1.8e-7) is over
+    # 100x the solve's own round-off estimate; on 81 nodes the two are of one size
+    coarse = fa.modal(robot, nodes=9, n_modes=3)
+    margin = coarse.omega / exact - 1
+    assert np.all(margin > 100 * (coarse.error_estimate + EPS_SLACK))
 
 
 @pytest.mark.skipif(not opensees.available(), reason="no openseespy")
