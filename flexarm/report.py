@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import dataclasses
 import importlib.metadata
+import json
+import os
 import platform
 import re
 from collections.abc import Callable, Mapping, Sequence
@@ -18,24 +20,20 @@ import numpy as np
 import pandas as pd
 
 from . import _validate as check
-
-ROOT = Path(__file__).resolve().parent.parent
-DATA = ROOT / "data"
-RESULTS = DATA / "results"
-REFERENCE = DATA / "reference"
-FIGURES = ROOT / "figures"
-
-#: Significant digits of a float column of data/results, unless the table says otherwise: a
-#: well-conditioned frequency repeats to about 1e-10 on every BLAS kernel (measured under
-#: SkylakeX, Haswell, Sandybridge and Nehalem), so seven digits leave a margin of 1e3.
-CSV_DIGITS = 7
-#: Columns named like this hold percentages or differences of nearby numbers: they carry
-#: ``PERCENT_DECIMALS`` decimals of a percentage point, not significant digits (a difference
-#: of two results keeps the absolute, not the relative, accuracy of the results).
-PERCENT_COLUMN = re.compile(r"percent")
-PERCENT_DECIMALS = 3
-#: A value below this fraction of its column's largest magnitude is round-off: written as 0.
-ZERO_RTOL = 1e-12
+from .outputs import (  # noqa: F401  (the notebooks' names: fa.report.write_table, ...)
+    CSV_DIGITS,
+    DATA,
+    FIGURES,
+    OUTPUT,
+    REFERENCE,
+    RESULTS,
+    ROOT,
+    SAVED_RESULTS,
+    stable_digits,
+    stable_number,
+    write_markdown,
+    write_table,
+)
 
 
 def versions(packages=("flexarm", "numpy", "scipy", "matplotlib", "pandas")) -> str:
@@ -54,103 +52,6 @@ def versions(packages=("flexarm", "numpy", "scipy", "matplotlib", "pandas")) -> 
         for b in blas_threads()
     ]
     return ", ".join(parts)
-
-
-def stable_number(value: float, digits: int | None = None, decimals: int | None = None) -> str:
-    """``value`` as text with ``digits`` significant digits or ``decimals`` decimals (one of
-    the two), ``-0`` written as ``0``: the digits a result keeps on every machine.
-
-    >>> stable_number(39.2578221, digits=5), stable_number(-12.49233, decimals=2)
-    ('39.258', '-12.49')
-    >>> stable_number(-1e-19, decimals=3), stable_number(float("nan"), digits=3)
-    ('0', '')
-    """
-    if value != value:
-        return ""
-    if decimals is not None:
-        text = f"{float(value):.{decimals}f}"
-        text = text.rstrip("0").rstrip(".") if "." in text else text
-        return "0" if float(text) == 0 else text
-    text = f"{float(value):.{digits or CSV_DIGITS}g}"
-    return "0" if float(text) == 0 else text
-
-
-def stable_digits(
-    df: pd.DataFrame,
-    digits: int | Mapping[str, int] = CSV_DIGITS,
-    decimals: Mapping[str, int] | None = None,
-    zero_below: Mapping[str, float] | None = None,
-) -> pd.DataFrame:
-    """``df`` with its float columns as text at the precision each one supports.
-
-    ``digits``: significant digits, for all float columns or per column (default
-    :data:`CSV_DIGITS`); ``decimals``: fixed decimals per column (columns matching
-    :data:`PERCENT_COLUMN` get :data:`PERCENT_DECIMALS` unless named here or in ``digits``);
-    ``zero_below``: per column, the magnitude under which a value is round-off and written as
-    0 (default :data:`ZERO_RTOL` times the column's largest magnitude).
-
-    >>> df = pd.DataFrame({"x_m": [0.0123456789, 3e-17], "gap_percent": [-12.492331, 1e-6]})
-    >>> stable_digits(df, digits=5).to_dict("list")
-    {'x_m': ['0.012346', '0'], 'gap_percent': ['-12.492', '0']}
-    """
-    decimals, zero_below = dict(decimals or {}), dict(zero_below or {})
-    per_column = digits if isinstance(digits, Mapping) else {}
-    out = df.copy()
-    for column in df.columns:
-        values = df[column]
-        if not pd.api.types.is_float_dtype(values):
-            continue
-        name = str(column)
-        places = decimals.get(name)
-        if places is None and name not in per_column and PERCENT_COLUMN.search(name):
-            places = PERCENT_DECIMALS
-        sig = per_column.get(name, CSV_DIGITS) if per_column else int(digits)  # type: ignore[arg-type]
-        scale = float(np.nanmax(np.abs(values))) if values.notna().any() else 0.0
-        floor = zero_below.get(name, ZERO_RTOL * scale)
-        shown = values.where(~(values.abs() < floor), 0.0)
-        out[column] = [stable_number(v, digits=sig, decimals=places) for v in shown]
-    return out
-
-
-def write_table(
-    df: pd.DataFrame,
-    name: str,
-    index: bool = True,
-    digits: int | Mapping[str, int] = CSV_DIGITS,
-    decimals: Mapping[str, int] | None = None,
-    zero_below: Mapping[str, float] | None = None,
-) -> Path:
-    """Write ``df`` to ``data/results/<name>.csv`` at the precision of :func:`stable_digits`
-    (same options), so that every BLAS kernel writes the same bytes."""
-    path = RESULTS / f"{name}.csv"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    table = stable_digits(df, digits, decimals, zero_below)
-    table.to_csv(path, index=index, lineterminator="\n")
-    return path
-
-
-def write_markdown(df: pd.DataFrame, name: str, floatfmt: str = ".2f") -> Path:
-    """Write ``df`` as a Markdown table to ``data/results/<name>.md`` (for the README)."""
-    path = RESULTS / f"{name}.md"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(_markdown(df, floatfmt) + "\n")
-    return path
-
-
-def _markdown(df: pd.DataFrame, floatfmt: str) -> str:
-    """A pipe table without the optional ``tabulate`` dependency."""
-    df = df.reset_index()
-    cells = [[_fmt(v, floatfmt) for v in row] for row in df.itertuples(index=False)]
-    header = [str(c) for c in df.columns]
-    lines = ["| " + " | ".join(header) + " |", "|" + "|".join(" ---: " for _ in header) + "|"]
-    lines += ["| " + " | ".join(row) + " |" for row in cells]
-    return "\n".join(lines)
-
-
-def _fmt(value, floatfmt):
-    if isinstance(value, float):
-        return "" if value != value else format(value, floatfmt)
-    return str(value)
 
 
 DOF_LABELS = ("u1", "v1", "θ1", "u2", "v2", "θ2")
@@ -183,11 +84,19 @@ class ClaimError(AssertionError):
     """A sentence of a notebook or the README that its own output contradicts."""
 
 
-def claim(condition, statement: str) -> None:
+def changed_parameters() -> dict[str, str]:
+    """The parameters this run changes from the notebook's defaults (name: value as text), as
+    tools/reproduce.py passes them in ``FLEXARM_CHANGED``; empty for the paper's run."""
+    return dict(json.loads(os.environ.get("FLEXARM_CHANGED") or "{}"))
+
+
+def claim(condition, statement: str, about: str | None = None) -> None:
     """Assert a notebook's prose: raise :class:`ClaimError` quoting ``statement`` when false.
 
     ``statement`` is the sentence as the reader sees it (with the numbers that decide it), so a
-    failed ``make reproduce`` says which claim broke.
+    failed ``make reproduce`` says which claim broke. ``about="paper"`` marks a sentence about
+    the paper's configuration (Table I, Table II): a run with other parameters prints that it
+    skipped it instead of checking it.
 
     >>> claim(1 < 2, "one is below two")
     >>> claim(2 < 1, "two is below one (2 vs 1)")
@@ -195,6 +104,12 @@ def claim(condition, statement: str) -> None:
     ...
     flexarm.report.ClaimError: claim does not hold: two is below one (2 vs 1)
     """
+    check.choice("about", about, (None, "paper"))
+    changed = changed_parameters()
+    if about == "paper" and changed:
+        shown = ", ".join(f"{k}={v}" for k, v in changed.items())
+        print(f"skipped, a claim about the paper's configuration (this run: {shown}): {statement}")
+        return
     if not bool(condition):
         raise ClaimError(f"claim does not hold: {statement}")
 

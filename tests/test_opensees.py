@@ -11,13 +11,13 @@ residual. Lumped mass, a different element, must NOT pass the same checks.
 import numpy as np
 import pytest
 import scipy.linalg as la
+from shared import within_estimates
 
 import flexarm as fa
 from flexarm.assembly import apply_boundary_conditions, global_matrices
 from flexarm.elements import ELEMENTS
 from flexarm.mesh import mesh_model
 from flexarm.references import opensees
-from shared import within_estimates
 
 pytestmark = pytest.mark.skipif(
     not opensees.available(),

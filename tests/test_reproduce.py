@@ -124,22 +124,40 @@ def test_unknown_parameter_is_one_line_exit_2(tmp_path):
     assert path.read_bytes() == before
 
 
-def test_failed_run_leaves_the_notebook_untouched_and_no_temporary(tmp_path):
+def test_failed_run_leaves_the_notebook_untouched_and_no_temporary(tmp_path, monkeypatch):
+    monkeypatch.setattr(_reproduce(), "RUNS", tmp_path / "runs")
     path = tiny_notebook(tmp_path / "01_tiny.ipynb")
     before = path.read_bytes()
     with pytest.raises(Exception, match="theta2 must be a finite angle"):
         _reproduce().run(path, {"theta2": "abc"})
     assert path.read_bytes() == before
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["01_tiny.ipynb"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["01_tiny.ipynb", "runs"]
+    assert list((tmp_path / "runs").iterdir()) == []
 
 
-def test_successful_run_replaces_the_notebook_with_its_outputs(tmp_path):
+def test_a_run_with_parameters_goes_to_a_run_folder(tmp_path, monkeypatch):
+    """-p never touches the committed notebook: its executed copy goes to runs/<name>-..."""
+    monkeypatch.setattr(_reproduce(), "RUNS", tmp_path / "runs")
     path = tiny_notebook(tmp_path / "01_tiny.ipynb")
-    _reproduce().run(path, {"x": 2.5})
-    nb = _nbformat().read(path, as_version=4)
+    before = path.read_bytes()
+    folder = _reproduce().run(path, {"x": 2.5})
+    assert path.read_bytes() == before
+    assert folder == tmp_path / "runs" / "01_tiny-x-2.5"
+    nb = _nbformat().read(folder / "notebooks" / "01_tiny.ipynb", as_version=4)
     text = "".join(o.get("text", "") for c in nb.cells for o in c.get("outputs", []))
     assert "2.5" in text and "papermill" not in nb.metadata
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["01_tiny.ipynb"]
+    assert sorted(p.name for p in (tmp_path / "runs").iterdir()) == ["01_tiny-x-2.5"]
+
+
+def test_a_run_without_parameters_replaces_the_notebook_with_its_outputs(tmp_path, monkeypatch):
+    monkeypatch.setattr(_reproduce(), "RUNS", tmp_path / "runs")
+    path = tiny_notebook(tmp_path / "01_tiny.ipynb")
+    assert _reproduce().run(path, {}) is None
+    nb = _nbformat().read(path, as_version=4)
+    text = "".join(o.get("text", "") for c in nb.cells for o in c.get("outputs", []))
+    assert "1.0" in text and "papermill" not in nb.metadata
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["01_tiny.ipynb", "runs"]
+    assert list((tmp_path / "runs").iterdir()) == []  # the staging folder is gone
 
 
 def test_failed_claim_or_parameter_is_reported_in_one_error_line(tmp_path):

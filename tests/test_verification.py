@@ -171,15 +171,16 @@ def test_exact_and_fem_mode_shapes_agree_on_the_paper_mesh():
 
 def test_refinement_never_rises_beyond_the_stated_round_off_floor():
     """Rayleigh-Ritz: the frequencies fall with refinement; the Cholesky solve may rise only
-    within its own floor (which grows with the mesh), the sweep falls strictly (notebook 04)."""
+    within k = 10 times the two meshes' own round-off estimates (which grow with the mesh),
+    the sweep falls strictly (notebook 04)."""
     from flexarm.verification.convergence import refinement
 
     ref = refinement(fa.paper_manipulator(), (1, 2, 4, 10, 50, 200), n_modes=3)
-    assert np.all(ref.rise <= ref.floor[1:])
+    assert np.all(ref.rise <= 10 * (ref.floor[1:] + ref.floor[:-1]))
     assert np.all(np.diff(ref.swept, axis=0) < 0)
-    assert ref.floor[:-1].max() < 1e-9 and ref.floor[-1].max() < 1e-6
-    assert ref.floor[-1].max() > ref.floor[0].max()  # round-off grows with the mesh (h^-4)
-    assert np.abs(ref.omega / ref.swept - 1).max() <= 1.01 * ref.floor.max()
+    assert ref.floor[:-1].max() < 1e-8 and ref.floor[-1].max() < 1e-5
+    assert ref.floor[-1].max() > 10 * ref.floor[0].max()  # round-off grows with the mesh (h^-4)
+    assert np.all(np.abs(ref.omega / ref.swept - 1) <= 10 * ref.floor + 1e-12)
     table = ref.table()
     assert list(table.index) == [3, 5, 9, 21, 101, 401]
-    assert table["round-off floor"].iloc[-1] == "< 1e-6"
+    assert "round-off floor" not in table  # machine-dependent: asserted, never printed

@@ -1,23 +1,38 @@
-"""The main job: re-execute every notebook in order with papermill, outputs kept in place.
+"""The main job: re-execute every notebook in order with papermill; or re-run one notebook
+with other parameters into a run folder.
 
     python tools/reproduce.py                 # all notebooks/NN_*.ipynb (and NNa_*.ipynb), sorted
     python tools/reproduce.py notebooks/04_table2_eigenfrequencies.ipynb -p theta2 0
 
 ``-p NAME VALUE`` must name a variable that the notebook's ``parameters`` cell assigns (else
-one error line, exit 2); VALUE is read as a Python literal (``9``, ``-15.0``, ``"(9, 21)"``)
-or else kept as a string. Each notebook is executed into a temporary file next to it, which
-replaces it only when the run succeeds: a failed run (a false claim, a bad parameter) leaves
-the committed notebook untouched. Papermill's timing metadata is removed, so that re-running
-on the same machine changes no committed byte. Figures go to figures/ and tables to
-data/results/ (the notebooks write them).
+one error line, exit 2); VALUE is read as a Python literal (``9``, ``-15.0``, ``"'pinned'"``)
+or else kept as a string.
+
+Every notebook runs in a staging folder (the notebook's figures and tables are written there:
+``FLEXARM_OUTPUT``, read by :mod:`flexarm.report`), so a failed run (a false claim, a bad
+parameter, an interrupt) writes nothing anywhere.
+
+* Without ``-p`` (the paper's parameters) a successful run replaces the committed notebook
+  and its figures/ and data/results/ files, and the README's generated blocks are synced.
+  Papermill's timing metadata is removed and the machine-dependent cells (timings, BLAS
+  kernel, round-off measurements: ``# NBVAL_IGNORE_OUTPUT``) keep their committed outputs,
+  so that re-running changes no committed byte on any machine (``--machine-outputs``, used
+  by ``make bench``, regenerates those too).
+* With ``-p`` nothing committed is touched: the executed notebook, its figures and tables go
+  to ``runs/<notebook>-<name>-<value>.../`` (ignored by git), and the path is printed. Claims
+  about the paper's configuration are skipped there, each with a line saying so
+  (:func:`flexarm.report.claim`, ``FLEXARM_CHANGED``).
 """
 
 from __future__ import annotations
 
 import argparse
 import ast
+import json
 import os
 import re
+import shutil
+import signal
 import sys
 import tempfile
 from pathlib import Path
@@ -29,8 +44,11 @@ from flexarm.report import sync_readme
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
+RUNS = ROOT / "runs"
 #: The notebooks of the main job: two digits, an optional letter of a split notebook, "_".
 NOTEBOOK_NAME = re.compile(r"\d\d[a-z]?_.+\.ipynb")
+#: What a notebook writes, relative to its output root (the repository, or a run folder).
+OUTPUT_FOLDERS = ("figures", "data/results")
 
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 
@@ -39,21 +57,46 @@ class ParameterError(ValueError):
     """A ``-p NAME`` that the notebook's parameters cell does not define."""
 
 
+class Interrupted(Exception):
+    """SIGINT or SIGTERM during a run (nbclient's own handler must not let it 'finish')."""
+
+
 def notebooks(folder: Path = NOTEBOOKS) -> list[Path]:
     """The notebooks of ``folder`` in run order (``08a_`` after ``08_``, before ``09_``)."""
     return sorted(p for p in folder.iterdir() if NOTEBOOK_NAME.fullmatch(p.name))
 
 
-def parameter_names(path: Path) -> list[str]:
-    """The names assigned in the notebook's cell tagged ``parameters`` (tuple unpacking too)."""
+def parameter_defaults(path: Path) -> dict:
+    """The names assigned in the notebook's cell tagged ``parameters`` with their default
+    values (literals; ``None`` for one that is not a literal)."""
     nb = nbformat.read(path, as_version=4)
     cells = [c for c in nb.cells if "parameters" in c.metadata.get("tags", [])]
-    names: list[str] = []
+    defaults: dict = {}
     for cell in cells:
         for node in ast.walk(ast.parse(cell.source)):
-            if isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
-                names.append(node.id)
-    return list(dict.fromkeys(names))
+            if isinstance(node, ast.Assign):
+                for target in node.targets:
+                    for name in ast.walk(target):
+                        if isinstance(name, ast.Name):
+                            defaults[name.id] = _literal(node.value, target, name.id)
+    return defaults
+
+
+def parameter_names(path: Path) -> list[str]:
+    """The names assigned in the notebook's cell tagged ``parameters``."""
+    return list(parameter_defaults(path))
+
+
+def _literal(value: ast.expr, target: ast.expr, name: str):
+    """The default of ``name`` in ``target = value`` (tuple unpacking too), or None."""
+    try:
+        literal = ast.literal_eval(value)
+    except ValueError:
+        return None
+    if isinstance(target, ast.Tuple):
+        names = [n.id if isinstance(n, ast.Name) else None for n in target.elts]
+        return literal[names.index(name)]
+    return literal
 
 
 def check_names(path: Path, parameters: dict) -> None:
@@ -65,6 +108,19 @@ def check_names(path: Path, parameters: dict) -> None:
         raise ParameterError(
             f"{path.name} has no parameter {', '.join(unknown)}; its parameters: {allowed}"
         )
+
+
+def changed_parameters(path: Path, parameters: dict) -> dict:
+    """The parameters whose value differs from the notebook's default."""
+    defaults = parameter_defaults(path)
+    return {k: v for k, v in parameters.items() if k not in defaults or defaults[k] != v}
+
+
+def run_folder(path: Path, parameters: dict) -> Path:
+    """``runs/<notebook>-<name>-<value>...``: one folder per notebook and parameter set."""
+    parts = [path.stem] + [f"{k}-{v}" for k, v in sorted(parameters.items())]
+    slug = re.sub(r"[^A-Za-z0-9_.+-]+", "_", "-".join(parts)).strip("_")
+    return RUNS / slug[:150]
 
 
 def clean(path: Path, committed: Path | None = None) -> None:
@@ -122,27 +178,81 @@ def keep_machine_outputs(nb, committed) -> None:
             cell.execution_count = old[cell.source].execution_count
 
 
-def run(path: Path, parameters: dict, machine_outputs: bool = False) -> None:
-    """Execute ``path`` into a temporary file beside it; replace ``path`` only on success.
-    ``machine_outputs``: regenerate the machine-dependent cells' outputs too."""
-    print(f"running {_shown(path)}", flush=True)
+def run(path: Path, parameters: dict, machine_outputs: bool = False) -> Path | None:
+    """Execute ``path`` with ``parameters`` in a staging folder and publish its outputs only
+    on success: in place (no parameters) or in a run folder (returned). ``machine_outputs``:
+    regenerate the machine-dependent cells' outputs too."""
     check_names(path, parameters)
-    handle, name = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".ipynb", dir=path.parent)
-    os.close(handle)
-    temporary = Path(name)
+    changed = changed_parameters(path, parameters)
+    RUNS.mkdir(exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=".stage-", dir=RUNS) as name:
+        stage = Path(name)
+        executed = stage / "notebooks" / path.name
+        executed.parent.mkdir()
+        _execute(path, executed, parameters, stage, changed)
+        if parameters:
+            clean(executed)
+            return _publish_run(stage, run_folder(path, parameters))
+        clean(executed, None if machine_outputs else path)
+        _publish_in_place(stage, executed, path)
+    return None
+
+
+def _execute(path: Path, executed: Path, parameters: dict, stage: Path, changed: dict) -> None:
+    """papermill with the notebook's outputs sent to ``stage``; SIGINT/SIGTERM end it."""
+    env = {
+        "FLEXARM_OUTPUT": str(stage),
+        "FLEXARM_CHANGED": json.dumps({k: repr(v) for k, v in changed.items()}),
+    }
+    saved = {k: os.environ.get(k) for k in env}
+    os.environ.update(env)
+    handlers = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         papermill.execute_notebook(
             str(path),
-            str(temporary),
+            str(executed),
             parameters=parameters,
             cwd=str(path.parent),
             kernel_name="python3",
             progress_bar=False,
         )
-        clean(temporary, None if machine_outputs else path)
-        os.replace(temporary, path)
     finally:
-        temporary.unlink(missing_ok=True)
+        for s, h in handlers.items():
+            signal.signal(s, h)
+        for k, v in saved.items():
+            os.environ.pop(k) if v is None else os.environ.__setitem__(k, v)
+    if _INTERRUPTED:
+        raise Interrupted()
+
+
+def _publish_in_place(stage: Path, executed: Path, path: Path) -> None:
+    for folder in OUTPUT_FOLDERS:
+        source = stage / folder
+        if source.is_dir():
+            for file in sorted(source.rglob("*")):
+                if file.is_file():
+                    target = ROOT / folder / file.relative_to(source)
+                    target.parent.mkdir(parents=True, exist_ok=True)
+                    os.replace(file, target)
+    os.replace(executed, path)
+
+
+def _publish_run(stage: Path, folder: Path) -> Path:
+    if folder.exists():
+        shutil.rmtree(folder)
+    folder.mkdir(parents=True)
+    for item in sorted(stage.iterdir()):
+        os.replace(item, folder / item.name)
+    return folder
+
+
+_INTERRUPTED: list[int] = []
+
+
+def _on_signal(signum, frame):
+    """Remember the interrupt and stop the run (also when nbclient catches it)."""
+    _INTERRUPTED.append(signum)
+    raise KeyboardInterrupt
 
 
 def main(argv=None) -> int:
@@ -154,7 +264,7 @@ def main(argv=None) -> int:
         action="append",
         default=[],
         metavar=("NAME", "VALUE"),
-        help="a parameter for papermill (with one notebook)",
+        help="a parameter for papermill (with one notebook); outputs go to runs/",
     )
     parser.add_argument(
         "--machine-outputs",
@@ -164,29 +274,51 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"  # figures inline
     os.environ["OPENBLAS_NUM_THREADS"] = "1"  # as in `make test`: displayed round-off matches
-    paths = [p.resolve() for p in args.notebooks] or notebooks()
     parameters = {name: _value(v) for name, v in args.p}
-    if parameters and len(paths) != 1:
-        parser.error("-p needs exactly one notebook")
     try:
+        paths = [_notebook(p) for p in args.notebooks] or notebooks()
+        if parameters and len(paths) != 1:
+            parser.error("-p needs exactly one notebook")
         for path in paths:
             check_names(path, parameters)
-    except (ParameterError, OSError) as error:
+    except (ParameterError, OSError, ValueError) as error:
         print(f"reproduce.py: error: {error}", file=sys.stderr)
         return 2
+    signal.signal(signal.SIGINT, _on_signal)
+    signal.signal(signal.SIGTERM, _on_signal)
     for path in paths:
+        print(f"running {_shown(path)}", flush=True)
         try:
-            run(path, parameters, args.machine_outputs)
+            folder = run(path, parameters, args.machine_outputs)
         except papermill.PapermillExecutionError as error:  # a false claim, a bad parameter
+            if _INTERRUPTED:
+                print(
+                    f"reproduce.py: interrupted in {path.name}: nothing written", file=sys.stderr
+                )
+                return 130
             print(
                 f"reproduce.py: error: {path.name}: {error.ename}: {error.evalue}", file=sys.stderr
             )
-            print(f"  ({path.name} left as it was)", file=sys.stderr)
+            print("  (nothing written: the committed files are as they were)", file=sys.stderr)
             return 1
-    changed = sync_readme()
-    if changed:
-        print("README blocks regenerated: " + ", ".join(changed), flush=True)
+        except (KeyboardInterrupt, Interrupted):
+            print(f"reproduce.py: interrupted in {path.name}: nothing written", file=sys.stderr)
+            return 130
+        if folder is not None:
+            print(f"outputs of this run (notebook, figures, tables): {_shown(folder)}")
+    if not parameters:
+        changed = sync_readme()
+        if changed:
+            print("README blocks regenerated: " + ", ".join(changed), flush=True)
     return 0
+
+
+def _notebook(path: Path) -> Path:
+    """``path`` resolved, if it is a notebook (``.ipynb`` file)."""
+    path = path.resolve()
+    if path.suffix != ".ipynb" or not path.is_file():
+        raise ValueError(f"not a notebook (an existing .ipynb file): {path}")
+    return path
 
 
 def _value(text: str):

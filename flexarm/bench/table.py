@@ -71,7 +71,8 @@ def machine_line(m: dict) -> str:
     blas = m.get("blas")
     if isinstance(blas, list):
         libs = "; ".join(
-            f"{b['internal_api']} {b['version']}{_kernel(b)} ({b['num_threads']} threads by default, "
+            f"{b['internal_api']} {b['version']}{_kernel(b)} "
+            f"({b['num_threads']} threads by default, "
             f"{b.get('threads_in_flexarm', '?')} in flexarm)"
             for b in blas
         )

@@ -172,7 +172,8 @@ def solve_model(robot, nodes, n_modes=3, element="euler-bernoulli") -> Spectrum:
     n_rigid = rigid_body_count(mesh)
     if robot.base == "spring":
         K, M = global_matrices(mesh, element)
-        return frequencies(*apply_boundary_conditions(K, M, mesh), n_modes, n_rigid)
+        K, M = apply_boundary_conditions(K, M, mesh)
+        return frequencies(K, M, n_modes, n_rigid)
     omega = sweep(robot, [robot.joint_angles_deg], nodes=nodes, n_modes=n_modes, element=element)
     return Spectrum(omega[0], 0, n_zero=min(n_rigid, n_modes))
 
