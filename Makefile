@@ -9,7 +9,7 @@ export OPENBLAS_NUM_THREADS := 1
 # Notebooks show their figures inline, as when they were executed (whatever MPLBACKEND says)
 INLINE := module://matplotlib_inline.backend_inline
 
-.PHONY: reproduce test explore venv lint format notebooks clean
+.PHONY: reproduce test explore bench venv lint format notebooks clean
 
 venv: $(VENV)/.installed
 
@@ -24,6 +24,13 @@ $(VENV)/.installed: environment.txt pyproject.toml
 ## Main job: re-execute every notebook in order; regenerate figures/ and data/results/.
 reproduce: venv
 	$(PY) tools/reproduce.py
+
+## Speed, machine-dependent by nature: a new saved bench run (data/results/bench.json, in the
+## environment users have: no BLAS variable set) and notebook 11 with its timing cells
+## regenerated. `make reproduce` keeps those cells as committed.
+bench: venv
+	env -u OPENBLAS_NUM_THREADS $(PY) -m flexarm bench --json --output data/results/bench.json >/dev/null
+	$(PY) tools/reproduce.py --machine-outputs notebooks/11_performance.ipynb
 
 ## All tests: lint (ruff, import layers, mypy), unit/property tests with doctests, then the
 ## notebooks under nbval.

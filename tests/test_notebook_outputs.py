@@ -12,7 +12,7 @@ ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]*_*.ipynb"))
 #: What varies with the machine or the run (the sanitizers of nbval_sanitize.cfg aside).
 MACHINE_DEPENDENT = re.compile(
-    "|".join([re.escape(str(ROOT)), r"PosixPath\(", r"/home/", r"/root/", r"/tmp/"])
+    "|".join([re.escape(str(ROOT)), r"PosixPath\(", r"/home/", r"/root/", r"/tmp/", r"\.stage-"])
 )
 
 

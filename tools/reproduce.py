@@ -44,7 +44,8 @@ from flexarm.report import sync_readme
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
-RUNS = ROOT / "runs"
+#: Run folders of ``-p`` runs (``FLEXARM_RUNS`` overrides it, for the tests).
+RUNS = Path(os.environ.get("FLEXARM_RUNS") or ROOT / "runs")
 #: The notebooks of the main job: two digits, an optional letter of a split notebook, "_".
 NOTEBOOK_NAME = re.compile(r"\d\d[a-z]?_.+\.ipynb")
 #: What a notebook writes, relative to its output root (the repository, or a run folder).
