@@ -178,10 +178,15 @@ def _precision_message(mesh: Mesh) -> str:
     )
 
 
-def _reference(solver: Callable) -> Callable[[Mesh, int, str, float | None], RawEigen]:
+def _reference(
+    solver: Callable, mesh_vectors: bool = True
+) -> Callable[[Mesh, int, str, float | None], RawEigen]:
+    """A reference solver as a method; ``mesh_vectors`` False: its modes sample a continuous
+    solution at the nodes (:attr:`~flexarm.results.RawEigen.mesh_vectors`)."""
+
     def solve(mesh: Mesh, n_modes: int, element: str, shift: float | None) -> RawEigen:
         w2, modes = solver(mesh, n_modes, element)
-        return RawEigen(np.asarray(w2, dtype=float), modes)
+        return RawEigen(np.asarray(w2, dtype=float), modes, mesh_vectors=mesh_vectors)
 
     return solve
 
@@ -228,7 +233,7 @@ METHOD_REGISTRY: dict[str, Method] = {
     "eigh": Method(_fem("eigh"), RAYLEIGH, "LAPACK's dense generalized eigensolver", dense_bytes),
     "sparse": Method(_fem("sparse"), RAYLEIGH, "shift-invert Lanczos (ARPACK)"),
     "exact": Method(
-        _reference(exact.modal_exact),
+        _reference(exact.modal_exact, mesh_vectors=False),
         AccuracyCheck("the Wittrick-Williams count and the FEM upper bound", _exact_check, 0.0),
         "dynamic stiffness and the Wittrick-Williams count",
     ),

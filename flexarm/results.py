@@ -198,6 +198,10 @@ class RawEigen:
     #: A :class:`~flexarm.dense.DenseSystem` (the lean path): reduced dense K, M, and the
     #: sparse ones on demand; used when K is None.
     dense: Any = None
+    #: True if the vectors are eigenvectors of the mesh's own K and M; False if they sample a
+    #: continuous solution at the nodes (method 'exact'), whose elastic modes are orthogonal
+    #: to the rigid motions in the exact mass, not in the mesh's (an interpolation error).
+    mesh_vectors: bool = True
 
 
 @dataclass(frozen=True)
@@ -237,7 +241,7 @@ def finalize(
     else:
         matrices = global_matrices(mesh, element)
         M = matrices[1]
-    n_rigid = verify_rigid_modes(w2, modes, mesh, M, method)
+    n_rigid = verify_rigid_modes(w2, modes, mesh, M, method, raw.mesh_vectors)
     result = ModalResult(
         w2[:n_modes],
         None if modes is None else modes[:, :n_modes],
@@ -255,15 +259,25 @@ def finalize(
     return result
 
 
-def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, method: str):
+def verify_rigid_modes(
+    w2: np.ndarray,
+    modes: np.ndarray | None,
+    mesh: Mesh,
+    M,
+    method: str,
+    mesh_vectors: bool = True,
+):
     """Check sorted eigenpairs against the rigid-body count of the supports; return the count.
 
     The first ``n_rigid`` eigenvalues must be zero on the problem's scale (below
     :data:`ZERO_RTOL` times the first elastic one, or times the mesh's largest diagonal
     ``K_ii / M_ii`` if all are rigid); the next one must be positive and, for a method
     without vectors, above :data:`SPURIOUS_RTOL` times the largest returned. Where vectors
-    exist, the rigid ones must be rigid motions and the elastic ones free of them
-    (:data:`RIGID_SHARE`).
+    exist, the rigid ones must be rigid motions and, if they are eigenvectors of the mesh's
+    K and M (``mesh_vectors``), the elastic ones free of them (:data:`RIGID_SHARE`). Sampled
+    exact modes are M-orthogonal to the rigid motions only to the mesh's interpolation error
+    (1e-5 of an elastic mode's energy on one element per arm): their count is the method's
+    own check (Wittrick-Williams), which no mesh size changes.
     """
     n_rigid = topology(mesh).n_rigid
     n = len(w2)
@@ -279,7 +293,8 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
     share = _rigid_share(modes, mesh, M) if modes is not None else None
     if share is not None:
         bad += [k for k in range(min(n_rigid, n)) if share[k] < RIGID_SHARE and k not in bad]
-        extra = extra or bool(n > n_rigid and share[n_rigid] > 1.0 - RIGID_SHARE)
+        leaks = mesh_vectors and n > n_rigid and share[n_rigid] > 1.0 - RIGID_SHARE
+        extra = extra or bool(leaks)
     if bad or extra:
         found = int(zero[: n_rigid + 1].sum())
         negative = bool(n > n_rigid and w2[n_rigid] < 0 and not zero[n_rigid])

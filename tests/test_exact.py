@@ -321,6 +321,38 @@ def test_modal_method_exact_ignores_the_mesh_size():
     np.testing.assert_array_equal(w_coarse.omega, w_fine.omega)  # members from frame nodes
 
 
+@pytest.mark.parametrize("nodes", [3, 5, 9])
+def test_exact_method_on_a_coarse_mesh_gives_the_free_free_closed_form(nodes):
+    """Issue 27: ``modal --base free --method exact --nodes 3`` was refused (the sampled modes'
+    rigid share in the coarse mesh's M was taken for a missing rigid mode). The straight free
+    robot is a 2 m free-free beam: bending ``cos cosh = 1`` and axial ``n pi c / (2 L)``."""
+    result = fa.modal(straight(2, base="free"), nodes=nodes, n_modes=7, method="exact")
+    bending = omega_of(clamped_clamped_roots(4), 2.0)  # free-free = clamped-clamped roots
+    axial = np.arange(1, 3) * np.pi * C_BAR / 2.0
+    expected = np.sort(np.concatenate([bending, axial]))[:4]
+    assert result.n_rigid == 3 and (result.omega[:3] == 0.0).all()
+    # the root finder's own tolerance (ww.RTOL), a few times over
+    assert rel(result.omega[3:], expected).max() < 100 * ww.RTOL
+
+
+@pytest.mark.parametrize("base", ["pinned", "free"])
+def test_exact_method_is_mesh_independent_at_3_5_and_9_nodes(base):
+    """The values the issue quotes (free base: omega_4 = 244.87 rad/s), at every mesh, and
+    bracketed by the FEM from above (converging as h^4, or h^2 where axial: 40 elements are
+    closer than the step from 20 to 40)."""
+    robot = fa.paper_manipulator(base=base)
+    omega = [fa.modal(robot, nodes=n, n_modes=6, method="exact").omega for n in (3, 5, 9)]
+    np.testing.assert_array_equal(omega[0], omega[1])
+    np.testing.assert_array_equal(omega[0], omega[2])
+    n_rigid = {"pinned": 1, "free": 3}[base]
+    fem20, fem40 = (fa.modal(robot, elements_per_arm=n, n_modes=6).omega for n in (20, 40))
+    elastic = slice(n_rigid, None)
+    assert (omega[0][elastic] < fem40[elastic]).all()
+    assert ((fem40 - omega[0])[elastic] < (fem20 - fem40)[elastic]).all()
+    if base == "free":
+        assert round(float(omega[0][3]), 2) == 244.87
+
+
 def test_modal_method_exact_timoshenko():
     w = fa.modal(fa.paper_manipulator(), n_modes=4, method="exact", element="timoshenko")
     ref = ww.exact_frequencies(fa.paper_manipulator(), 4, element="timoshenko")
