@@ -10,7 +10,7 @@ from __future__ import annotations
 import warnings
 from collections import OrderedDict
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -20,6 +20,7 @@ from ._memory import MEMORY_FRACTION, available_bytes, human
 from ._threads import SINGLE_THREAD_DOF, single_blas_thread
 from .assembly import apply_boundary_conditions, global_matrices
 from .dense import DENSE_DOF, clear_topologies, dense_system, topology
+from .diagnosis import soft_spring_advice
 from .elements import ELEMENTS
 from .mesh import Mesh, element_count, free_motion_summary, mesh_model
 from .model import Manipulator
@@ -34,7 +35,9 @@ from .results import (
     SolverCheckError,
     energy_omega_squared,
     finalize,
+    prestressed_mesh_advice,
 )
+from .validity import warn_if_outside
 
 #: CalculiX's 3-D shear-flexible model may differ from flexarm's Timoshenko FEM by this much
 #: (relative) before modal() warns: it is another discretization, not round-off.
@@ -168,7 +171,12 @@ def _m_orthonormal(R: np.ndarray, M) -> np.ndarray:
 
 
 def _precision_message(mesh: Mesh) -> str:
-    """Why K of a fully supported model can still be singular in floating point."""
+    """Why K of a fully supported model can still be singular in floating point: a near-zero
+    grounded spring (:func:`~flexarm.diagnosis.soft_spring_advice`), or the elements' spread
+    of axial to bending stiffness."""
+    cause = soft_spring_advice(mesh)
+    if cause:
+        return f"K is singular to working precision: {cause}"
     spread = float(np.max(mesh.area * mesh.length**2 / mesh.inertia))
     return (
         "K is singular to working precision although the supports hold every rigid motion: "
@@ -218,6 +226,22 @@ def _exact_check(result: ModalResult) -> np.ndarray:
     return np.maximum(miscount, np.clip(excess, 0.0, None) * (excess > EXACT_BOUND_RTOL))
 
 
+def _exact_advice(result: ModalResult) -> str:
+    """The remedy where an exact root fails its count or the FEM bound (mesh-independent)."""
+    return (
+        "the Wittrick-Williams count or the FEM's upper bound disagrees with this root (no "
+        "mesh size changes it): compare with method 'cholesky' on a fine mesh"
+    )
+
+
+def _calculix_advice(result: ModalResult) -> str:
+    """The remedy where CalculiX and the Timoshenko FEM differ: two discretizations."""
+    return (
+        "CalculiX's 3-D beam model and the Timoshenko FEM are two discretizations, not "
+        "round-off: refine the mesh to bring them together"
+    )
+
+
 def _calculix_agreement(result: ModalResult) -> np.ndarray:
     """distance to flexarm's Timoshenko FEM on the same mesh"""
     fem = fem_omega(result, "timoshenko")
@@ -234,7 +258,9 @@ METHOD_REGISTRY: dict[str, Method] = {
     "sparse": Method(_fem("sparse"), RAYLEIGH, "shift-invert Lanczos (ARPACK)"),
     "exact": Method(
         _reference(exact.modal_exact, mesh_vectors=False),
-        AccuracyCheck("the Wittrick-Williams count and the FEM upper bound", _exact_check, 0.0),
+        AccuracyCheck(
+            "the Wittrick-Williams count and the FEM upper bound", _exact_check, 0.0, _exact_advice
+        ),
         "dynamic stiffness and the Wittrick-Williams count",
     ),
     "opensees": Method(
@@ -242,7 +268,12 @@ METHOD_REGISTRY: dict[str, Method] = {
     ),
     "calculix": Method(
         _reference(calculix.modal_calculix),
-        AccuracyCheck("agreement with the Timoshenko FEM", _calculix_agreement, CALCULIX_RTOL),
+        AccuracyCheck(
+            "agreement with the Timoshenko FEM",
+            _calculix_agreement,
+            CALCULIX_RTOL,
+            _calculix_advice,
+        ),
         "CalculiX 3-D beam model (in-plane modes)",
     ),
 }
@@ -285,6 +316,8 @@ def modal(
     base_rate : float
         Steady base rate Omega (rad/s) about the base: adds the centrifugal pair
         ``K_G(N_centrifugal) - Omega^2 M_t`` (no Coriolis); same methods and base as gravity.
+        A static state outside the linear model (deflection over 5 % of the length, axial
+        strain over 1 %) is stated in a warning (:func:`~flexarm.validity.warn_if_outside`).
 
     A Manipulator's mesh is cached by value (:data:`MESH_CACHE_SIZE` models), and each mesh
     keeps its index arrays (:mod:`flexarm.dense`); up to :data:`~flexarm.dense.DENSE_DOF` free
@@ -321,10 +354,14 @@ def modal(
                 + ", ".join(repr(m) for m in PRESTRESS_METHODS)
             )
         P = prestress_matrix(mesh, gravity, base_rate, element)
-        solve, accuracy = _fem(method, P), prestressed_rayleigh(P)
+        accuracy = replace(prestressed_rayleigh(P), advice=prestressed_mesh_advice)
+        solve = _fem(method, P)
     with single_blas_thread(len(mesh.free_dofs) <= SINGLE_THREAD_DOF):
         raw = solve(mesh, n_modes, element, shift)
-        return finalize(raw, mesh, n_modes, method, element, accuracy)
+        result = finalize(raw, mesh, n_modes, method, element, accuracy)
+    if gravity or base_rate:  # the numbers are right for the model: is the model right?
+        warn_if_outside(mesh, gravity, base_rate, element)
+    return result
 
 
 #: Meshes of recently solved Manipulators, by value (a Manipulator is immutable): repeated

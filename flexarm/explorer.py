@@ -30,6 +30,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 from PIL import Image
 
+from . import _validate as check
 from .analysis import modal
 from .model import BASES, Manipulator, paper_manipulator
 from .plotting import DEFORMED, UNDEFORMED, mode_figure, polyline
@@ -108,10 +109,26 @@ def frequency_table(result: ModalResult) -> pd.DataFrame:
 
 
 def shape(result: ModalResult, mode: int) -> np.ndarray:
-    """The mass-normalized mode ``mode`` (1-based) of ``result``, DOF vector (Eq. 22)."""
+    """The mass-normalized mode ``mode`` (1-based, 1 to ``result.n_modes``) of ``result``,
+    DOF vector (Eq. 22)."""
     if result.modes is None:
         raise ValueError(f"method {result.method!r} gives no mode shapes")
-    return result.modes[:, mode - 1]
+    return result.modes[:, mode_index(result, mode)]
+
+
+def mode_index(result: ModalResult, mode) -> int:
+    """The 0-based column of the 1-based ``mode``; refuses anything but an int from 1 to
+    ``result.n_modes`` in one line (0 would silently be the last mode)."""
+    if (
+        isinstance(mode, bool)
+        or not isinstance(mode, int | np.integer)
+        or not (1 <= mode <= result.n_modes)
+    ):
+        raise ValueError(
+            f"mode must be an integer from 1 to {result.n_modes} (1-based), got "
+            f"{check.shown(mode)}"
+        )
+    return int(mode) - 1
 
 
 def scale_note(result: ModalResult, mode: int, scale: float) -> str:
@@ -378,8 +395,9 @@ def mode_view(
     (deg) on ``nodes`` nodes, and the table of its lowest ``n_modes`` frequencies (Eq. 16-24)
     rounded to 4 decimals. Returns ``(fig, table)``."""
     robot = paper_manipulator(joint_angles_deg=(theta1, theta2), base=base)
+    mode = check.positive_int("mode", mode)
     result = modal(robot, nodes=nodes, n_modes=max(n_modes, mode))
-    fig, _, _ = mode_figure(result, mode - 1, figsize=(5.5, 4.2))
+    fig, _, _ = mode_figure(result, mode_index(result, mode), figsize=(5.5, 4.2))
     return fig, frequency_table(result)
 
 

@@ -29,6 +29,7 @@ import scipy.sparse.linalg as spla
 from ._numerics import normalize_signs
 from .assembly import apply_boundary_conditions, global_matrices
 from .dense import DenseSystem, topology
+from .diagnosis import soft_spring_advice
 from .mesh import Mesh
 
 if TYPE_CHECKING:  # pandas is imported by table() only: `import flexarm` stays light
@@ -49,6 +50,8 @@ RIGID_SHARE = 1.0 - 1e-6
 DENSE_ADVICE_DOF = 4000
 #: :func:`finalize` warns (AccuracyWarning) when an estimated relative error exceeds this.
 ACCURACY_RTOL = 1e-6
+#: ... and refuses the result (SolverCheckError) when one exceeds this: not one digit is left.
+UNUSABLE_ERROR = 1.0
 
 
 class AccuracyWarning(UserWarning):
@@ -204,14 +207,38 @@ class RawEigen:
     mesh_vectors: bool = True
 
 
+def mesh_advice(result: ModalResult) -> str:
+    """The remedy for round-off in a solve of flexarm's own K and M on a fine mesh."""
+    dense_ok = len(result.mesh.free_dofs) <= DENSE_ADVICE_DOF
+    other = "" if result.method == "cholesky" or not dense_ok else ", method 'cholesky'"
+    return (
+        f"use a coarser mesh (the elements converge as h^4){other}, or fa.sweep for a "
+        "manipulator (accurate at any mesh size)"
+    )
+
+
+def prestressed_mesh_advice(result: ModalResult) -> str:
+    """:func:`mesh_advice` for a prestressed K + K_G: the geometric stiffness converges as h^2
+    only, and fa.sweep has no prestress."""
+    dense_ok = len(result.mesh.free_dofs) <= DENSE_ADVICE_DOF
+    other = "" if result.method == "cholesky" or not dense_ok else ", or method 'cholesky'"
+    return (
+        "use a coarser mesh (with the prestress the elements converge as h^2 only: compare "
+        f"two meshes){other}"
+    )
+
+
 @dataclass(frozen=True)
 class AccuracyCheck:
-    """An accuracy check: ``estimate(result)`` gives each omega's estimated relative error,
-    and :func:`finalize` warns where it exceeds ``rtol``."""
+    """An accuracy check: ``estimate(result)`` gives each omega's estimated relative error;
+    :func:`finalize` warns where it exceeds ``rtol``, with ``advice(result)`` as the remedy
+    unless a cause of :mod:`~flexarm.diagnosis` is found, and refuses the result where it
+    exceeds :data:`UNUSABLE_ERROR`."""
 
     name: str
     estimate: Callable[[ModalResult], np.ndarray]
     rtol: float = ACCURACY_RTOL
+    advice: Callable[[ModalResult], str] = mesh_advice
 
 
 def finalize(
@@ -254,7 +281,7 @@ def finalize(
     )
     check = RAYLEIGH if check is None else check
     estimate = np.asarray(check.estimate(result), dtype=float)
-    _warn_if_inaccurate(result, estimate, check)
+    _check_accuracy(result, estimate, check)
     object.__setattr__(result, "error_estimate", estimate)  # still being built: not shared yet
     return result
 
@@ -376,25 +403,29 @@ def rayleigh_check(result: ModalResult) -> np.ndarray:
 
 
 #: The check of the FEM's own solvers.
-RAYLEIGH = AccuracyCheck("the element-energy Rayleigh quotient of its mode", rayleigh_check)
+RAYLEIGH = AccuracyCheck("the element-energy Rayleigh quotient", rayleigh_check)
 
 
-def _warn_if_inaccurate(result: ModalResult, estimate: np.ndarray, check: AccuracyCheck):
-    """Warn with an AccuracyWarning if any estimated relative error exceeds the check's rtol."""
+def _check_accuracy(result: ModalResult, estimate: np.ndarray, check: AccuracyCheck):
+    """Refuse (SolverCheckError) a result whose estimated relative error exceeds
+    :data:`UNUSABLE_ERROR`; warn (AccuracyWarning) if one exceeds the check's rtol, naming the
+    cause :mod:`~flexarm.diagnosis` detects, else the check's own advice."""
     worst = int(np.argmax(estimate)) if len(estimate) else 0
     if not len(estimate) or estimate[worst] <= check.rtol:
         return
-    mesh = result.mesh
-    dense_ok = len(mesh.free_dofs) <= DENSE_ADVICE_DOF
-    other = "" if result.method == "cholesky" or not dense_ok else ", method 'cholesky'"
-    warnings.warn(
-        AccuracyWarning(
-            f"omega{worst + 1} of this mesh ({mesh.n_elements} elements, "
-            f"{len(mesh.free_dofs)} free DOF, method {result.method!r}) fails its check "
-            f"({check.name}): estimated relative error {estimate[worst]:.1e} "
-            f"(omega = {result.omega[worst]:.6g} rad/s); use a coarser mesh (the elements "
-            f"converge as h^4){other}, or fa.sweep for a manipulator (accurate at any mesh "
-            "size)"
-        ),
-        stacklevel=4,
+    mesh, omega, error = result.mesh, f"omega{worst + 1}", estimate[worst]
+    cause = soft_spring_advice(mesh)
+    if not error <= UNUSABLE_ERROR:  # NaN too
+        raise SolverCheckError(
+            f"method {result.method!r}: {omega} = {result.omega[worst]:.6g} rad/s has an "
+            f"estimated relative error of {error:.1e} ({check.name}), above "
+            f"{UNUSABLE_ERROR:g}: no digit of it is right; "
+            + (f"cause: {cause}" if cause else f"use {_other_method(result.method)}")
+        )
+    found = (
+        f"{omega} = {result.omega[worst]:.6g} rad/s ({mesh.n_elements} elements, "
+        f"{len(mesh.free_dofs)} free DOF, method {result.method!r}) fails its check "
+        f"({check.name}): estimated relative error {error:.1e}"
     )
+    advice = f"cause: {cause}" if cause else check.advice(result)
+    warnings.warn(AccuracyWarning(f"{found}; {advice}"), stacklevel=4)

@@ -12,21 +12,13 @@ import numpy as np
 from .. import _validate as check
 from .._numerics import rotate
 from ..shapes import deformed_shape
+from ..validity import SMALL_DEFLECTION, SmallDeflectionWarning
+
+__all__ = ["SMALL_DEFLECTION", "Response", "SmallDeflectionWarning"]
 
 if TYPE_CHECKING:
     from .commands import Command
     from .rotating import RotatingArm
-
-#: The small-deflection range of both flexarm models: the end of the arm's elastic deflection
-#: (static sag included) at most this fraction of the robot's length (the sum of its arm
-#: lengths). Beyond it :meth:`RotatingArm.simulate` warns (:class:`SmallDeflectionWarning`).
-SMALL_DEFLECTION = 0.05
-
-
-class SmallDeflectionWarning(UserWarning):
-    """The end of the arm deflects more than :data:`SMALL_DEFLECTION` of the robot's length:
-    the linear and the coupled models (small deflection, linear strain) lose accuracy there;
-    the geometrically exact reference is ``simulate --method exudyn``."""
 
 
 @dataclass(frozen=True, eq=False)

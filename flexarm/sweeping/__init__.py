@@ -47,10 +47,10 @@ import numpy as np
 from .. import _validate as check
 from .._memory import MEMORY_FRACTION, available_bytes, human
 from .._threads import single_blas_thread
-from ..analysis import modal
+from ..analysis import ALWAYS_FITS, modal
 from ..elements import ELEMENTS
 from ..model import Manipulator
-from ..results import ACCURACY_RTOL, AccuracyWarning
+from ..results import ACCURACY_RTOL, UNUSABLE_ERROR, AccuracyWarning, SolverCheckError
 from .chain import Chain, Configurations
 from .frames import is_frames, sweep_frames
 from .one_angle import (
@@ -123,10 +123,10 @@ def sweep(
             "manipulator must be a flexarm Manipulator, a Frame or a list of Frames, got "
             f"{type(manipulator).__name__}"
         )
-    angles = joint_angles(joint_angles_deg, manipulator.n_arms)
+    check.positive_int("n_modes", n_modes)
+    angles = joint_angles(joint_angles_deg, manipulator.n_arms, n_modes)
     check.choice("element", element, ELEMENTS)
     n = manipulator.elements_per_arm(elements_per_arm, nodes)
-    check.positive_int("n_modes", n_modes)
     # theta1 turns the whole robot: only the relative angles theta2.. change the frequencies
     relative, inverse = np.unique(angles[:, 1:], axis=0, return_inverse=True)
     unique = np.column_stack([np.zeros(len(relative)), relative])
@@ -145,11 +145,13 @@ def sweep(
     return np.sqrt(w2)[inverse.ravel()].reshape(len(angles), n_modes)
 
 
-def joint_angles(joint_angles_deg, n_arms: int) -> np.ndarray:
+def joint_angles(joint_angles_deg, n_arms: int, n_modes: int = 3) -> np.ndarray:
     """Validate the configurations: real angles (deg) within +-3600, shape (n_configs, n_arms).
 
     Bools, strings, None and other non-numbers are refused, as are NaN, infinities and integers
     too large for a float; the message names the first bad entry, never echoes a long list.
+    So many rows that their copies and the ``n_modes`` frequencies of each would not fit in
+    memory are refused before any is made (:func:`guard_rows`).
     """
     name = "joint_angles_deg"
     allowed = (
@@ -164,6 +166,7 @@ def joint_angles(joint_angles_deg, n_arms: int) -> np.ndarray:
         rows = values.ndim == 1 and any(isinstance(v, list | tuple | np.ndarray) for v in values)
         got = "rows of unequal length" if rows else _described(joint_angles_deg, values)
         raise ValueError(f"{name} must be {allowed}, got {got}")
+    guard_rows(values.shape[0], n_arms, n_modes)
     if not numeric and not {type(v) for v in values.flat} <= _REAL_TYPES:
         _refuse_first(name, values, lambda v: isinstance(v, bool) or not isinstance(v, Real))
     try:
@@ -223,6 +226,29 @@ def guard_memory(n_elements: int, n_nodes: int, n_configs: int, n_modes: int) ->
             f"{check.shown(n_modes)}) needs about {human(need)}, more than "
             f"{MEMORY_FRACTION:.0%} of the {human(have)} available: use a smaller "
             "elements_per_arm (or nodes), or n_modes"
+        )
+
+
+#: Bytes per configuration row and per (angle or frequency) entry of it: the float copy of the
+#: angles, np.unique's sort and inverse, the result and its gather (measured: 65 bytes a row
+#: for two arms and 3 modes, against 112 planned).
+BYTES_PER_ROW_ENTRY = 16
+
+
+def guard_rows(n_rows: int, n_arms: int, n_modes: int) -> None:
+    """Refuse, before copying them, more configurations than the memory still available
+    holds with their copies and frequencies (:data:`BYTES_PER_ROW_ENTRY`)."""
+    big = 10**18  # sizes beyond any memory: no float overflow on 400-digit ones
+    need = BYTES_PER_ROW_ENTRY * float(n_rows) * (n_arms + 1 + min(n_modes, big))
+    if need <= ALWAYS_FITS:
+        return
+    have = available_bytes()
+    if need > MEMORY_FRACTION * have:
+        raise MemoryError(
+            f"fa.sweep: joint_angles_deg has {n_rows} configurations, which with "
+            f"{check.shown(n_modes)} frequencies each need about {human(need)}, more than "
+            f"{MEMORY_FRACTION:.0%} of the {human(have)} available: sweep them in chunks of "
+            f"at most {int(MEMORY_FRACTION * have / (need / n_rows))} rows"
         )
 
 
@@ -352,7 +378,9 @@ def _resolve_failed(chain: Chain, unique, w2, error, angles, inverse) -> None:
 
 
 def _warn(chain: Chain, error, angles, inverse, still) -> None:
-    """The AccuracyWarning naming the rows of ``angles`` that still fail, and the worst."""
+    """The AccuracyWarning naming the rows of ``angles`` that still fail, and the worst; a
+    SolverCheckError if the worst estimate exceeds :data:`~flexarm.results.UNUSABLE_ERROR`
+    (no digit left) or did not converge."""
     worst = still[np.argmax(error[still].max(axis=1))]
     rows = np.flatnonzero(np.isin(inverse, still))
     row = int(np.flatnonzero(inverse == worst)[0])
@@ -361,17 +389,19 @@ def _warn(chain: Chain, error, angles, inverse, still) -> None:
     robot = chain.manipulator
     payload = robot.tip_mass / sum(a.mass for a in robot.arms)
     tried = ", ".join(repr(m) for m in FALLBACK_METHODS) or "none"
-    warnings.warn(
-        AccuracyWarning(
-            f"fa.sweep: {len(rows)} of {len(angles)} configuration(s) fail the accuracy check "
-            f"(Rayleigh quotient of each mode), and fa.modal (methods tried: {tried}) did no "
-            f"better: rows {_rows(rows)}; worst: row {row}, joint angles "
-            f"({', '.join(f'{a:g}' for a in angles[row])}) deg, {what} ({chain.n} elements "
-            f"per arm, payload {payload:.3g} x the arms' mass); check the model's scales, or "
-            "solve these rows with fa.modal(..., method='exact')"
-        ),
-        stacklevel=4,
+    unusable = not estimate <= UNUSABLE_ERROR
+    message = (
+        f"fa.sweep: {len(rows)} of {len(angles)} configuration(s) fail the accuracy check "
+        f"(Rayleigh quotient of each mode), and fa.modal (methods tried: {tried}) did no "
+        f"better: rows {_rows(rows)}; worst: row {row}, joint angles "
+        f"({', '.join(f'{a:g}' for a in angles[row])}) deg, {what}"
+        + (f" (above {UNUSABLE_ERROR:g}: no digit left)" if unusable else "")
+        + f" ({chain.n} elements per arm, payload {payload:.3g} x the arms' mass); check the "
+        "model's scales, or solve these rows with fa.modal(..., method='exact')"
     )
+    if unusable:
+        raise SolverCheckError(message)
+    warnings.warn(AccuracyWarning(message), stacklevel=4)
 
 
 def _rows(rows: np.ndarray) -> str:
