@@ -20,7 +20,7 @@ from ._memory import MEMORY_FRACTION, available_bytes, human
 from ._threads import SINGLE_THREAD_DOF, single_blas_thread
 from .assembly import apply_boundary_conditions, global_matrices
 from .dense import DENSE_DOF, clear_topologies, dense_system, topology
-from .diagnosis import soft_spring_advice
+from .diagnosis import calculix_advice, exact_advice, prestressed_mesh_advice, soft_spring_advice
 from .elements import ELEMENTS
 from .mesh import Mesh, element_count, free_motion_summary, mesh_model
 from .model import Manipulator
@@ -35,7 +35,6 @@ from .results import (
     SolverCheckError,
     energy_omega_squared,
     finalize,
-    prestressed_mesh_advice,
 )
 from .validity import warn_if_outside
 
@@ -172,8 +171,7 @@ def _m_orthonormal(R: np.ndarray, M) -> np.ndarray:
 
 def _precision_message(mesh: Mesh) -> str:
     """Why K of a fully supported model can still be singular in floating point: a near-zero
-    grounded spring (:func:`~flexarm.diagnosis.soft_spring_advice`), or the elements' spread
-    of axial to bending stiffness."""
+    spring (:func:`~flexarm.diagnosis.soft_spring_advice`), or S L^2 / I of the elements."""
     cause = soft_spring_advice(mesh)
     if cause:
         return f"K is singular to working precision: {cause}"
@@ -226,22 +224,6 @@ def _exact_check(result: ModalResult) -> np.ndarray:
     return np.maximum(miscount, np.clip(excess, 0.0, None) * (excess > EXACT_BOUND_RTOL))
 
 
-def _exact_advice(result: ModalResult) -> str:
-    """The remedy where an exact root fails its count or the FEM bound (mesh-independent)."""
-    return (
-        "the Wittrick-Williams count or the FEM's upper bound disagrees with this root (no "
-        "mesh size changes it): compare with method 'cholesky' on a fine mesh"
-    )
-
-
-def _calculix_advice(result: ModalResult) -> str:
-    """The remedy where CalculiX and the Timoshenko FEM differ: two discretizations."""
-    return (
-        "CalculiX's 3-D beam model and the Timoshenko FEM are two discretizations, not "
-        "round-off: refine the mesh to bring them together"
-    )
-
-
 def _calculix_agreement(result: ModalResult) -> np.ndarray:
     """distance to flexarm's Timoshenko FEM on the same mesh"""
     fem = fem_omega(result, "timoshenko")
@@ -259,7 +241,7 @@ METHOD_REGISTRY: dict[str, Method] = {
     "exact": Method(
         _reference(exact.modal_exact, mesh_vectors=False),
         AccuracyCheck(
-            "the Wittrick-Williams count and the FEM upper bound", _exact_check, 0.0, _exact_advice
+            "the Wittrick-Williams count and the FEM upper bound", _exact_check, 0.0, exact_advice
         ),
         "dynamic stiffness and the Wittrick-Williams count",
     ),
@@ -272,7 +254,7 @@ METHOD_REGISTRY: dict[str, Method] = {
             "agreement with the Timoshenko FEM",
             _calculix_agreement,
             CALCULIX_RTOL,
-            _calculix_advice,
+            calculix_advice,
         ),
         "CalculiX 3-D beam model (in-plane modes)",
     ),
@@ -316,8 +298,7 @@ def modal(
     base_rate : float
         Steady base rate Omega (rad/s) about the base: adds the centrifugal pair
         ``K_G(N_centrifugal) - Omega^2 M_t`` (no Coriolis); same methods and base as gravity.
-        A static state outside the linear model (deflection over 5 % of the length, axial
-        strain over 1 %) is stated in a warning (:func:`~flexarm.validity.warn_if_outside`).
+        A static state outside the linear model warns (:func:`~flexarm.validity.warn_if_outside`).
 
     A Manipulator's mesh is cached by value (:data:`MESH_CACHE_SIZE` models), and each mesh
     keeps its index arrays (:mod:`flexarm.dense`); up to :data:`~flexarm.dense.DENSE_DOF` free

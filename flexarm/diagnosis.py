@@ -1,4 +1,6 @@
-"""Causes a solve can lose its digits to, detected from the mesh, for the advice of a warning.
+"""Why a solve lost its digits, and what to do: the causes detected from the mesh and the
+remedies of each accuracy check (:attr:`flexarm.results.AccuracyCheck.advice`, given a
+:class:`~flexarm.results.ModalResult`, which this module, below it, does not import).
 
 :func:`flexarm.results.finalize`'s :class:`~flexarm.results.AccuracyWarning` and the
 refusal of a K singular to working precision (:func:`flexarm.modal`) name the cause they find
@@ -9,6 +11,8 @@ mesh advice that fits round-off on a very fine mesh.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .mesh import Mesh
@@ -18,6 +22,8 @@ from .mesh import Mesh
 #: of the elastic ones' scale, where round-off in K leaves it few digits (at 21 nodes the
 #: Table I robot's check fails below ~5e-5, and finer meshes fail sooner).
 SOFT_SPRING_RATIO = 1e-3
+#: Advice names the dense 'cholesky' method only up to this many free DOF (time and memory).
+DENSE_ADVICE_DOF = 4000
 #: The names and units of a grounded spring's three DOF.
 SPRING_DOF = (("u", "N/m"), ("v", "N/m"), ("theta", "N m/rad"))
 
@@ -72,3 +78,43 @@ def soft_spring_advice(mesh: Mesh) -> str:
     if not found:
         return ""
     return f"{found}, near zero: use a stiffer spring, or base 'pinned' (k -> 0)"
+
+
+# --- the remedies of the accuracy checks (AccuracyCheck.advice) ---------------------------
+
+
+def mesh_advice(result: Any) -> str:
+    """The remedy for round-off in a solve of flexarm's own K and M on a fine mesh."""
+    dense_ok = len(result.mesh.free_dofs) <= DENSE_ADVICE_DOF
+    other = "" if result.method == "cholesky" or not dense_ok else ", method 'cholesky'"
+    return (
+        f"use a coarser mesh (the elements converge as h^4){other}, or fa.sweep for a "
+        "manipulator (accurate at any mesh size)"
+    )
+
+
+def prestressed_mesh_advice(result: Any) -> str:
+    """:func:`mesh_advice` for a prestressed K + K_G: the geometric stiffness converges as h^2
+    only, and fa.sweep has no prestress."""
+    dense_ok = len(result.mesh.free_dofs) <= DENSE_ADVICE_DOF
+    other = "" if result.method == "cholesky" or not dense_ok else ", or method 'cholesky'"
+    return (
+        "use a coarser mesh (with the prestress the elements converge as h^2 only: compare "
+        f"two meshes){other}"
+    )
+
+
+def exact_advice(result: Any) -> str:
+    """The remedy where an exact root fails its count or the FEM bound (mesh-independent)."""
+    return (
+        "the Wittrick-Williams count or the FEM's upper bound disagrees with this root (no "
+        "mesh size changes it): compare with method 'cholesky' on a fine mesh"
+    )
+
+
+def calculix_advice(result: Any) -> str:
+    """The remedy where CalculiX and the Timoshenko FEM differ: two discretizations."""
+    return (
+        "CalculiX's 3-D beam model and the Timoshenko FEM are two discretizations, not "
+        "round-off: refine the mesh to bring them together"
+    )

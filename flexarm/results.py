@@ -29,7 +29,7 @@ import scipy.sparse.linalg as spla
 from ._numerics import normalize_signs
 from .assembly import apply_boundary_conditions, global_matrices
 from .dense import DenseSystem, topology
-from .diagnosis import soft_spring_advice
+from .diagnosis import mesh_advice, soft_spring_advice
 from .mesh import Mesh
 
 if TYPE_CHECKING:  # pandas is imported by table() only: `import flexarm` stays light
@@ -46,8 +46,6 @@ SPURIOUS_RTOL = 1e-14
 #: ... and its vector at least this share (in kinetic energy) a rigid motion; an elastic mode at
 #: most ``1 - RIGID_SHARE``.
 RIGID_SHARE = 1.0 - 1e-6
-#: Advice names the dense 'cholesky' method only up to this many free DOF (time and memory).
-DENSE_ADVICE_DOF = 4000
 #: :func:`finalize` warns (AccuracyWarning) when an estimated relative error exceeds this.
 ACCURACY_RTOL = 1e-6
 #: ... and refuses the result (SolverCheckError) when one exceeds this: not one digit is left.
@@ -205,27 +203,6 @@ class RawEigen:
     #: continuous solution at the nodes (method 'exact'), whose elastic modes are orthogonal
     #: to the rigid motions in the exact mass, not in the mesh's (an interpolation error).
     mesh_vectors: bool = True
-
-
-def mesh_advice(result: ModalResult) -> str:
-    """The remedy for round-off in a solve of flexarm's own K and M on a fine mesh."""
-    dense_ok = len(result.mesh.free_dofs) <= DENSE_ADVICE_DOF
-    other = "" if result.method == "cholesky" or not dense_ok else ", method 'cholesky'"
-    return (
-        f"use a coarser mesh (the elements converge as h^4){other}, or fa.sweep for a "
-        "manipulator (accurate at any mesh size)"
-    )
-
-
-def prestressed_mesh_advice(result: ModalResult) -> str:
-    """:func:`mesh_advice` for a prestressed K + K_G: the geometric stiffness converges as h^2
-    only, and fa.sweep has no prestress."""
-    dense_ok = len(result.mesh.free_dofs) <= DENSE_ADVICE_DOF
-    other = "" if result.method == "cholesky" or not dense_ok else ", or method 'cholesky'"
-    return (
-        "use a coarser mesh (with the prestress the elements converge as h^2 only: compare "
-        f"two meshes){other}"
-    )
 
 
 @dataclass(frozen=True)

@@ -17,13 +17,16 @@ from __future__ import annotations
 
 import json
 import os
+import time
 
 import numpy as np
 import pytest
 
 import flexarm as fa
+from flexarm import explorer
 from flexarm.cli import main
 from flexarm.config import MAX_CONFIG_BYTES, manipulator_from_dict, parse_config
+from flexarm.references import opensees
 
 #: Longest API message accepted (characters).
 MAX_CHARS = 300
@@ -143,6 +146,17 @@ CLI = [
     (["modal", "--config", "/dev/null"], "not a regular file (a character device)"),
     (["modal", "--config", "x" * 5000], "cannot read"),
     (["modal", "--config", "robot\x00.json"], "cannot read"),
+    # issue 27: a near-zero spring is named, an estimate above 1 is an error
+    (["modal", "--base", "spring", "--base-stiffness", "1e-20"], "the spring on theta of node 0"),
+    (
+        ["modal", "--base", "spring", "--base-stiffness", "1e-20", "--method", "sparse"],
+        "above 1: no digit of it is right; cause: the spring on theta of node 0 (1e-20 N m/rad)",
+    ),
+    # issue 27: bench's --output checked before the 20-45 s run
+    (["bench", "--output", "/nonexistent/x.json"], "--output /nonexistent/x.json: no such dir"),
+    (["bench", "--output", ""], "--output: the path is empty"),
+    (["bench", "--quick", "--output", "/"], "--output /: is a directory"),
+    (["bench", "--output", "/proc/x.json"], "--output /proc/x.json: cannot write there"),
 ]
 
 #: Robot files (their text or bytes) and the words of the refusal, for modal and simulate.
@@ -417,6 +431,120 @@ def test_api_refuses_in_one_short_line(needle, call):
     message = str(info.value)
     assert "\n" not in message and len(message) <= MAX_CHARS, (len(message), message[:200])
     assert needle in message, message
+
+
+RESULT = fa.modal(R, nodes=9)  # 6 modes
+
+
+def _quiet_sweep_guard(monkeypatch):
+    """fa.sweep on a machine with 1 GiB available (np.zeros is not touched: no memory used)."""
+    from flexarm import sweeping
+
+    monkeypatch.setattr(sweeping, "available_bytes", lambda: float(2**30))
+    return lambda: fa.sweep(R, np.zeros((10**8, 2)))
+
+
+API_27 = [
+    ("mode must be an integer from 1 to 6 (1-based), got 0", lambda: explorer.shape(RESULT, 0)),
+    ("mode must be an integer from 1 to 6", lambda: explorer.shape(RESULT, -1)),
+    ("mode must be an integer from 1 to 6", lambda: explorer.shape(RESULT, True)),
+    (
+        "mode must be an integer from 1 to 6 (1-based), got 7",
+        lambda: explorer.scale_note(RESULT, 7, 1.0),
+    ),
+    ("mode must be an integer >= 1", lambda: explorer.mode_view(nodes=9, mode=0)),
+]
+
+
+@pytest.mark.parametrize(
+    ("needle", "call"), API_27, ids=[f"issue27-{k}" for k in range(len(API_27))]
+)
+def test_explorer_refuses_a_mode_outside_1_to_n_modes(needle, call):
+    with pytest.raises(ValueError) as info:
+        call()
+    assert "\n" not in str(info.value) and needle in str(info.value), info.value
+
+
+def test_a_sweep_too_big_for_memory_is_refused_before_copying_the_rows(monkeypatch):
+    """Issue 27: 10^8 configurations ended in numpy's MemoryError after 119 s."""
+    call = _quiet_sweep_guard(monkeypatch)
+    start = time.perf_counter()
+    with pytest.raises(MemoryError, match=r"fa.sweep: joint_angles_deg has 100000000 config"):
+        call()
+    assert time.perf_counter() - start < 5.0  # nothing touched: the guard comes first
+
+
+def warned_run(capsys, argv):
+    """Run the CLI; return its exit code, stdout and the warning lines on stderr."""
+    code, out, err = run(capsys, argv)
+    lines = err.splitlines()
+    assert all(line.startswith("flexarm: warning: ") for line in lines), err
+    return code, out, lines
+
+
+def test_exact_method_on_three_nodes_answers(capsys):
+    """Issue 27: the exact roots do not depend on the mesh: 3 nodes give the 9 nodes' answer."""
+    for base in ("pinned", "free"):
+        code, out, lines = warned_run(
+            capsys, ["modal", "--base", base, "--method", "exact", "--nodes", "3", "--json"]
+        )
+        assert code == 0 and lines == []
+        want = fa.modal(fa.paper_manipulator(base=base), nodes=9, method="exact").omega
+        assert json.loads(out)["omega_rad_s"] == want.tolist()
+
+
+@pytest.mark.filterwarnings("always::UserWarning")  # pyproject ignores SmallDeflectionWarning
+@pytest.mark.parametrize(
+    ("argv", "needles"),
+    [
+        (  # sags ~1000 m
+            ["--gravity", "1e6", "--theta1", "0", "--theta2", "0"],
+            [
+                "static deflection under the prestress (gravity 1e+06 m/s^2, base rate 0 rad/s) "
+                "reaches 1.02e+03 m"
+            ],
+        ),
+        (  # root tension ~1.9 E S (and a huge deflection)
+            ["--base-rate", "5000"],
+            ["static deflection under", "N / (E S) = 1.89 in tension (element 0), more than 0.01"],
+        ),
+    ],
+)
+def test_modal_states_a_static_state_outside_the_linear_model(capsys, argv, needles):
+    """Issue 27: every method agrees on these (right for the model), but the model is not
+    valid there; one warning line each, the result still printed as strict JSON."""
+    code, out, lines = warned_run(capsys, ["modal", *argv, "--json"])
+    assert code == 0 and json.loads(out)["omega_rad_s"]
+    assert len(lines) == len(needles)
+    for needle, line in zip(needles, lines, strict=True):
+        assert needle in line, lines
+    assert warned_run(capsys, ["modal", "--gravity", "9.81", "--json"])[2] == []
+
+
+@pytest.mark.parametrize("k", ["1e-6", "1e-3"])
+def test_a_near_zero_spring_is_named_as_the_cause(capsys, k):
+    """Issue 27: the warning said "use a coarser mesh"; the cause is the soft spring."""
+    code, out, lines = warned_run(capsys, ["modal", "--base", "spring", "--base-stiffness", k])
+    assert code == 0 and len(lines) == 1, lines
+    assert f"cause: the spring on theta of node 0 ({float(k):g} N m/rad)" in lines[0]
+    assert "coarser mesh" not in lines[0] and "... (" not in lines[0]  # not cut
+
+
+def test_a_prestressed_warning_does_not_promise_h4():
+    with pytest.warns(fa.AccuracyWarning) as info:
+        fa.modal(R, elements_per_arm=400, n_modes=3, method="eigh", gravity=9.81)
+    message = str(info[0].message)
+    assert "h^2 only" in message and "h^4" not in message and "fa.sweep" not in message
+
+
+@pytest.mark.skipif(not opensees.available(), reason="OpenSeesPy not installed")
+def test_an_estimate_above_one_is_an_error(capsys, tmp_path):
+    """Issue 27: OpenSees at E x 1e12 returned omega5 = 1.34e154 with an "estimated relative
+    error 7.0e+142" warning: a result whose own estimate exceeds 1 is refused."""
+    path = tmp_path / "robot.json"
+    path.write_text(robot_with(arms=[{**ARM, "E": ARM["E"] * 1e12}] * 2))
+    code, out, err = run(capsys, ["modal", "--method", "opensees", "--config", str(path)])
+    assert_one_clean_line(code, out, err, "above 1: no digit of it is right; use method")
 
 
 def test_the_table_holds_at_least_100_bad_inputs():

@@ -10,6 +10,7 @@ import sys
 
 from ..bench import format_table
 from ..bench import run as run_benchmark
+from .options import output_path
 from .output import nan_to_null, to_json
 
 
@@ -28,9 +29,11 @@ def run(args: argparse.Namespace) -> int:
     The JSON is strict: a measurement that failed (NaN, e.g. a peer solver's omega1) is null.
     """
     out = getattr(args, "out", None) or sys.stdout
+    if args.output is not None:  # before the 20-45 s run, not after it
+        output_path("--output", args.output)
     result = run_benchmark("quick" if args.quick else "full", progress=not args.json)
     text = to_json(nan_to_null(result), indent=1)
-    if args.output:
+    if args.output is not None:
         with open(args.output, "w") as fh:
             fh.write(text + "\n")
     print(text if args.json else format_table(result), file=out)

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 from collections.abc import Callable
 
-from ..config import load_config
+from ..config import load_config, shown_path
 from ..model import BASES, Manipulator, paper_manipulator
 
 
@@ -32,6 +33,37 @@ MODEL_HELP = {
     "base_stiffness": "rotational stiffness of a spring base (N m/rad; with --base spring)",
     "hub_inertia": "rotary inertia of the hub at the base (kg m^2)",
 }
+
+
+def output_path(option: str, path: str) -> str:
+    """``path`` if a file can be written there, checked before any long work: not empty, not
+    a directory, in an existing directory, and opened for writing (an existing file is left
+    as it was, a new one removed again); else a one-line CLIError naming ``option``.
+
+    >>> output_path("--output", "")
+    Traceback (most recent call last):
+    ...
+    flexarm.cli.options.CLIError: --output: the path is empty: give the file to write
+    """
+    if not path:
+        raise CLIError(f"{option}: the path is empty: give the file to write")
+    shown = shown_path(path)
+    if "\x00" in path:
+        raise CLIError(f"{option} {shown}: cannot write: a path has no NUL character")
+    if os.path.isdir(path):
+        raise CLIError(f"{option} {shown}: is a directory: give a file to write")
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        raise CLIError(f"{option} {shown}: no such directory {shown_path(parent)}")
+    try:  # the real test (root passes os.access everywhere): open it, leaving no trace
+        existed = os.path.exists(path)
+        with open(path, "a" if existed else "x"):
+            pass
+        if not existed:
+            os.remove(path)
+    except OSError as exc:
+        raise CLIError(f"{option} {shown}: cannot write there ({exc.strerror})") from None
+    return path
 
 
 def add_model_options(p: argparse.ArgumentParser, **helps: str) -> None:
