@@ -10,7 +10,7 @@ from __future__ import annotations
 import warnings
 from collections import OrderedDict
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -20,6 +20,7 @@ from ._memory import MEMORY_FRACTION, available_bytes, human
 from ._threads import SINGLE_THREAD_DOF, single_blas_thread
 from .assembly import apply_boundary_conditions, global_matrices
 from .dense import DENSE_DOF, clear_topologies, dense_system, topology
+from .diagnosis import calculix_advice, exact_advice, prestressed_mesh_advice, soft_spring_advice
 from .elements import ELEMENTS
 from .mesh import Mesh, element_count, free_motion_summary, mesh_model
 from .model import Manipulator
@@ -35,6 +36,7 @@ from .results import (
     energy_omega_squared,
     finalize,
 )
+from .validity import warn_if_outside
 
 #: CalculiX's 3-D shear-flexible model may differ from flexarm's Timoshenko FEM by this much
 #: (relative) before modal() warns: it is another discretization, not round-off.
@@ -168,7 +170,11 @@ def _m_orthonormal(R: np.ndarray, M) -> np.ndarray:
 
 
 def _precision_message(mesh: Mesh) -> str:
-    """Why K of a fully supported model can still be singular in floating point."""
+    """Why K of a fully supported model can still be singular in floating point: a near-zero
+    spring (:func:`~flexarm.diagnosis.soft_spring_advice`), or S L^2 / I of the elements."""
+    cause = soft_spring_advice(mesh)
+    if cause:
+        return f"K is singular to working precision: {cause}"
     spread = float(np.max(mesh.area * mesh.length**2 / mesh.inertia))
     return (
         "K is singular to working precision although the supports hold every rigid motion: "
@@ -178,10 +184,15 @@ def _precision_message(mesh: Mesh) -> str:
     )
 
 
-def _reference(solver: Callable) -> Callable[[Mesh, int, str, float | None], RawEigen]:
+def _reference(
+    solver: Callable, mesh_vectors: bool = True
+) -> Callable[[Mesh, int, str, float | None], RawEigen]:
+    """A reference solver as a method; ``mesh_vectors`` False: its modes sample a continuous
+    solution at the nodes (:attr:`~flexarm.results.RawEigen.mesh_vectors`)."""
+
     def solve(mesh: Mesh, n_modes: int, element: str, shift: float | None) -> RawEigen:
         w2, modes = solver(mesh, n_modes, element)
-        return RawEigen(np.asarray(w2, dtype=float), modes)
+        return RawEigen(np.asarray(w2, dtype=float), modes, mesh_vectors=mesh_vectors)
 
     return solve
 
@@ -228,8 +239,10 @@ METHOD_REGISTRY: dict[str, Method] = {
     "eigh": Method(_fem("eigh"), RAYLEIGH, "LAPACK's dense generalized eigensolver", dense_bytes),
     "sparse": Method(_fem("sparse"), RAYLEIGH, "shift-invert Lanczos (ARPACK)"),
     "exact": Method(
-        _reference(exact.modal_exact),
-        AccuracyCheck("the Wittrick-Williams count and the FEM upper bound", _exact_check, 0.0),
+        _reference(exact.modal_exact, mesh_vectors=False),
+        AccuracyCheck(
+            "the Wittrick-Williams count and the FEM upper bound", _exact_check, 0.0, exact_advice
+        ),
         "dynamic stiffness and the Wittrick-Williams count",
     ),
     "opensees": Method(
@@ -237,7 +250,12 @@ METHOD_REGISTRY: dict[str, Method] = {
     ),
     "calculix": Method(
         _reference(calculix.modal_calculix),
-        AccuracyCheck("agreement with the Timoshenko FEM", _calculix_agreement, CALCULIX_RTOL),
+        AccuracyCheck(
+            "agreement with the Timoshenko FEM",
+            _calculix_agreement,
+            CALCULIX_RTOL,
+            calculix_advice,
+        ),
         "CalculiX 3-D beam model (in-plane modes)",
     ),
 }
@@ -280,6 +298,7 @@ def modal(
     base_rate : float
         Steady base rate Omega (rad/s) about the base: adds the centrifugal pair
         ``K_G(N_centrifugal) - Omega^2 M_t`` (no Coriolis); same methods and base as gravity.
+        A static state outside the linear model warns (:func:`~flexarm.validity.warn_if_outside`).
 
     A Manipulator's mesh is cached by value (:data:`MESH_CACHE_SIZE` models), and each mesh
     keeps its index arrays (:mod:`flexarm.dense`); up to :data:`~flexarm.dense.DENSE_DOF` free
@@ -316,10 +335,14 @@ def modal(
                 + ", ".join(repr(m) for m in PRESTRESS_METHODS)
             )
         P = prestress_matrix(mesh, gravity, base_rate, element)
-        solve, accuracy = _fem(method, P), prestressed_rayleigh(P)
+        accuracy = replace(prestressed_rayleigh(P), advice=prestressed_mesh_advice)
+        solve = _fem(method, P)
     with single_blas_thread(len(mesh.free_dofs) <= SINGLE_THREAD_DOF):
         raw = solve(mesh, n_modes, element, shift)
-        return finalize(raw, mesh, n_modes, method, element, accuracy)
+        result = finalize(raw, mesh, n_modes, method, element, accuracy)
+    if gravity or base_rate:  # the numbers are right for the model: is the model right?
+        warn_if_outside(mesh, gravity, base_rate, element)
+    return result
 
 
 #: Meshes of recently solved Manipulators, by value (a Manipulator is immutable): repeated

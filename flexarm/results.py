@@ -29,6 +29,7 @@ import scipy.sparse.linalg as spla
 from ._numerics import normalize_signs
 from .assembly import apply_boundary_conditions, global_matrices
 from .dense import DenseSystem, topology
+from .diagnosis import mesh_advice, soft_spring_advice
 from .mesh import Mesh
 
 if TYPE_CHECKING:  # pandas is imported by table() only: `import flexarm` stays light
@@ -45,10 +46,10 @@ SPURIOUS_RTOL = 1e-14
 #: ... and its vector at least this share (in kinetic energy) a rigid motion; an elastic mode at
 #: most ``1 - RIGID_SHARE``.
 RIGID_SHARE = 1.0 - 1e-6
-#: Advice names the dense 'cholesky' method only up to this many free DOF (time and memory).
-DENSE_ADVICE_DOF = 4000
 #: :func:`finalize` warns (AccuracyWarning) when an estimated relative error exceeds this.
 ACCURACY_RTOL = 1e-6
+#: ... and refuses the result (SolverCheckError) when one exceeds this: not one digit is left.
+UNUSABLE_ERROR = 1.0
 
 
 class AccuracyWarning(UserWarning):
@@ -198,16 +199,23 @@ class RawEigen:
     #: A :class:`~flexarm.dense.DenseSystem` (the lean path): reduced dense K, M, and the
     #: sparse ones on demand; used when K is None.
     dense: Any = None
+    #: True if the vectors are eigenvectors of the mesh's own K and M; False if they sample a
+    #: continuous solution at the nodes (method 'exact'), whose elastic modes are orthogonal
+    #: to the rigid motions in the exact mass, not in the mesh's (an interpolation error).
+    mesh_vectors: bool = True
 
 
 @dataclass(frozen=True)
 class AccuracyCheck:
-    """An accuracy check: ``estimate(result)`` gives each omega's estimated relative error,
-    and :func:`finalize` warns where it exceeds ``rtol``."""
+    """An accuracy check: ``estimate(result)`` gives each omega's estimated relative error;
+    :func:`finalize` warns where it exceeds ``rtol``, with ``advice(result)`` as the remedy
+    unless a cause of :mod:`~flexarm.diagnosis` is found, and refuses the result where it
+    exceeds :data:`UNUSABLE_ERROR`."""
 
     name: str
     estimate: Callable[[ModalResult], np.ndarray]
     rtol: float = ACCURACY_RTOL
+    advice: Callable[[ModalResult], str] = mesh_advice
 
 
 def finalize(
@@ -237,7 +245,7 @@ def finalize(
     else:
         matrices = global_matrices(mesh, element)
         M = matrices[1]
-    n_rigid = verify_rigid_modes(w2, modes, mesh, M, method)
+    n_rigid = verify_rigid_modes(w2, modes, mesh, M, method, raw.mesh_vectors)
     result = ModalResult(
         w2[:n_modes],
         None if modes is None else modes[:, :n_modes],
@@ -250,20 +258,30 @@ def finalize(
     )
     check = RAYLEIGH if check is None else check
     estimate = np.asarray(check.estimate(result), dtype=float)
-    _warn_if_inaccurate(result, estimate, check)
+    _check_accuracy(result, estimate, check)
     object.__setattr__(result, "error_estimate", estimate)  # still being built: not shared yet
     return result
 
 
-def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, method: str):
+def verify_rigid_modes(
+    w2: np.ndarray,
+    modes: np.ndarray | None,
+    mesh: Mesh,
+    M,
+    method: str,
+    mesh_vectors: bool = True,
+):
     """Check sorted eigenpairs against the rigid-body count of the supports; return the count.
 
     The first ``n_rigid`` eigenvalues must be zero on the problem's scale (below
     :data:`ZERO_RTOL` times the first elastic one, or times the mesh's largest diagonal
     ``K_ii / M_ii`` if all are rigid); the next one must be positive and, for a method
     without vectors, above :data:`SPURIOUS_RTOL` times the largest returned. Where vectors
-    exist, the rigid ones must be rigid motions and the elastic ones free of them
-    (:data:`RIGID_SHARE`).
+    exist, the rigid ones must be rigid motions and, if they are eigenvectors of the mesh's
+    K and M (``mesh_vectors``), the elastic ones free of them (:data:`RIGID_SHARE`). Sampled
+    exact modes are M-orthogonal to the rigid motions only to the mesh's interpolation error
+    (1e-5 of an elastic mode's energy on one element per arm): their count is the method's
+    own check (Wittrick-Williams), which no mesh size changes.
     """
     n_rigid = topology(mesh).n_rigid
     n = len(w2)
@@ -279,7 +297,8 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
     share = _rigid_share(modes, mesh, M) if modes is not None else None
     if share is not None:
         bad += [k for k in range(min(n_rigid, n)) if share[k] < RIGID_SHARE and k not in bad]
-        extra = extra or bool(n > n_rigid and share[n_rigid] > 1.0 - RIGID_SHARE)
+        leaks = mesh_vectors and n > n_rigid and share[n_rigid] > 1.0 - RIGID_SHARE
+        extra = extra or bool(leaks)
     if bad or extra:
         found = int(zero[: n_rigid + 1].sum())
         negative = bool(n > n_rigid and w2[n_rigid] < 0 and not zero[n_rigid])
@@ -361,25 +380,29 @@ def rayleigh_check(result: ModalResult) -> np.ndarray:
 
 
 #: The check of the FEM's own solvers.
-RAYLEIGH = AccuracyCheck("the element-energy Rayleigh quotient of its mode", rayleigh_check)
+RAYLEIGH = AccuracyCheck("the element-energy Rayleigh quotient", rayleigh_check)
 
 
-def _warn_if_inaccurate(result: ModalResult, estimate: np.ndarray, check: AccuracyCheck):
-    """Warn with an AccuracyWarning if any estimated relative error exceeds the check's rtol."""
+def _check_accuracy(result: ModalResult, estimate: np.ndarray, check: AccuracyCheck):
+    """Refuse (SolverCheckError) a result whose estimated relative error exceeds
+    :data:`UNUSABLE_ERROR`; warn (AccuracyWarning) if one exceeds the check's rtol, naming the
+    cause :mod:`~flexarm.diagnosis` detects, else the check's own advice."""
     worst = int(np.argmax(estimate)) if len(estimate) else 0
     if not len(estimate) or estimate[worst] <= check.rtol:
         return
-    mesh = result.mesh
-    dense_ok = len(mesh.free_dofs) <= DENSE_ADVICE_DOF
-    other = "" if result.method == "cholesky" or not dense_ok else ", method 'cholesky'"
-    warnings.warn(
-        AccuracyWarning(
-            f"omega{worst + 1} of this mesh ({mesh.n_elements} elements, "
-            f"{len(mesh.free_dofs)} free DOF, method {result.method!r}) fails its check "
-            f"({check.name}): estimated relative error {estimate[worst]:.1e} "
-            f"(omega = {result.omega[worst]:.6g} rad/s); use a coarser mesh (the elements "
-            f"converge as h^4){other}, or fa.sweep for a manipulator (accurate at any mesh "
-            "size)"
-        ),
-        stacklevel=4,
+    mesh, omega, error = result.mesh, f"omega{worst + 1}", estimate[worst]
+    cause = soft_spring_advice(mesh)
+    if not error <= UNUSABLE_ERROR:  # NaN too
+        raise SolverCheckError(
+            f"method {result.method!r}: {omega} = {result.omega[worst]:.6g} rad/s has an "
+            f"estimated relative error of {error:.1e} ({check.name}), above "
+            f"{UNUSABLE_ERROR:g}: no digit of it is right; "
+            + (f"cause: {cause}" if cause else f"use {_other_method(result.method)}")
+        )
+    found = (
+        f"{omega} = {result.omega[worst]:.6g} rad/s ({mesh.n_elements} elements, "
+        f"{len(mesh.free_dofs)} free DOF, method {result.method!r}) fails its check "
+        f"({check.name}): estimated relative error {error:.1e}"
     )
+    advice = f"cause: {cause}" if cause else check.advice(result)
+    warnings.warn(AccuracyWarning(f"{found}; {advice}"), stacklevel=4)
