@@ -17,6 +17,7 @@ from .elements import consistent_mass, rotation, stiffness
 from .mesh import Mesh, boolean_matrix, mesh_frame, mesh_model
 from .model import Arm, Frame, Manipulator, paper_manipulator, read_table1
 from .motion import RotatingArm, simulate, zv_shaper, zvd_shaper
+from .prestress import BucklingWarning
 from .results import AccuracyWarning, ModalResult, SolverCheckError
 from .sweeping import sweep
 
@@ -38,6 +39,7 @@ __all__ = [
     "METHODS",
     "AccuracyWarning",
     "Arm",
+    "BucklingWarning",
     "Frame",
     "Manipulator",
     "Mesh",

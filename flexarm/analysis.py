@@ -23,7 +23,14 @@ from .dense import DENSE_DOF, clear_topologies, dense_system, topology
 from .elements import ELEMENTS
 from .mesh import Mesh, element_count, free_motion_summary, mesh_model
 from .model import Manipulator
-from .prestress import prestress_inputs, prestress_matrix, prestressed_rayleigh
+from .prestress import (
+    buckling_factor,
+    check_buckling,
+    factor_text,
+    prestress_inputs,
+    prestress_matrix,
+    prestressed_rayleigh,
+)
 from .references import calculix, exact, opensees, wittrick_williams
 from .results import (
     RAYLEIGH,
@@ -80,8 +87,9 @@ class Method:
     memory: Callable[[int, int], float] = sparse_bytes
 
 
-def _fem(solver: str, prestress=None):
-    """A FEM solve; ``prestress`` (sparse, all DOF) is added to K (K + K_G, :mod:`prestress`)."""
+def _fem(solver: str, prestress=None, unstable: str = ""):
+    """A FEM solve; ``prestress`` (sparse, all DOF) is added to K (K + K_G, :mod:`prestress`);
+    ``unstable`` says why, if K + K_G cannot be factored."""
 
     def solve(mesh: Mesh, n_modes: int, element: str, shift: float | None) -> RawEigen:
         if prestress is None and solver != "sparse" and len(mesh.free_dofs) <= DENSE_DOF:
@@ -98,7 +106,7 @@ def _fem(solver: str, prestress=None):
             w2, q = _solve_fem(solver, K, M, n_modes, alpha, mesh, element)
         except (eigen.SingularStiffnessError, np.linalg.LinAlgError) as exc:
             if prestress is not None:
-                raise ValueError(PRESTRESS_UNSTABLE) from None
+                raise ValueError(unstable or PRESTRESS_UNSTABLE) from None
             _raise_singular(mesh, exc)
         modes = np.zeros((mesh.n_dof, q.shape[1]))
         modes[mesh.free_dofs] = q
@@ -309,17 +317,21 @@ def modal(
     need = solver.memory(len(mesh.free_dofs), n_modes)
     guard_memory(f"method {method!r}", need, n_elements, len(mesh.free_dofs))
     solve, accuracy = solver.solve, solver.check
-    if gravity or base_rate:
-        if method not in PRESTRESS_METHODS:
-            raise ValueError(
-                f"gravity/base_rate: method {method!r} has no prestress; use one of "
-                + ", ".join(repr(m) for m in PRESTRESS_METHODS)
-            )
-        P = prestress_matrix(mesh, gravity, base_rate, element)
-        solve, accuracy = _fem(method, P), prestressed_rayleigh(P)
+    if (gravity or base_rate) and method not in PRESTRESS_METHODS:
+        raise ValueError(
+            f"gravity/base_rate: method {method!r} has no prestress; use one of "
+            + ", ".join(repr(m) for m in PRESTRESS_METHODS)
+        )
+    lam = None
     with single_blas_thread(len(mesh.free_dofs) <= SINGLE_THREAD_DOF):
+        if gravity or base_rate:
+            P = prestress_matrix(mesh, gravity, base_rate, element)
+            lam = buckling_factor(mesh, P, element)
+            check_buckling(lam, gravity, base_rate)
+            unstable = f"{PRESTRESS_UNSTABLE} (λ_cr = {factor_text(lam)})"
+            solve, accuracy = _fem(method, P, unstable), prestressed_rayleigh(P)
         raw = solve(mesh, n_modes, element, shift)
-        return finalize(raw, mesh, n_modes, method, element, accuracy)
+        return finalize(raw, mesh, n_modes, method, element, accuracy, lam)
 
 
 #: Meshes of recently solved Manipulators, by value (a Manipulator is immutable): repeated

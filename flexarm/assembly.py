@@ -107,10 +107,49 @@ def axial_forces(mesh: Mesh, q: np.ndarray) -> np.ndarray:
     return mesh.E * mesh.area / mesh.length * (local[:, 3, 0] - local[:, 0, 0])
 
 
+def element_axial_loads(mesh: Mesh, field: np.ndarray) -> np.ndarray:
+    """Consistent local axial loads (f1, f2) of each element, (n_elements, 2), of the
+    distributed load ``rho S a`` of an acceleration field a given by its nodal values
+    (``field``, all DOF, as in a load ``M @ field``) and linear along each element.
+
+    The axial block of every element's mass is ``rho S L / 6 [[2, 1], [1, 2]]``, so these are
+    the axial rows of the element's share of ``M @ field``.
+    """
+    local = el.rotation(mesh.beta) @ np.asarray(field, dtype=float)[mesh.element_dofs][:, :, None]
+    a1, a2 = local[:, 0, 0], local[:, 3, 0]
+    c = mesh.rho * mesh.area * mesh.length / 6.0
+    return np.column_stack([c * (2 * a1 + a2), c * (a1 + 2 * a2)])
+
+
+def axial_force_profile(mesh: Mesh, q: np.ndarray, field: np.ndarray | None = None) -> np.ndarray:
+    """Axial force of each element at ``xi = 0, 1/2, 1`` (N, tension positive), (n_elements,
+    3), of the static solution q under the distributed load of ``field`` (the acceleration
+    field of :func:`element_axial_loads`; None: nodal loads only) and any nodal loads.
+
+    The element's axial displacements are nodally exact, so its mean force is
+    :func:`axial_forces`; along it the force falls by the distributed load,
+    ``N' = -p`` with p linear, so N is the quadratic with ``N(0) = N_e + f1``,
+    ``N(L) = N_e - f2`` and ``N(L/2) = N_e + (f2 - f1) / 4`` (f the consistent loads).
+    """
+    N = axial_forces(mesh, q)
+    profile = np.repeat(N[:, None], 3, axis=1)
+    if field is not None:
+        f1, f2 = element_axial_loads(mesh, field).T
+        profile += np.column_stack([f1, (f2 - f1) / 4.0, -f2])
+    return profile
+
+
 def geometric_stiffness_matrix(mesh: Mesh, axial_force) -> sp.csr_matrix:
-    """Global geometric stiffness K_G (sparse, all DOF) of the elements' axial forces
-    (:func:`~flexarm.elements.geometric_stiffness`, turned to global axes like Ke)."""
-    kg = el.geometric_stiffness(axial_force, mesh.length)
+    """Global geometric stiffness K_G (sparse, all DOF) of the elements' axial forces, turned
+    to global axes like Ke: one force per element, shape (n_elements,)
+    (:func:`~flexarm.elements.geometric_stiffness`), or its profile along each element,
+    shape (n_elements, 3) (:func:`axial_force_profile`,
+    :func:`~flexarm.elements.geometric_stiffness_profile`)."""
+    axial_force = np.asarray(axial_force, dtype=float)
+    if axial_force.ndim == 2:
+        kg = el.geometric_stiffness_profile(axial_force, mesh.length)
+    else:
+        kg = el.geometric_stiffness(axial_force, mesh.length)
     return assemble(mesh, el.to_global(kg, mesh.beta))
 
 

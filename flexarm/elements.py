@@ -167,6 +167,57 @@ def geometric_stiffness(axial_force, length, axial: bool = True):
     return k
 
 
+#: The bending part of :func:`geometric_stiffness_profile`, times ``420 L``: the integrals
+#: ``420 L^2 integral phi_k H'^T H' dx`` of the Hermite cubics' slopes H' (v1 t1 v2 t2, the
+#: rotations' rows and columns without their factor L) weighted by the quadratic Lagrange
+#: polynomials phi_k of the nodes xi = 0, 1/2, 1. Their sum is the constant force's
+#: ``14 [[36, 3, -36, 3], ...]``.
+_PROFILE_BENDING = np.array(
+    [
+        [[36, -24, -36, 18], [-24, 30, 24, -5], [-36, 24, 36, -18], [18, -5, -18, 2]],
+        [[432, 48, -432, 48], [48, 24, -48, -4], [-432, -48, 432, -48], [48, -4, -48, 24]],
+        [[36, 18, -36, -24], [18, 2, -18, -5], [-36, -18, 36, 24], [-24, -5, 24, 30]],
+    ],
+    dtype=float,
+)
+#: Powers of L of the bending entries (v, t, v, t): L^0 on v-v, L^1 on v-t, L^2 on t-t.
+_L_POWER = np.add.outer([0, 1, 0, 1], [0, 1, 0, 1])
+
+
+def geometric_stiffness_profile(profile, length, axial: bool = True):
+    """Local geometric stiffness K_G of an element whose axial force varies along it.
+
+    ``profile[..., k]`` is the axial force (N, tension positive) at ``xi = 0, 1/2, 1`` (near
+    node, middle, far node); N(xi) is the quadratic through them: exactly the force of a
+    distributed axial load linear along the element (constant: the weight, linear: the
+    centrifugal load of a turn). K_G is ``integral N(x) (dH/dx)^T (dH/dx) dx`` over the Hermite
+    cubics, in closed form (:data:`_PROFILE_BENDING`), and on the axial pair the string term
+    of the mean force. A constant profile gives :func:`geometric_stiffness`. With the force's
+    variation kept the prestressed eigenvalues converge as h^4, like the unstressed ones (the
+    element mean alone commits an O(h^2) error in the energy).
+
+    >>> kg = geometric_stiffness_profile([-100.0, -100.0, -100.0], 0.5)
+    >>> bool(np.allclose(kg, geometric_stiffness(-100.0, 0.5)))
+    True
+    """
+    profile = np.asarray(profile, dtype=float)
+    length = np.asarray(length, dtype=float)
+    if profile.shape[-1:] != (3,):
+        raise ValueError(
+            f"profile must have a last axis of 3 (xi = 0, 1/2, 1), got {profile.shape}"
+        )
+    L = np.broadcast_to(length, profile.shape[:-1])
+    scale = L[..., None, None] ** (_L_POWER - 1) / 420.0  # the entries' powers of L, and 1/L
+    bend = np.einsum("...k,kij->...ij", profile, _PROFILE_BENDING) * scale
+    k = _zeros(L.shape)
+    if axial:
+        mean = (profile[..., 0] + 4 * profile[..., 1] + profile[..., 2]) / 6.0  # Simpson: exact
+        k[..., 0, 0] = k[..., 3, 3] = mean / L
+        k[..., 0, 3] = k[..., 3, 0] = -mean / L
+    k[..., BENDING[:, None], BENDING[None, :]] = bend
+    return k
+
+
 def shear_parameter(E, G, area, inertia, length, shear_coefficient=5.0 / 6.0):
     """Timoshenko's ``phi = 12 E I / (kappa G S L^2)``: the ratio of shear to bending
     flexibility of an element; it vanishes as the beam gets slender."""

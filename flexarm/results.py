@@ -30,6 +30,7 @@ from ._numerics import normalize_signs
 from .assembly import apply_boundary_conditions, global_matrices
 from .dense import DenseSystem, topology
 from .mesh import Mesh
+from .negative_modes import is_buckled, negative_cause
 
 if TYPE_CHECKING:  # pandas is imported by table() only: `import flexarm` stays light
     import pandas as pd
@@ -86,6 +87,10 @@ class ModalResult:
     matrices: Any = field(default=None, repr=False)
     #: Estimated relative error of each omega (from the method's accuracy check), or None.
     error_estimate: np.ndarray | None = field(default=None, repr=False)
+    #: A prestressed solve's distance to buckling: the load factor lambda_cr at which the same
+    #: load (weight, base rate) buckles the model (:func:`flexarm.prestress.buckling_factor`,
+    #: inf if no multiple of it does); None without prestress.
+    buckling_factor: float | None = field(default=None, repr=False)
 
     @property
     def omega(self) -> np.ndarray:
@@ -217,10 +222,13 @@ def finalize(
     method: str,
     element: str,
     check: AccuracyCheck | None = None,
+    buckling_factor: float | None = None,
 ) -> ModalResult:
     """Turn a solver's raw eigenpairs into a :class:`ModalResult`: sort, verify the rigid-body
     modes, normalise signs, keep the ``n_modes`` lowest and run the accuracy ``check``
-    (default :data:`RAYLEIGH`, for solvers of the FEM's own K and M)."""
+    (default :data:`RAYLEIGH`, for solvers of the FEM's own K and M). ``buckling_factor``
+    (a prestressed solve's lambda_cr) is kept on the result and tells a buckled negative
+    omega^2 from round-off (:func:`negative_cause`)."""
     w2 = np.asarray(raw.omega_squared, dtype=float)
     order = np.argsort(w2, kind="stable")
     w2 = w2[order]
@@ -237,7 +245,7 @@ def finalize(
     else:
         matrices = global_matrices(mesh, element)
         M = matrices[1]
-    n_rigid = verify_rigid_modes(w2, modes, mesh, M, method)
+    n_rigid = verify_rigid_modes(w2, modes, mesh, M, method, buckling_factor)
     result = ModalResult(
         w2[:n_modes],
         None if modes is None else modes[:, :n_modes],
@@ -247,6 +255,7 @@ def finalize(
         min(n_rigid, n_modes),
         raw.shift,
         matrices,
+        buckling_factor=buckling_factor,
     )
     check = RAYLEIGH if check is None else check
     estimate = np.asarray(check.estimate(result), dtype=float)
@@ -255,7 +264,14 @@ def finalize(
     return result
 
 
-def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, method: str):
+def verify_rigid_modes(
+    w2: np.ndarray,
+    modes: np.ndarray | None,
+    mesh: Mesh,
+    M,
+    method: str,
+    buckling_factor: float | None = None,
+):
     """Check sorted eigenpairs against the rigid-body count of the supports; return the count.
 
     The first ``n_rigid`` eigenvalues must be zero on the problem's scale (below
@@ -263,7 +279,8 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
     ``K_ii / M_ii`` if all are rigid); the next one must be positive and, for a method
     without vectors, above :data:`SPURIOUS_RTOL` times the largest returned. Where vectors
     exist, the rigid ones must be rigid motions and the elastic ones free of them
-    (:data:`RIGID_SHARE`).
+    (:data:`RIGID_SHARE`). A negative first elastic eigenvalue is named by
+    :func:`negative_cause`.
     """
     n_rigid = topology(mesh).n_rigid
     n = len(w2)
@@ -283,7 +300,9 @@ def verify_rigid_modes(w2: np.ndarray, modes: np.ndarray | None, mesh: Mesh, M, 
     if bad or extra:
         found = int(zero[: n_rigid + 1].sum())
         negative = bool(n > n_rigid and w2[n_rigid] < 0 and not zero[n_rigid])
-        why = "; a negative omega^2: round-off has made K indefinite" if negative else ""
+        why = f"; a negative omega^2: {negative_cause(buckling_factor)}" if negative else ""
+        if negative and is_buckled(buckling_factor):
+            raise ValueError(f"method {method!r} found omega^2 = {w2[n_rigid]:.4g} < 0{why}")
         raise SolverCheckError(
             f"method {method!r} found {found} zero eigenvalue(s) among its lowest "
             f"{min(n, n_rigid + 1)} where the supports leave {n_rigid} rigid-body mode(s) "

@@ -19,7 +19,7 @@ from flexarm.assembly import (
 )
 from flexarm.cli import main
 from flexarm.mesh import mesh_model
-from flexarm.prestress import prestress_axial_forces
+from flexarm.prestress import BucklingWarning, prestress_axial_forces
 
 G = 9.81
 
@@ -196,7 +196,7 @@ def test_refusals():
         fa.modal(robot, gravity=float("nan"))
     with pytest.raises(ValueError, match="base_rate"):
         fa.modal(robot, base_rate="fast")
-    with pytest.raises(ValueError, match="buckling"):
+    with pytest.raises(ValueError, match=r"buckles under its own weight: λ_cr = 0\.0\d+ < 1 "):
         fa.modal(robot.with_angles((90.0, 0.0)), gravity=1e5)
 
 
@@ -210,3 +210,176 @@ def test_cli_gravity(capsys):
     assert "gravity_m_s2" not in json.loads(capsys.readouterr().out)
     assert main(["modal", "--base-rate", "3", "--modes", "2"]) == 0
     assert "base rate 3 rad/s" in capsys.readouterr().out
+
+
+# --- issue 20: the axial force as it varies along each element, and the distance to buckling ---
+
+SCALE = np.sqrt(E * I / (RHO * S * ARM.length**4))  # omega = sqrt(mu) * SCALE
+COLUMN = fa.Manipulator((ARM,), (90.0,))  # standing, clamped at the base
+LEVEL = fa.Manipulator((ARM,), (0.0,))  # turning about its root in its plane
+GAMMA = 4.0  # q L^3 / (E I) of the standing column
+LAM = 12.0  # Omega sqrt(rho S L^4 / (E I)) of the rotating cantilever
+G_COLUMN = GAMMA * E * I / (RHO * S * ARM.length**3)
+
+
+def test_series_reference_reproduces_the_published_values():
+    """The power series of tests/series_reference.py against print: Greenhill's 7.837
+    (Timoshenko and Gere 1961, sec. 2.10), Wright et al. (1982) Table 1 flapwise
+    sqrt(mu) = 3.5160 (lam = 0) and 13.1702 (lam = 12), to the digits printed."""
+    import series_reference as sr
+
+    assert round(sr.greenhill_gamma(), 3) == 7.837
+    assert round(np.sqrt(sr.rotating_cantilever_mu(0.0, in_plane=False)), 4) == 3.5160
+    assert round(np.sqrt(sr.rotating_cantilever_mu(LAM, in_plane=False)), 4) == 13.1702
+    # more terms change nothing at double precision: the series has converged
+    more = sr.TERMS
+    try:
+        sr.TERMS = 2 * more
+        assert sr.standing_column_mu(GAMMA) == pytest.approx(sr.standing_column_mu(4.0), 0)
+    finally:
+        sr.TERMS = more
+
+
+def test_geometric_stiffness_profile_is_the_shape_functions_integral():
+    """K_G of a quadratic N(xi) through (N0, Nh, N1) = integral N (dH/dx)^T (dH/dx) dx, by
+    6-point Gauss (exact for the degree-6 integrand); the string term takes the mean."""
+    n0, nh, n1, L = -350.0, 120.0, 40.0, 0.3
+    x, w = np.polynomial.legendre.leggauss(6)
+    s = (x + 1) / 2
+    N = n0 * (1 - s) * (1 - 2 * s) + nh * 4 * s * (1 - s) + n1 * s * (2 * s - 1)
+    dh = np.stack(
+        [(-6 * s + 6 * s**2) / L, 1 - 4 * s + 3 * s**2, (6 * s - 6 * s**2) / L, -2 * s + 3 * s**2]
+    )
+    kg = np.zeros((6, 6))
+    kg[np.ix_([1, 2, 4, 5], [1, 2, 4, 5])] = (dh * N * w * L / 2) @ dh.T
+    mean = float(N @ w) / 2
+    kg[np.ix_([0, 3], [0, 3])] = mean / L * np.array([[1, -1], [-1, 1]])
+    got = el.geometric_stiffness_profile([n0, nh, n1], L)
+    assert np.allclose(got, kg, rtol=1e-13, atol=1e-9 * np.abs(kg).max())
+    stack = el.geometric_stiffness_profile([[n0, nh, n1], [1.0, 1.0, 1.0]], [L, 2 * L])
+    assert np.allclose(stack[1], el.geometric_stiffness(1.0, 2 * L))
+    with pytest.raises(ValueError, match="profile must have a last axis of 3"):
+        el.geometric_stiffness_profile([1.0, 2.0], L)
+
+
+def test_axial_force_profile_is_the_closed_form():
+    """Standing column: N(s) = -q (L - s), q = rho S g; turning arm with a tip mass m:
+    N(s) = rho S Omega^2 (R^2 - s^2) / 2 + m Omega^2 R, at both ends and the middle of every
+    element (the static solution is nodally exact, N' = -p within the element)."""
+    from flexarm.prestress import prestress_axial_profile
+
+    mesh = mesh_model(COLUMN, elements_per_arm=7)
+    got = prestress_axial_profile(mesh, gravity=G)
+    s = np.linspace(0.0, ARM.length, 8)
+    at = np.column_stack([s[:-1], (s[:-1] + s[1:]) / 2, s[1:]])
+    want = -RHO * S * G * (ARM.length - at)
+    assert np.allclose(got, want, rtol=1e-9, atol=1e-12 * RHO * S * G)
+    omega, tip = 6.0, 0.4
+    mesh = mesh_model(fa.Manipulator((ARM,), (30.0,), tip_mass=tip), elements_per_arm=7)
+    got = prestress_axial_profile(mesh, gravity=0.0, base_rate=omega)
+    R = ARM.length
+    want = RHO * S * omega**2 * (R**2 - at**2) / 2 + tip * omega**2 * R
+    assert np.allclose(got, want, rtol=1e-9)
+
+
+def _prestressed_errors(n):
+    """Relative errors on n elements: omega1 of the standing column (gamma = 4), the flapwise
+    omega of the rotating cantilever (lam = 12, sqrt(omega^2 + Omega^2): the Euler-Bernoulli
+    M_t is M, so the spin softening is exact) and its in-plane omega1, and Greenhill's
+    critical load from the column's buckling factor; with the results' own estimates."""
+    import series_reference as sr
+
+    col = _modal(COLUMN, elements_per_arm=n, n_modes=1, gravity=G_COLUMN)
+    rate = LAM * SCALE
+    rot = _modal(LEVEL, elements_per_arm=n, n_modes=1, base_rate=rate)
+    flap = np.sqrt(rot.omega[0] ** 2 + rate**2)
+    errors = np.array(
+        [
+            col.omega[0] / (np.sqrt(sr.standing_column_mu(GAMMA)) * SCALE) - 1,
+            flap / (np.sqrt(sr.rotating_cantilever_mu(LAM, in_plane=False)) * SCALE) - 1,
+            rot.omega[0] / (np.sqrt(sr.rotating_cantilever_mu(LAM)) * SCALE) - 1,
+            GAMMA * col.buckling_factor / sr.greenhill_gamma() - 1,
+        ]
+    )
+    estimates = np.array([col.error_estimate[0], rot.error_estimate[0], rot.error_estimate[0], 0])
+    return errors, estimates
+
+
+def test_prestressed_frequencies_converge_as_h4():
+    """Relative errors (issue 20; series of tests/series_reference.py), measured:
+
+    ========  ========  =========  ========  =========
+    elements  column    flapwise   in-plane  Greenhill
+    ========  ========  =========  ========  =========
+    10        +2.8e-06  +3.3e-05   +1.9e-04  +5.5e-06
+    20        +1.7e-07  +2.1e-06   +1.3e-05  +3.4e-07
+    25        +7.2e-08  +8.8e-07   +5.2e-06  +1.4e-07
+    40        +1.1e-08  +1.4e-07   +8.0e-07  +2.1e-08
+    ========  ========  =========  ========  =========
+
+    (one mean force per element, before: -3.4e-4 / +3.4e-4 in-plane at 25 elements, order 2).
+    At 25 elements the column, the flapwise coefficient and Greenhill are within 1e-6 of the
+    series; the in-plane omega1 of the turn carries the flapwise error times
+    omega_flap^2 / omega_in^2 = 5.9. The order on 10 / 20 / 40 elements is 4 (3.8 to 4.2);
+    every error is far above the results' own round-off estimates.
+    """
+    errors = {n: _prestressed_errors(n) for n in (10, 20, 25, 40)}
+    e25, est25 = errors[25]
+    assert np.all(np.abs(e25[[0, 1, 3]]) < 1e-6)
+    assert np.all(np.abs(e25) > 100 * est25)  # discretization, not round-off
+    assert np.all(e25 > 0)  # Rayleigh-Ritz: from above
+    order = np.log2(
+        np.abs(np.stack([errors[10][0] / errors[20][0], errors[20][0] / errors[40][0]]))
+    )
+    assert np.all((order > 3.8) & (order < 4.2)), order
+
+
+def _upright_gamma_factor():
+    """lambda_cr of the Table I robot straight up under g = 9.81: a standing column of
+    length 2L, Greenhill's gamma_cr E I / (rho S (2L)^3 g) (series_reference)."""
+    import series_reference as sr
+
+    return sr.greenhill_gamma() * E * I / (RHO * S * (2 * ARM.length) ** 3 * G)
+
+
+def test_buckling_factor_of_the_paper_robot():
+    """The straight robot arm up (theta = 90, 0) is Greenhill's column of length 2 L:
+    lambda_cr = 196.23, from above and as h^4 (21 nodes: +5.5e-6, 41: +3.4e-7); bent at the
+    elbow (90, -15) it is 199.92. Without prestress there is no factor."""
+    want = _upright_gamma_factor()
+    up = fa.paper_manipulator(joint_angles_deg=(90.0, 0.0))
+    errors = [_modal(up, nodes=n, gravity=G).buckling_factor / want - 1 for n in (21, 41)]
+    assert 0 < errors[1] < errors[0] < 1e-5
+    assert 3.8 < np.log2(errors[0] / errors[1]) < 4.2
+    bent = _modal(fa.paper_manipulator(joint_angles_deg=(90.0, -15.0)), gravity=G)
+    assert bent.buckling_factor == pytest.approx(199.92, abs=0.01)
+    assert fa.modal(up).buckling_factor is None
+    # tension everywhere (arm hanging down): no multiple of the weight buckles it
+    assert _modal(up.with_angles((-90.0, 0.0)), gravity=G).buckling_factor == float("inf")
+
+
+def test_near_buckling_warns_and_past_it_refuses_with_the_factor():
+    """At 0.95 of the buckling weight the solve warns with lambda_cr = 1.05; at 1.03 times
+    it refuses in one line with lambda_cr = 0.971 (issue 20); eigh and sparse alike."""
+    up = fa.paper_manipulator(joint_angles_deg=(90.0, 0.0))
+    g_cr = G * _modal(up, gravity=G).buckling_factor  # this mesh's own critical g
+    with pytest.warns(BucklingWarning, match=r"λ_cr = 1\.05 "):
+        r = fa.modal(up, gravity=0.95 * g_cr)
+    assert r.buckling_factor == pytest.approx(1 / 0.95, rel=1e-9)
+    for method in ("cholesky", "eigh", "sparse"):
+        with pytest.raises(ValueError, match=r"buckles under its own weight: λ_cr = 0\.971 < 1 "):
+            fa.modal(up, gravity=1.03 * g_cr, method=method)
+
+
+def test_cli_reports_the_buckling_factor(capsys):
+    args = ["modal", "--gravity", "9.81", "--theta1", "90", "--theta2", "0", "--modes", "1"]
+    assert main([*args, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    up = fa.paper_manipulator(joint_angles_deg=(90.0, 0.0))
+    assert data["buckling_factor"] == _modal(up, gravity=G).buckling_factor
+    assert main(args) == 0
+    assert "distance to buckling: the load buckles the model at λ_cr = 196.2" in (
+        capsys.readouterr().out
+    )
+    assert main(["modal", "--gravity", "9.81", "--theta1", "-90", "--theta2", "0", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["buckling_factor"] is None  # inf: never

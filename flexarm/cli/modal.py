@@ -8,6 +8,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+import numpy as np
+
 from ..analysis import METHODS, modal
 from ..elements import ELEMENTS
 from ..results import ModalResult
@@ -42,8 +44,11 @@ def run(args: argparse.Namespace) -> int:
         base_rate=base_rate,
     )
     data = result_json(result)
+    lam = result.buckling_factor
     if gravity or base_rate:  # the JSON of an unstressed run stays as it was
-        data.update(gravity_m_s2=gravity, base_rate_rad_s=base_rate)
+        # null: no multiple of the load buckles the model (JSON has no infinity)
+        buckling = None if lam is None or not np.isfinite(lam) else float(lam)
+        data.update(gravity_m_s2=gravity, base_rate_rad_s=base_rate, buckling_factor=buckling)
     data = check_finite(data)
     if args.json:
         print(to_json(data), file=out)
@@ -60,6 +65,8 @@ def run(args: argparse.Namespace) -> int:
         ),
         file=out,
     )
+    if lam is not None:
+        print(f"distance to buckling: {buckling_text(lam)}", file=out)
     if result.shift:
         print(
             f"K is singular (base {robot.base!r}): solved with the shift of Eq. 24, "
@@ -81,3 +88,10 @@ def result_json(result: ModalResult) -> dict:
         "n_dof": result.n_dof,
         "method": result.method,
     }
+
+
+def buckling_text(lam: float) -> str:
+    """The load factor lambda_cr in words, for the text output of a prestressed run."""
+    if not np.isfinite(lam):
+        return "no multiple of the load buckles the model (λ_cr = inf)"
+    return f"the load buckles the model at λ_cr = {lam:.6g} times itself"

@@ -13,8 +13,10 @@ loads as prestress, the free-DOF equations are
   ``+Omega^2 M r``; :func:`~flexarm.motion.rotating.load_coefficients`);
 * ``N(t) = sum_k c_k(t) N_k``: the axial forces of the four rigid load fields ``M e_k``
   (weight along body x and y, tangential and centripetal inertia) solved statically once,
-  ``K u_k = M e_k``, and superposed with the load's own coefficients ``c_k(t)``; K_G is linear
-  in N (:func:`~flexarm.elements.geometric_stiffness`), so ``K_G(N(t)) = sum_k c_k K_G(N_k)``;
+  ``K u_k = M e_k``, and superposed with the load's own coefficients ``c_k(t)``; each N_k
+  varies along the elements (:func:`~flexarm.assembly.axial_force_profile`) and K_G is linear
+  in it (:func:`~flexarm.elements.geometric_stiffness_profile`), so
+  ``K_G(N(t)) = sum_k c_k K_G(N_k)``;
 * ``M_t``: the mass of the translations (:func:`~flexarm.assembly.translational_mass_matrix`),
   ``-Omega^2 M_t`` the spin softening of the centrifugal pair;
 * ``G = int rho S N^T J N dx`` (+ ``m J`` of point masses): the skew gyroscopic matrix of the
@@ -44,7 +46,7 @@ import scipy.sparse.linalg as spla
 from .. import elements as el
 from ..assembly import (
     assemble,
-    axial_forces,
+    axial_force_profile,
     geometric_stiffness_matrix,
     translational_mass_matrix,
 )
@@ -136,8 +138,9 @@ def gyroscopic_matrix(mesh: Mesh) -> sp.csr_matrix:
 class CoupledModel:
     """The modal matrices of the coupling terms of one :class:`~flexarm.motion.RotatingArm`.
 
-    ``geometric[k]`` (k x k) is ``Phi^T K_G(N_k) Phi`` for the axial forces N_k of the load
-    field k of :func:`~flexarm.motion.rotating.load_fields`; ``mass_t`` is ``Phi^T M_t Phi``
+    ``geometric[k]`` (k x k) is ``Phi^T K_G(N_k) Phi`` for the axial forces N_k (as they vary
+    along each element, :func:`~flexarm.assembly.axial_force_profile`) of the load field k of
+    :func:`~flexarm.motion.rotating.load_fields`; ``mass_t`` is ``Phi^T M_t Phi``
     and ``gyro`` is ``Phi^T G Phi``.
     """
 
@@ -146,7 +149,10 @@ class CoupledModel:
         Phi = arm.modes[free]
         q = np.zeros((mesh.n_dof, 4))
         q[free] = spla.splu(sp.csc_matrix(arm.K)).solve(np.asarray(arm.fields[free]))
-        self.axial = np.stack([axial_forces(mesh, q[:, k]) for k in range(4)])  # (4, n_e)
+        rigid = arm.rigid_fields  # the acceleration fields of the loads, for N along elements
+        self.axial = np.stack(
+            [axial_force_profile(mesh, q[:, k], rigid[:, k]) for k in range(4)]
+        )  # (4, n_e, 3)
         self.geometric = np.stack(
             [
                 Phi.T @ (geometric_stiffness_matrix(mesh, n)[free][:, free] @ Phi)

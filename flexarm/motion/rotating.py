@@ -162,7 +162,8 @@ class RotatingArm:
         self.modes: np.ndarray = result.modes  # (n_dof, k), M-orthonormal
         self.n_free = n_free
         self.K, self.M = apply_boundary_conditions(result.K, result.M, self.mesh)
-        self.fields = result.M @ load_fields(self.mesh)  # (n_dof, 4): M times the rigid fields
+        self.rigid_fields = load_fields(self.mesh)  # (n_dof, 4): the rigid fields
+        self.fields = result.M @ self.rigid_fields  # (n_dof, 4): M times the rigid fields
         self.modal_fields = self.modes.T @ self.fields  # (k, 4)
         tip = tip_node(self.mesh)
         self.tip_dofs = np.array([3 * tip, 3 * tip + 1])
