@@ -143,6 +143,19 @@ CLI = [
     (["modal", "--config", "/dev/null"], "not a regular file (a character device)"),
     (["modal", "--config", "x" * 5000], "cannot read"),
     (["modal", "--config", "robot\x00.json"], "cannot read"),
+    # issue 27 item 1: buckling is named as buckling, by every method and by simulate
+    *[
+        (
+            ["modal", "--gravity", "2000", "--theta1", "90", "--theta2", "0", "--method", m],
+            "buckles under its own weight: λ_cr = 0.962 < 1",
+        )
+        for m in ("cholesky", "eigh", "sparse")
+    ],
+    ([*SIM, "--start", "90", "--tip-mass", "500"], "buckles under its own weight at theta1 = 90"),
+    (
+        [*SIM, "--start", "90", "--tip-mass", "500", "--shaper", "zv"],
+        "buckles under its own weight at theta1 = 90",
+    ),
 ]
 
 #: Robot files (their text or bytes) and the words of the refusal, for modal and simulate.
@@ -403,6 +416,15 @@ API = [
     ("elements_per_arm", lambda: manipulator_from_dict({**ROBOT, "elements_per_arm": False})),
     ("nested too deep", lambda: parse_config("[" * 100_000 + "]" * 100_000)),
     ("NaN", lambda: parse_config('{"E": NaN}')),
+    # issue 27 item 1: a weight that buckles the robot during the move (0 to 90 deg)
+    ("buckles under its own weight", lambda: fa.simulate(fa.paper_manipulator(), g=1e4, nodes=9)),
+    ("buckles under its own weight", lambda: fa.simulate(fa.paper_manipulator(), g=1e6, nodes=9)),
+    (
+        "buckles under its own weight at theta1 = 90",
+        lambda: fa.RotatingArm(fa.paper_manipulator(tip_mass=500.0), nodes=9).prestressed_omega1(
+            90
+        ),
+    ),
 ]
 
 

@@ -42,6 +42,7 @@ from ..analysis import MESH_BYTES_PER_ELEMENT, guard_memory, modal
 from ..assembly import apply_boundary_conditions, rigid_translation
 from ..mesh import Mesh, element_count, mesh_model
 from ..model import Manipulator
+from ..prestress import ROUND_OFF_MU, factor_text
 from ..shapes import tip_node
 from .commands import Command, Cycloidal, ShapedCommand, command_for, shape
 from .coupled import DEFAULT_PHYSICS, PHYSICS, CoupledModel, Coupling, integrate_coupled
@@ -60,6 +61,8 @@ MAX_SAMPLES = 400_000
 #: dt = 0.5 s has zero acceleration at every sample) and so is the output whose peak is read
 #: (its peak is missed above T1 / 2); both alias above T1 / 8.
 MAX_DT_PERIODS = 1.0 / 8.0
+#: Angles of a move at which :meth:`RotatingArm.check_buckling` checks the weight's lambda_cr.
+BUCKLING_SAMPLES = 65
 #: The eigen solvers a RotatingArm can use (they all return the mode shapes).
 EIGEN_METHODS = ("cholesky", "eigh", "sparse")
 
@@ -184,13 +187,50 @@ class RotatingArm:
         """The modal coupling matrices of ``physics="coupled"`` (built once per arm)."""
         return CoupledModel(self)
 
+    def _weight_stiffness(self, theta: float) -> np.ndarray:
+        """``Phi^T K_G(N_weight(theta)) Phi`` on the kept modes at base angle theta (rad)."""
+        weight = np.array([-self.g * np.sin(theta), -self.g * np.cos(theta), 0.0, 0.0])
+        D, _ = self.coupled.matrices(weight, 0.0, Coupling(True, False, False, False))
+        return D
+
+    def buckling_factor(self, theta1_deg: float) -> float:
+        """The load factor lambda_cr at which the weight at base angle ``theta1_deg`` buckles
+        the robot (:func:`flexarm.prestress.buckling_factor`), on the kept modes (with every
+        mode kept, the default, it is the full model's; fewer give an upper bound): ``1 /
+        mu_max`` of ``-D phi = mu diag(w^2) phi``, inf if no multiple of the weight buckles
+        it."""
+        theta = np.radians(check.angle("theta1_deg", theta1_deg))
+        scaled = -self._weight_stiffness(theta) / np.outer(self.omega, self.omega)
+        mu = float(np.linalg.eigvalsh(0.5 * (scaled + scaled.T))[-1])
+        return 1.0 / mu if mu > ROUND_OFF_MU * np.abs(scaled).max(initial=0.0) else np.inf
+
+    def check_buckling(self, command: Command) -> None:
+        """Refuse in one line a move through an angle where the weight buckles the robot
+        (lambda_cr <= 1 at one of :data:`BUCKLING_SAMPLES` angles of the move)."""
+        angles = np.degrees(command.theta(np.linspace(0.0, command.end_time, BUCKLING_SAMPLES)))
+        factors = [self.buckling_factor(float(a)) for a in angles]
+        worst = int(np.argmin(factors))
+        if factors[worst] <= 1.0:
+            raise ValueError(
+                f"the robot buckles under its own weight at theta1 = {angles[worst]:.4g} deg "
+                f"of the move: λ_cr = {factor_text(factors[worst])} < 1 (g = "
+                f"{self.g:g} m/s^2, payload {self.body.tip_mass:g} kg): no motion about a "
+                "buckled equilibrium"
+            )
+
     def prestressed_omega1(self, theta1_deg: float) -> float:
         """First frequency (rad/s) at rest at base angle ``theta1_deg``, prestressed by the
         weight: the lowest root of ``diag(w^2) + Phi^T K_G(N_weight(theta1)) Phi`` on the kept
-        modes (Rayleigh-Ritz; with every mode kept it is ``flexarm.modal(..., gravity=g)``)."""
+        modes (Rayleigh-Ritz; with every mode kept it is ``flexarm.modal(..., gravity=g)``).
+        A weight that buckles the robot there is refused (:meth:`buckling_factor`)."""
         theta = np.radians(check.angle("theta1_deg", theta1_deg))
-        weight = np.array([-self.g * np.sin(theta), -self.g * np.cos(theta), 0.0, 0.0])
-        D, _ = self.coupled.matrices(weight, 0.0, Coupling(True, False, False, False))
+        lam = self.buckling_factor(theta1_deg)
+        if lam <= 1.0:
+            raise ValueError(
+                f"the robot buckles under its own weight at theta1 = {theta1_deg:.4g} deg: "
+                f"λ_cr = {factor_text(lam)} < 1: it has no prestressed omega1"
+            )
+        D = self._weight_stiffness(theta)
         return float(np.sqrt(np.linalg.eigvalsh(np.diag(self.omega**2) + D)[0]))
 
     def design_omega(self, command: Command, physics: str = DEFAULT_PHYSICS) -> float:
@@ -302,6 +342,7 @@ class RotatingArm:
         n_total = n_move + int(np.ceil(settle / dt - 1e-9))
         if n_total + 1 > MAX_SAMPLES:
             raise self._samples_error(n_total + 1, command.end_time, settle, dt)
+        self.check_buckling(command)
         t = dt * np.arange(n_total + 1)
         final = None
         if physics == "coupled":
@@ -397,6 +438,7 @@ def simulate(
     check.choice("physics", physics, PHYSICS)
     command = command_for(move, move_time, angle_deg, start_deg)
     arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g, method=method)
+    arm.check_buckling(command)
     w = arm.design_omega(command, physics) if design_omega is None else design_omega
     shaped = shape(command, make_shaper(shaper, w, arm.zeta))
     return arm.simulate(shaped, dt, settle, physics=physics)
