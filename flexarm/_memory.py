@@ -6,6 +6,8 @@ from __future__ import annotations
 import resource
 from pathlib import Path
 
+from ._validate import shown
+
 #: A solve may plan to use at most this fraction of the memory still available.
 MEMORY_FRACTION = 0.5
 
@@ -68,3 +70,40 @@ def human(n_bytes: float) -> str:
             return f"{n_bytes:.1f} {unit}" if unit != "B" else f"{int(n_bytes)} B"
         n_bytes /= 1024
     return f"{n_bytes:.1f} TiB"  # pragma: no cover
+
+
+#: Bytes per element of meshing and assembly (element matrices, COO triplets, CSR, the mesh).
+MESH_BYTES_PER_ELEMENT = 8_000
+
+
+def dense_bytes(n_free: int, n_modes: int) -> float:
+    """Memory of a dense solve: K, M, the factor and H (Eq. 18-20) and LAPACK's work, ~6 n^2."""
+    return 6.0 * 8 * n_free**2
+
+
+def sparse_bytes(n_free: int, n_modes: int) -> float:
+    """Memory of shift-invert Lanczos: the banded LU (~60 entries a row) and the Lanczos
+    vectors (2 k + 1 of them)."""
+    return 8.0 * n_free * (60 + 2 * n_modes + 8)
+
+
+#: Needs up to this many bytes pass :func:`guard_memory` without reading /proc/meminfo.
+ALWAYS_FITS = 16 * 2**20
+
+
+def guard_memory(what: str, need: float, n_elements: int, n_free: int | None = None) -> None:
+    """Refuse, before allocating, a solve that needs more than :data:`MEMORY_FRACTION` of the
+    memory still available, naming what would fit."""
+    if need <= ALWAYS_FITS:
+        return
+    have = available_bytes()
+    if need <= MEMORY_FRACTION * have:
+        return
+    size = f"{shown(n_elements)} elements" + (f", {n_free} free DOF" if n_free else "")
+    hint = "a coarser mesh"
+    if n_free is not None and sparse_bytes(n_free, 6) <= MEMORY_FRACTION * have:
+        hint = f"method 'sparse' (about {human(sparse_bytes(n_free, 6))}), fa.sweep, or {hint}"
+    raise MemoryError(
+        f"{what} on this mesh ({size}) needs about {human(need)}, more than "
+        f"{MEMORY_FRACTION:.0%} of the {human(have)} available: use {hint}"
+    )

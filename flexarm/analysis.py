@@ -16,7 +16,7 @@ import numpy as np
 
 from . import _validate as check
 from . import eigen
-from ._memory import MEMORY_FRACTION, available_bytes, human
+from ._memory import MESH_BYTES_PER_ELEMENT, dense_bytes, guard_memory, sparse_bytes
 from ._threads import SINGLE_THREAD_DOF, single_blas_thread
 from .assembly import apply_boundary_conditions, global_matrices
 from .dense import DENSE_DOF, clear_topologies, dense_system, topology
@@ -24,7 +24,14 @@ from .diagnosis import calculix_advice, exact_advice, prestressed_mesh_advice, s
 from .elements import ELEMENTS
 from .mesh import Mesh, element_count, free_motion_summary, mesh_model
 from .model import Manipulator
-from .prestress import prestress_inputs, prestress_matrix, prestressed_rayleigh
+from .prestress import (
+    buckling_factor,
+    check_buckling,
+    factor_text,
+    prestress_inputs,
+    prestress_matrix,
+    prestressed_rayleigh,
+)
 from .references import calculix, exact, opensees, wittrick_williams
 from .results import (
     RAYLEIGH,
@@ -55,21 +62,6 @@ PRESTRESS_UNSTABLE = (
 PRESTRESS_METHODS = ("cholesky", "eigh", "sparse")
 
 
-#: Bytes per element of meshing and assembly (element matrices, COO triplets, CSR, the mesh).
-MESH_BYTES_PER_ELEMENT = 8_000
-
-
-def dense_bytes(n_free: int, n_modes: int) -> float:
-    """Memory of a dense solve: K, M, the factor and H (Eq. 18-20) and LAPACK's work, ~6 n^2."""
-    return 6.0 * 8 * n_free**2
-
-
-def sparse_bytes(n_free: int, n_modes: int) -> float:
-    """Memory of shift-invert Lanczos: the banded LU (~60 entries a row) and the Lanczos
-    vectors (2 k + 1 of them)."""
-    return 8.0 * n_free * (60 + 2 * n_modes + 8)
-
-
 @dataclass(frozen=True)
 class Method:
     """A way to solve the eigenproblem of a mesh: ``solve(mesh, n_modes, element, shift)``
@@ -82,8 +74,9 @@ class Method:
     memory: Callable[[int, int], float] = sparse_bytes
 
 
-def _fem(solver: str, prestress=None):
-    """A FEM solve; ``prestress`` (sparse, all DOF) is added to K (K + K_G, :mod:`prestress`)."""
+def _fem(solver: str, prestress=None, unstable: str = ""):
+    """A FEM solve; ``prestress`` (sparse, all DOF) is added to K (K + K_G, :mod:`prestress`);
+    ``unstable`` says why, if K + K_G cannot be factored."""
 
     def solve(mesh: Mesh, n_modes: int, element: str, shift: float | None) -> RawEigen:
         if prestress is None and solver != "sparse" and len(mesh.free_dofs) <= DENSE_DOF:
@@ -100,7 +93,7 @@ def _fem(solver: str, prestress=None):
             w2, q = _solve_fem(solver, K, M, n_modes, alpha, mesh, element)
         except (eigen.SingularStiffnessError, np.linalg.LinAlgError) as exc:
             if prestress is not None:
-                raise ValueError(PRESTRESS_UNSTABLE) from None
+                raise ValueError(unstable or PRESTRESS_UNSTABLE) from None
             _raise_singular(mesh, exc)
         modes = np.zeros((mesh.n_dof, q.shape[1]))
         modes[mesh.free_dofs] = q
@@ -328,18 +321,22 @@ def modal(
     need = solver.memory(len(mesh.free_dofs), n_modes)
     guard_memory(f"method {method!r}", need, n_elements, len(mesh.free_dofs))
     solve, accuracy = solver.solve, solver.check
-    if gravity or base_rate:
-        if method not in PRESTRESS_METHODS:
-            raise ValueError(
-                f"gravity/base_rate: method {method!r} has no prestress; use one of "
-                + ", ".join(repr(m) for m in PRESTRESS_METHODS)
-            )
-        P = prestress_matrix(mesh, gravity, base_rate, element)
-        accuracy = replace(prestressed_rayleigh(P), advice=prestressed_mesh_advice)
-        solve = _fem(method, P)
+    if (gravity or base_rate) and method not in PRESTRESS_METHODS:
+        raise ValueError(
+            f"gravity/base_rate: method {method!r} has no prestress; use one of "
+            + ", ".join(repr(m) for m in PRESTRESS_METHODS)
+        )
+    lam = None
     with single_blas_thread(len(mesh.free_dofs) <= SINGLE_THREAD_DOF):
+        if gravity or base_rate:
+            P = prestress_matrix(mesh, gravity, base_rate, element)
+            lam = buckling_factor(mesh, P, element)
+            check_buckling(lam, gravity, base_rate)
+            unstable = f"{PRESTRESS_UNSTABLE} (λ_cr = {factor_text(lam)})"
+            solve = _fem(method, P, unstable)
+            accuracy = replace(prestressed_rayleigh(P), advice=prestressed_mesh_advice)
         raw = solve(mesh, n_modes, element, shift)
-        result = finalize(raw, mesh, n_modes, method, element, accuracy)
+        result = finalize(raw, mesh, n_modes, method, element, accuracy, lam)
     if gravity or base_rate:  # the numbers are right for the model: is the model right?
         warn_if_outside(mesh, gravity, base_rate, element)
     return result
@@ -381,28 +378,6 @@ def _cached_mesh(model, elements_per_arm, nodes) -> Mesh:
         if len(_MESHES) > MESH_CACHE_SIZE:
             _MESHES.popitem(last=False)
     return mesh
-
-
-#: Needs up to this many bytes pass :func:`guard_memory` without reading /proc/meminfo.
-ALWAYS_FITS = 16 * 2**20
-
-
-def guard_memory(what: str, need: float, n_elements: int, n_free: int | None = None) -> None:
-    """Refuse, before allocating, a solve that needs more than :data:`MEMORY_FRACTION` of the
-    memory still available, naming what would fit."""
-    if need <= ALWAYS_FITS:
-        return
-    have = available_bytes()
-    if need <= MEMORY_FRACTION * have:
-        return
-    size = f"{check.shown(n_elements)} elements" + (f", {n_free} free DOF" if n_free else "")
-    hint = "a coarser mesh"
-    if n_free is not None and sparse_bytes(n_free, 6) <= MEMORY_FRACTION * have:
-        hint = f"method 'sparse' (about {human(sparse_bytes(n_free, 6))}), fa.sweep, or {hint}"
-    raise MemoryError(
-        f"{what} on this mesh ({size}) needs about {human(need)}, more than "
-        f"{MEMORY_FRACTION:.0%} of the {human(have)} available: use {hint}"
-    )
 
 
 def _shift_for(method: str, K, M, shift: float | None, mesh: Mesh) -> float:

@@ -94,14 +94,12 @@ def mesh_advice(result: Any) -> str:
 
 
 def prestressed_mesh_advice(result: Any) -> str:
-    """:func:`mesh_advice` for a prestressed K + K_G: the geometric stiffness converges as h^2
-    only, and fa.sweep has no prestress."""
+    """:func:`mesh_advice` for a prestressed K + K_G: the elements still converge as h^4
+    (the geometric stiffness follows the axial force along each element), but fa.sweep has no
+    prestress."""
     dense_ok = len(result.mesh.free_dofs) <= DENSE_ADVICE_DOF
     other = "" if result.method == "cholesky" or not dense_ok else ", or method 'cholesky'"
-    return (
-        "use a coarser mesh (with the prestress the elements converge as h^2 only: compare "
-        f"two meshes){other}"
-    )
+    return f"use a coarser mesh (the elements converge as h^4, prestressed too){other}"
 
 
 def exact_advice(result: Any) -> str:

@@ -157,6 +157,19 @@ CLI = [
     (["bench", "--output", ""], "--output: the path is empty"),
     (["bench", "--quick", "--output", "/"], "--output /: is a directory"),
     (["bench", "--output", "/proc/x.json"], "--output /proc/x.json: cannot write there"),
+    # issue 27 item 1: buckling is named as buckling, by every method and by simulate
+    *[
+        (
+            ["modal", "--gravity", "2000", "--theta1", "90", "--theta2", "0", "--method", m],
+            "buckles under its own weight: λ_cr = 0.962 < 1",
+        )
+        for m in ("cholesky", "eigh", "sparse")
+    ],
+    ([*SIM, "--start", "90", "--tip-mass", "500"], "buckles under its own weight at theta1 = 90"),
+    (
+        [*SIM, "--start", "90", "--tip-mass", "500", "--shaper", "zv"],
+        "buckles under its own weight at theta1 = 90",
+    ),
 ]
 
 #: Robot files (their text or bytes) and the words of the refusal, for modal and simulate.
@@ -417,6 +430,15 @@ API = [
     ("elements_per_arm", lambda: manipulator_from_dict({**ROBOT, "elements_per_arm": False})),
     ("nested too deep", lambda: parse_config("[" * 100_000 + "]" * 100_000)),
     ("NaN", lambda: parse_config('{"E": NaN}')),
+    # issue 27 item 1: a weight that buckles the robot during the move (0 to 90 deg)
+    ("buckles under its own weight", lambda: fa.simulate(fa.paper_manipulator(), g=1e4, nodes=9)),
+    ("buckles under its own weight", lambda: fa.simulate(fa.paper_manipulator(), g=1e6, nodes=9)),
+    (
+        "buckles under its own weight at theta1 = 90",
+        lambda: fa.RotatingArm(fa.paper_manipulator(tip_mass=500.0), nodes=9).prestressed_omega1(
+            90
+        ),
+    ),
 ]
 
 
@@ -530,11 +552,13 @@ def test_a_near_zero_spring_is_named_as_the_cause(capsys, k):
     assert "coarser mesh" not in lines[0] and "... (" not in lines[0]  # not cut
 
 
-def test_a_prestressed_warning_does_not_promise_h4():
+def test_a_prestressed_warning_does_not_offer_the_sweep():
+    """fa.sweep has no prestress: the advice of a prestressed solve must not point at it (its
+    elements converge as h^4 like the unstressed ones: tests/test_prestress.py)."""
     with pytest.warns(fa.AccuracyWarning) as info:
         fa.modal(R, elements_per_arm=400, n_modes=3, method="eigh", gravity=9.81)
     message = str(info[0].message)
-    assert "h^2 only" in message and "h^4" not in message and "fa.sweep" not in message
+    assert "prestressed too" in message and "fa.sweep" not in message
 
 
 @pytest.mark.skipif(not opensees.available(), reason="OpenSeesPy not installed")

@@ -26,8 +26,9 @@ from .integrators import (
     oscillator_step,
     transition,
 )
+from .loads import load_coefficients, load_fields
 from .response import SMALL_DEFLECTION, Response, SmallDeflectionWarning
-from .rotating import RotatingArm, load_coefficients, load_fields, simulate
+from .rotating import RotatingArm, simulate
 from .shapers import (
     SHAPERS,
     Shaper,

@@ -45,9 +45,9 @@ from numbers import Real
 import numpy as np
 
 from .. import _validate as check
-from .._memory import MEMORY_FRACTION, available_bytes, human
+from .._memory import ALWAYS_FITS, MEMORY_FRACTION, available_bytes, human
 from .._threads import single_blas_thread
-from ..analysis import ALWAYS_FITS, modal
+from ..analysis import modal
 from ..elements import ELEMENTS
 from ..model import Manipulator
 from ..results import ACCURACY_RTOL, UNUSABLE_ERROR, AccuracyWarning, SolverCheckError
