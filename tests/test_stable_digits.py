@@ -93,3 +93,29 @@ def test_stable_number_never_prints_minus_zero():
     assert stable_number(-1e-30, digits=5) == "-1e-30"
     assert stable_number(-1e-30, decimals=4) == "0"
     assert stable_number(-0.0, digits=3) == "0"
+
+
+@pytest.mark.parametrize("kind", ["line", "log", "fill", "scatter"])
+def test_a_figure_has_the_same_bytes_under_a_round_off_perturbation(tmp_path, kind):
+    """save_figure rounds limits and data (plotting.stabilize): a 1e-9 change of every value,
+    which would move thousands of antialiased pixels, leaves the PNG byte-identical."""
+    import matplotlib.pyplot as plt
+
+    from flexarm.plotting import save_figure
+
+    x = np.linspace(0.0, 10.0, 2000)
+    images = []
+    for k, scale in enumerate((1.0, 1.0 + 1e-9, 1.0 - 3e-9)):
+        fig, ax = plt.subplots()
+        if kind == "line":
+            ax.plot(x, scale * np.sin(x))
+        elif kind == "log":
+            ax.loglog(x + 1.0, scale * (x + 1.0) ** -4)
+        elif kind == "fill":
+            ax.fill_between(x, 0.0, scale * np.cos(x))
+        else:
+            ax.scatter(x[::50], scale * np.sin(x[::50]))
+        save_figure(fig, tmp_path / f"{k}.png")
+        plt.close(fig)
+        images.append((tmp_path / f"{k}.png").read_bytes())
+    assert images[1] == images[0] and images[2] == images[0]

@@ -104,6 +104,21 @@ def compare_models(
     return table, runs
 
 
+#: Decimals of ``vs_exudyn_percent`` in the published table: a shaped residual is ~1e-3 of
+#: the unshaped one and carries ~1e-3 percentage points of round-off (measured between BLAS
+#: kernels), so it is published to whole percents; an unshaped one to 0.01 points.
+SHAPED_DECIMALS, UNSHAPED_DECIMALS = 0, 2
+
+
+def published(table):
+    """:func:`compare_models`'s table with ``vs_exudyn_percent`` rounded row by row to the
+    decimals its residual supports (:data:`SHAPED_DECIMALS`, :data:`UNSHAPED_DECIMALS`)."""
+    shaped = table.index.get_level_values("shaper") != "none"
+    gap = table.vs_exudyn_percent
+    rounded = gap.round(UNSHAPED_DECIMALS).where(~shaped, gap.round(SHAPED_DECIMALS))
+    return table.assign(vs_exudyn_percent=rounded + 0.0)
+
+
 def attribution(arm: RotatingArm, move: str, move_time: float, angle_deg: float | None):
     """The residual of the linear model, of the linear model plus one coupling term at a time
     (:data:`TERMS`), of the coupled model and of Exudyn, with each one's change from linear.
