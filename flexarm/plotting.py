@@ -55,15 +55,14 @@ def quantized(values, span: float | None = None) -> np.ndarray:
     return np.round(values / step) * step if step > 0 else values
 
 
-def quantized_log(values, floor: float) -> np.ndarray:
-    """Positive ``values`` clipped at ``floor`` and rounded to :data:`PLOT_RESOLUTION` x 100
-    of a decade (a log axis spans several decades).
+def quantized_log(values, floor: float, step: float = 100 * PLOT_RESOLUTION) -> np.ndarray:
+    """Positive ``values`` clipped at ``floor`` and rounded to ``step`` decades (default
+    :data:`PLOT_RESOLUTION` x 100: a log axis spans several decades).
 
     >>> [f"{v:.3g}" for v in quantized_log([1e-12, 2.0000001e-3], floor=1e-7)]
     ['1e-07', '0.002']
     """
     logs = np.log10(np.maximum(np.asarray(values, dtype=float), floor))
-    step = 100 * PLOT_RESOLUTION
     return 10.0 ** (np.round(logs / step) * step)
 
 

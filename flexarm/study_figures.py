@@ -62,8 +62,11 @@ def convergence_figure(conv: pd.DataFrame, order: pd.Series, fit_range, modes=(1
     fig, ax = plt.subplots()
     for k, color in zip(modes, ("C0", "C1", "C2"), strict=True):
         m = conv[conv["mode"] == k]
-        ok = m.regime == "discretization"
-        n, e = m.elements_per_arm, m.rel_error.abs()
+        ok = (m.regime == "discretization").to_numpy()
+        # errors near 1e-9 carry ~1e-3 of round-off: drawn to 1e-2 decades (2 %), well
+        # below a marker, so that no machine's BLAS moves a pixel
+        n = m.elements_per_arm.to_numpy()
+        e = plotting.quantized_log(m.rel_error.abs().to_numpy(), 1e-300, step=1e-2)
         ax.loglog(n[ok], e[ok], "o-", color=color, label=rf"$\omega_{k}$, order {order[k]:.2f}")
         fit = m[m.elements_per_arm.between(*fit_range)]
         c = np.exp(np.mean(np.log(fit.rel_error) + order[k] * np.log(fit.elements_per_arm)))

@@ -124,3 +124,26 @@ def test_notebook_checks_every_parameter_right_after_the_parameters_cell(path):
     assert len(calls) == 1, f"{path.name}: the cell after 'parameters' must call check_parameters"
     passed = {kw.arg for kw in calls[0].keywords}
     assert assigned <= passed, f"{path.name}: not checked: {sorted(assigned - passed)}"
+
+
+NUMBERED = sorted(p for p in NOTEBOOKS.glob("[0-9][0-9]*_*.ipynb"))
+
+
+@pytest.mark.parametrize("path", NUMBERED, ids=[p.name for p in NUMBERED])
+def test_papermill_sees_every_parameter_the_notebook_checks(path):
+    """Issue 26: a parameters cell that unpacks a tuple (``theta1, theta2 = 45.0, -15.0``) is
+    invisible to papermill ("Passed unknown parameter"). Its own inspection (what
+    ``papermill --help-notebook`` prints) must list every name that check_parameters accepts,
+    and the cell must assign one name per line."""
+    import papermill
+
+    seen = set(papermill.inspect_notebook(str(path)))
+    assigned, calls = _parameters_and_check(path)
+    checked = {
+        kw.value.id
+        for call in calls
+        for kw in call.keywords
+        if kw.arg != "rules" and isinstance(kw.value, ast.Name)
+    }
+    assert checked <= seen, f"{path.name}: papermill does not see {sorted(checked - seen)}"
+    assert assigned <= seen, f"{path.name}: papermill does not see {sorted(assigned - seen)}"

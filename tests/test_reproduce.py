@@ -210,3 +210,35 @@ def test_machine_dependent_cells_keep_their_committed_outputs(tmp_path):
     _reproduce().keep_machine_outputs(fresh, committed)
     assert fresh.cells[0].outputs[0]["text"] == "SkylakeX\n"
     assert fresh.cells[1].outputs[0]["text"] == "1\n"
+
+
+def test_an_interrupted_run_exits_non_zero_and_writes_nothing(tmp_path):
+    """Issue 27: SIGINT during a run (nbclient installs its own handler) must end with a
+    non-zero status and leave the notebook and every output as they were."""
+    import signal
+    import time
+
+    nbf = _nbformat()
+    slow = new_code_cell("import time\nprint('started', flush=True)\ntime.sleep(60)")
+    path = tmp_path / "01_slow.ipynb"
+    metadata = {
+        "kernelspec": {"name": "python3", "language": "python", "display_name": "Python 3"},
+        "language_info": {"name": "python"},
+    }
+    nbf.write(new_notebook(cells=[slow], metadata=metadata), path)
+    before = path.read_bytes()
+    env = {**__import__("os").environ, "FLEXARM_RUNS": str(tmp_path / "runs")}
+    process = subprocess.Popen(
+        [sys.executable, str(ROOT / "tools" / "reproduce.py"), str(path)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
+    time.sleep(12)  # the kernel is up and in its sleep
+    process.send_signal(signal.SIGINT)
+    out, err = process.communicate(timeout=120)
+    assert process.returncode == 130, (out, err)
+    assert "interrupted" in err and "nothing written" in err
+    assert path.read_bytes() == before
+    assert list((tmp_path / "runs").iterdir()) == []

@@ -166,7 +166,9 @@ def test_convergence_tables_and_figure(robot, conv):
     first = fig.axes[0].lines[0]
     mode1 = conv[(conv["mode"] == 1) & (conv.regime == "discretization")]
     assert np.array_equal(first.get_xdata(), mode1.elements_per_arm)
-    assert np.allclose(first.get_ydata(), mode1.rel_error.abs())
+    # drawn to 1e-2 decades (study_figures: round-off-proof pixels), i.e. within 2.3 %
+    assert np.allclose(first.get_ydata(), mode1.rel_error.abs(), rtol=0.024, atol=0)
+    assert not np.array_equal(first.get_ydata(), mode1.rel_error.abs())
     text = convergence.exact_findings(conv.omega_exact[:6], [1e-9, 1e-6], (2, 8), order, 16, 64)
     assert "order (measured" in text and "16 elements per arm" in text
 

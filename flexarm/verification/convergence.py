@@ -24,6 +24,8 @@ from ..report import paragraph, sci
 #: (tests/test_sweep.py), and so is the exact solution's, so an error above 1e-9 is known to
 #: 0.1 % or better on every machine; below it the table says "round-off".
 RESOLVED_ERROR = 1e-9
+#: Errors below this carry ~1e-4 to 1e-3 of their value in round-off: published to one digit.
+TWO_DIGITS_ERROR = 1e-8
 
 
 def convergence_table(
@@ -155,8 +157,13 @@ def exact_table(robots: dict, n_modes: int = 6) -> pd.DataFrame:
 
 def rounded_table(conv: pd.DataFrame) -> pd.DataFrame:
     """The published columns of :func:`convergence_table`: ``rel_error`` to two significant
-    digits and NaN where the round-off dominates."""
-    table = conv.assign(rel_error=conv.rel_error.map(lambda e: float(f"{e:.2g}")))
+    digits (one below :data:`TWO_DIGITS_ERROR`, where round-off reaches 1e-3 of it) and NaN
+    where the round-off dominates."""
+    table = conv.assign(
+        rel_error=conv.rel_error.map(
+            lambda e: float(f"{e:.2g}" if abs(e) >= TWO_DIGITS_ERROR else f"{e:.1g}")
+        )
+    )
     table.loc[table.regime == "round-off", "rel_error"] = np.nan
     return table[["elements_per_arm", "mode", "omega_exact", "rel_error", "regime"]]
 
