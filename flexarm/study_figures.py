@@ -71,7 +71,8 @@ def convergence_figure(conv: pd.DataFrame, order: pd.Series, fit_range, modes=(1
         fit = m[m.elements_per_arm.between(*fit_range)]
         c = np.exp(np.mean(np.log(fit.rel_error) + order[k] * np.log(fit.elements_per_arm)))
         nn = np.array([meshes[0], meshes[-1]], dtype=float)
-        ax.loglog(nn, c * nn ** -order[k], "-", color=color, lw=0.6, alpha=0.5)
+        fitted = plotting.quantized_log(c * nn ** -order[k], 1e-300, step=1e-2)
+        ax.loglog(nn, fitted, "-", color=color, lw=0.6, alpha=0.5)
     bottom = RESOLVED_ERROR / 100
     ax.axhspan(bottom, RESOLVED_ERROR, color="0.85", zorder=0)
     ax.set_ylim(bottom=bottom)
