@@ -7,7 +7,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from . import plotting
+from . import plotting, rounding
 
 
 def wittrick_williams_figure(frame, w: np.ndarray, roots):
@@ -66,12 +66,12 @@ def convergence_figure(conv: pd.DataFrame, order: pd.Series, fit_range, modes=(1
         # errors near 1e-9 carry ~1e-3 of round-off: drawn to 1e-2 decades (2 %), well
         # below a marker, so that no machine's BLAS moves a pixel
         n = m.elements_per_arm.to_numpy()
-        e = plotting.quantized_log(m.rel_error.abs().to_numpy(), 1e-300, step=1e-2)
+        e = rounding.quantized_log(m.rel_error.abs().to_numpy(), 1e-300, step=1e-2)
         ax.loglog(n[ok], e[ok], "o-", color=color, label=rf"$\omega_{k}$, order {order[k]:.2f}")
         fit = m[m.elements_per_arm.between(*fit_range)]
         c = np.exp(np.mean(np.log(fit.rel_error) + order[k] * np.log(fit.elements_per_arm)))
         nn = np.array([meshes[0], meshes[-1]], dtype=float)
-        fitted = plotting.quantized_log(c * nn ** -order[k], 1e-300, step=1e-2)
+        fitted = rounding.quantized_log(c * nn ** -order[k], 1e-300, step=1e-2)
         ax.loglog(nn, fitted, "-", color=color, lw=0.6, alpha=0.5)
     bottom = RESOLVED_ERROR / 100
     ax.axhspan(bottom, RESOLVED_ERROR, color="0.85", zorder=0)

@@ -97,7 +97,7 @@ def test_stable_number_never_prints_minus_zero():
 
 @pytest.mark.parametrize("kind", ["line", "log", "fill", "scatter"])
 def test_a_figure_has_the_same_bytes_under_a_round_off_perturbation(tmp_path, kind):
-    """save_figure rounds limits and data (plotting.stabilize): a 1e-9 change of every value,
+    """save_figure rounds limits and data (rounding.stabilize): a 1e-9 change of every value,
     which would move thousands of antialiased pixels, leaves the PNG byte-identical."""
     import matplotlib.pyplot as plt
 
