@@ -283,15 +283,12 @@ def verify_rigid_modes(
 ):
     """Check sorted eigenpairs against the rigid-body count of the supports; return the count.
 
-    The first ``n_rigid`` eigenvalues must be zero on the problem's scale (below
-    :data:`ZERO_RTOL` times the first elastic one, or times the mesh's largest diagonal
-    ``K_ii / M_ii`` if all are rigid); the next one must be positive and, for a method
-    without vectors, above :data:`SPURIOUS_RTOL` times the largest returned. Where vectors
-    exist, the rigid ones must be rigid motions and, if they are eigenvectors of the mesh's
-    K and M (``mesh_vectors``), the elastic ones free of them (:data:`RIGID_SHARE`); sampled
-    exact modes are so only to the interpolation error, and Wittrick-Williams counts them. A
-    negative first elastic eigenvalue is named by :func:`negative_cause`.
-    """
+    The first ``n_rigid`` eigenvalues must be zero (below :data:`ZERO_RTOL` times the first
+    elastic one, or the mesh's largest ``K_ii / M_ii``); the next one positive and, without
+    vectors, above :data:`SPURIOUS_RTOL` times the largest. Rigid vectors must be rigid
+    motions and, for the mesh's own eigenvectors (``mesh_vectors``; not sampled exact modes,
+    which Wittrick-Williams counts), the elastic ones free of them (:data:`RIGID_SHARE`). A
+    negative elastic eigenvalue is named by :func:`negative_cause` or a near-zero spring."""
     n_rigid = topology(mesh).n_rigid
     n = len(w2)
     scale = abs(w2[n_rigid]) if n > n_rigid else _stiffness_scale(mesh)
@@ -314,11 +311,15 @@ def verify_rigid_modes(
         why = f"; a negative omega^2: {negative_cause(buckling_factor)}" if negative else ""
         if negative and is_buckled(buckling_factor):
             raise ValueError(f"method {method!r} found omega^2 = {w2[n_rigid]:.4g} < 0{why}")
+        spring = soft_spring_advice(mesh)  # a near-zero spring is the cause, if there is one
+        values = ", ".join(f"{v:.4g}" for v in w2[: n_rigid + 1])
+        if spring:
+            raise SolverCheckError(f"method {method!r}: omega^2 = {values}; cause: {spring}")
         raise SolverCheckError(
             f"method {method!r} found {found} zero eigenvalue(s) among its lowest "
             f"{min(n, n_rigid + 1)} where the supports leave {n_rigid} rigid-body mode(s) "
-            f"(omega^2 = {', '.join(f'{v:.4g}' for v in w2[: n_rigid + 1])}{why}); "
-            f"its frequencies would be wrong: use {_other_method(method)}"
+            f"(omega^2 = {values}{why}); its frequencies would be wrong: use "
+            f"{_other_method(method)}"
         )
     return n_rigid
 

@@ -148,9 +148,11 @@ CLI = [
     (["modal", "--config", "robot\x00.json"], "cannot read"),
     # issue 27: a near-zero spring is named, an estimate above 1 is an error
     (["modal", "--base", "spring", "--base-stiffness", "1e-20"], "the spring on theta of node 0"),
+    # (its round-off decides, machine by machine, between an error above 1 and a negative
+    # omega^2: both name the spring)
     (
         ["modal", "--base", "spring", "--base-stiffness", "1e-20", "--method", "sparse"],
-        "above 1: no digit of it is right; cause: the spring on theta of node 0 (1e-20 N m/rad)",
+        "cause: the spring on theta of node 0 (1e-20 N m/rad)",
     ),
     # issue 27: bench's --output checked before the 20-45 s run
     (["bench", "--output", "/nonexistent/x.json"], "--output /nonexistent/x.json: no such dir"),
