@@ -30,6 +30,7 @@ from .prestress import (
     factor_text,
     prestress_inputs,
     prestress_matrix,
+    prestress_source,
     prestressed_rayleigh,
 )
 from .references import calculix, exact, opensees, wittrick_williams
@@ -293,6 +294,11 @@ def modal(
         ``K_G(N_centrifugal) - Omega^2 M_t`` (no Coriolis); same methods and base as gravity.
         A static state outside the linear model warns (:func:`~flexarm.validity.warn_if_outside`).
 
+    A Frame with static nodal loads (:meth:`~flexarm.structure.Frame.add_load`) is always
+    solved prestressed by them, with no switch: the loads are part of the model, like its
+    masses. ``gravity`` and ``base_rate`` add their loads to the same static state, and with
+    both 0 the prestress is the loads' alone. The same methods and supports apply.
+
     A Manipulator's mesh is cached by value (:data:`MESH_CACHE_SIZE` models), and each mesh
     keeps its index arrays (:mod:`flexarm.dense`); up to :data:`~flexarm.dense.DENSE_DOF` free
     DOF "cholesky" and "eigh" assemble dense matrices, and BLAS runs on one thread up to
@@ -321,23 +327,26 @@ def modal(
     need = solver.memory(len(mesh.free_dofs), n_modes)
     guard_memory(f"method {method!r}", need, n_elements, len(mesh.free_dofs))
     solve, accuracy = solver.solve, solver.check
-    if (gravity or base_rate) and method not in PRESTRESS_METHODS:
+    prestressed = bool(gravity or base_rate or mesh.loaded)
+    source = prestress_source(gravity, base_rate, mesh.loaded)
+    if prestressed and method not in PRESTRESS_METHODS:
         raise ValueError(
-            f"gravity/base_rate: method {method!r} has no prestress; use one of "
+            f"{source}: method {method!r} has no prestress; use one of "
             + ", ".join(repr(m) for m in PRESTRESS_METHODS)
         )
     lam = None
     with single_blas_thread(len(mesh.free_dofs) <= SINGLE_THREAD_DOF):
-        if gravity or base_rate:
+        if prestressed:
             P = prestress_matrix(mesh, gravity, base_rate, element)
             lam = buckling_factor(mesh, P, element)
-            check_buckling(lam, gravity, base_rate)
-            unstable = f"{PRESTRESS_UNSTABLE} (λ_cr = {factor_text(lam)})"
+            check_buckling(lam, gravity, base_rate, mesh.loaded)
+            unstable = PRESTRESS_UNSTABLE.replace("gravity/base_rate", source, 1)
+            unstable = f"{unstable} (λ_cr = {factor_text(lam)})"
             solve = _fem(method, P, unstable)
             accuracy = replace(prestressed_rayleigh(P), advice=prestressed_mesh_advice)
         raw = solve(mesh, n_modes, element, shift)
         result = finalize(raw, mesh, n_modes, method, element, accuracy, lam)
-    if gravity or base_rate:  # the numbers are right for the model: is the model right?
+    if prestressed:  # the numbers are right for the model: is the model right?
         warn_if_outside(mesh, gravity, base_rate, element)
     return result
 

@@ -6,6 +6,9 @@
      "joint_angles_deg": [45, -15], "base": "clamped", "tip_mass": 0.0, "tip_inertia": 0.0,
      "hub_inertia": 0.0, "elements_per_arm": 10}
 
+Masses at the joints between arms (a motor at the elbow) are ``"joint_masses": [[m, J], ...]``,
+one ``[kg, kg m^2]`` pair per joint from the base outwards (``n_arms - 1`` of them; optional).
+
 A servo-driven base between clamped and pinned is ``"base": "spring"`` with its rotational
 stiffness ``"base_stiffness"`` in N m/rad (required with that base, refused with any other).
 
@@ -35,6 +38,7 @@ ROBOT_OPTIONAL = (
     "tip_mass",
     "tip_inertia",
     "hub_inertia",
+    "joint_masses",
     "elements_per_arm",
 )
 #: Largest robot file read (bytes): a robot description is a few hundred bytes.

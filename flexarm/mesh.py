@@ -34,6 +34,13 @@ class Mesh:
     fixed: np.ndarray  # (n_dof,) bool, True where a support fixes the DOF
     point_masses: np.ndarray  # (n_nodes, 2) lumped mass (kg) and rotary inertia (kg m^2)
     point_springs: np.ndarray  # (n_nodes, 3) grounded spring on u, v (N/m), theta (N m/rad)
+    point_loads: np.ndarray  # (n_nodes, 3) static nodal load fx, fy (N), moment (N m)
+
+    @property
+    def loaded(self) -> bool:
+        """True if the frame carries static nodal loads (:meth:`Frame.add_load`): its modal
+        analysis is then prestressed by them."""
+        return bool(self.point_loads.any())
 
     @property
     def n_nodes(self) -> int:
@@ -141,6 +148,9 @@ def mesh_frame(frame: Frame) -> Mesh:
     springs = np.zeros((n_nodes, 3))
     for fnode, ks in frame.springs.items():
         springs[mesh_id[fnode]] += ks
+    loads = np.zeros((n_nodes, 3))
+    for fnode, load in frame.loads.items():
+        loads[mesh_id[fnode]] += load
 
     return Mesh(
         coords=np.array(coords, dtype=float),
@@ -156,6 +166,7 @@ def mesh_frame(frame: Frame) -> Mesh:
         fixed=fixed,
         point_masses=masses,
         point_springs=springs,
+        point_loads=loads,
     )
 
 

@@ -1,9 +1,10 @@
-"""The structural models: a general planar :class:`Frame` and the :class:`Manipulator` built on it.
+"""The manipulator: a chain of flexible arms (:class:`Manipulator`, paper, Section II and
+Table I) and the Table I robot.
 
-A manipulator is a chain of flexible :class:`Arm` s (paper, Section II and Table I). For modal
-analysis the joints are held rigid at their angles, so the chain is a planar frame with kinks at
-the joints; the angle of arm *i* with the X axis is ``beta_i = theta_1 + ... + theta_i``
-(Eq. 10 with the elastic joint rotations ``psi`` of the undeformed state set to zero).
+For modal analysis the joints are held rigid at their angles, so the chain is a planar
+:class:`~flexarm.structure.Frame` with kinks at the joints; the angle of arm *i* with the X
+axis is ``beta_i = theta_1 + ... + theta_i`` (Eq. 10 with the elastic joint rotations ``psi``
+of the undeformed state set to zero).
 """
 
 from __future__ import annotations
@@ -11,7 +12,6 @@ from __future__ import annotations
 import csv
 import dataclasses
 import io
-import math
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -20,192 +20,11 @@ from typing import Any
 import numpy as np
 
 from . import _validate as check
+from .structure import NODE_DOFS, Arm, Frame, Member  # noqa: F401  (re-exported)
 
 BASES = ("clamped", "pinned", "free", "spring")
-#: The degrees of freedom of a node, in order, as :meth:`Frame.add_spring` names them.
-NODE_DOFS = ("u", "v", "theta")
 #: Table I of the paper, shipped inside the package (read with importlib.resources).
 TABLE1_CSV = "table1_properties.csv"
-
-
-@dataclass(frozen=True)
-class Arm:
-    """One flexible arm: a straight uniform beam.
-
-    Parameters
-    ----------
-    length : float
-        Arm length L (m).
-    E : float
-        Young's modulus (Pa).
-    rho : float
-        Density (kg/m^3).
-    area : float
-        Cross-section area S (m^2).
-    inertia : float
-        Second moment of area I about the bending axis (m^4).
-    poisson : float
-        Poisson's ratio, used only by the Timoshenko element (shear modulus ``E / (2 (1 + nu))``).
-    shear_coefficient : float
-        Timoshenko shear coefficient kappa (5/6 for a rectangle).
-
-    >>> Arm(1.0, 71e9, 2710.0, 0.0012, 9e-8).mass
-    3.252
-    """
-
-    length: float
-    E: float
-    rho: float
-    area: float
-    inertia: float
-    poisson: float = 0.33
-    shear_coefficient: float = 5.0 / 6.0
-
-    def __post_init__(self):
-        for name, unit in (
-            ("length", "m"),
-            ("E", "Pa"),
-            ("rho", "kg/m^3"),
-            ("area", "m^2"),
-            ("inertia", "m^4"),
-            ("shear_coefficient", ""),
-        ):
-            object.__setattr__(
-                self, name, check.positive(f"Arm.{name}", getattr(self, name), unit)
-            )
-        nu = check.finite("Arm.poisson", self.poisson)
-        if not -1.0 < nu < 0.5:
-            raise ValueError(f"Arm.poisson must lie in (-1, 0.5), got {check.shown(self.poisson)}")
-        object.__setattr__(self, "poisson", nu)
-
-    @property
-    def mass(self) -> float:
-        """Mass of the arm, rho S L (kg)."""
-        return self.rho * self.area * self.length
-
-    def section(self) -> dict:
-        """Section and material keywords for :meth:`Frame.add_member`."""
-        return dict(
-            E=self.E,
-            rho=self.rho,
-            area=self.area,
-            inertia=self.inertia,
-            poisson=self.poisson,
-            shear_coefficient=self.shear_coefficient,
-        )
-
-
-@dataclass(frozen=True)
-class Member:
-    """A straight uniform member of a :class:`Frame` between two of its nodes."""
-
-    start: int
-    end: int
-    E: float
-    rho: float
-    area: float
-    inertia: float
-    elements: int = 1
-    poisson: float = 0.33
-    shear_coefficient: float = 5.0 / 6.0
-
-
-class Frame:
-    """A general planar frame: nodes, members, supports, grounded springs and point masses.
-
-    Every node has three degrees of freedom in global X-Y: u, v and theta. Members are
-    divided into ``elements`` equal beam elements when the frame is meshed.
-
-    >>> f = Frame()
-    >>> a, b = f.add_node(0.0, 0.0), f.add_node(2.0, 0.0)
-    >>> f.add_member(a, b, E=71e9, rho=2710.0, area=0.0012, inertia=9e-8, elements=4)
-    0
-    >>> f.support(a)
-    >>> f.n_nodes, len(f.members)
-    (2, 1)
-    """
-
-    def __init__(self) -> None:
-        self.nodes: list[tuple[float, float]] = []
-        self.members: list[Member] = []
-        self.supports: dict[int, tuple[bool, bool, bool]] = {}
-        self.masses: dict[int, tuple[float, float]] = {}
-        self.springs: dict[int, tuple[float, float, float]] = {}
-
-    @property
-    def n_nodes(self) -> int:
-        return len(self.nodes)
-
-    def add_node(self, x: float, y: float) -> int:
-        """Add a node at (x, y) in metres and return its index."""
-        self.nodes.append((check.finite("Frame.add_node x", x, "m"), check.finite("y", y, "m")))
-        return len(self.nodes) - 1
-
-    def add_member(
-        self,
-        i: int,
-        j: int,
-        *,
-        E: float,
-        rho: float,
-        area: float,
-        inertia: float,
-        elements: int = 1,
-        poisson: float = 0.33,
-        shear_coefficient: float = 5.0 / 6.0,
-    ) -> int:
-        """Add a member from node ``i`` to node ``j``; return its index."""
-        self._check_node("Frame.add_member i", i)
-        self._check_node("Frame.add_member j", j)
-        if i == j:
-            raise ValueError(f"Frame.add_member needs two different nodes, got i = j = {i}")
-        (xi, yi), (xj, yj) = self.nodes[i], self.nodes[j]
-        length = math.hypot(xj - xi, yj - yi)
-        if length == 0.0:
-            raise ValueError(f"Frame.add_member: nodes {i} and {j} coincide (zero length)")
-        arm = Arm(length, E, rho, area, inertia, poisson, shear_coefficient)  # validates
-        elements = check.positive_int("Frame.add_member elements", elements)
-        self.members.append(Member(i, j, elements=elements, **arm.section()))
-        return len(self.members) - 1
-
-    def support(self, node: int, u: bool = True, v: bool = True, theta: bool = True) -> None:
-        """Fix the chosen degrees of freedom of ``node`` (all three by default: clamped)."""
-        self._check_node("Frame.support node", node)
-        self.supports[node] = (bool(u), bool(v), bool(theta))
-
-    def add_mass(self, node: int, mass: float, inertia: float = 0.0) -> None:
-        """Add a point mass (kg) with rotary inertia (kg m^2) at ``node``."""
-        self._check_node("Frame.add_mass node", node)
-        m = check.non_negative("Frame.add_mass mass", mass, "kg")
-        j = check.non_negative("Frame.add_mass inertia", inertia, "kg m^2")
-        m0, j0 = self.masses.get(node, (0.0, 0.0))
-        self.masses[node] = (m0 + m, j0 + j)
-
-    def add_spring(self, node: int, dof: str, stiffness: float) -> None:
-        """Restrain DOF ``dof`` ("u", "v" or "theta") of ``node`` by a grounded linear spring of
-        ``stiffness`` (N/m for u and v, N m/rad for theta); it adds ``stiffness`` to the
-        diagonal of K (Eq. 4). Springs on the same DOF add up.
-
-        >>> f = Frame(); a = f.add_node(0.0, 0.0); f.add_spring(a, "theta", 500.0)
-        >>> f.springs
-        {0: (0.0, 0.0, 500.0)}
-        """
-        self._check_node("Frame.add_spring node", node)
-        check.choice("Frame.add_spring dof", dof, NODE_DOFS)
-        unit = "N m/rad" if dof == "theta" else "N/m"
-        k = check.positive("Frame.add_spring stiffness", stiffness, unit)
-        ks = list(self.springs.get(node, (0.0, 0.0, 0.0)))
-        ks[NODE_DOFS.index(dof)] += k
-        self.springs[node] = (ks[0], ks[1], ks[2])
-
-    def _check_node(self, name, node):
-        if isinstance(node, bool) or not isinstance(node, int | np.integer):
-            raise ValueError(f"{name} must be a node index (int), got {check.shown(node)}")
-        if not 0 <= node < len(self.nodes):
-            raise ValueError(
-                f"{name} must be a node index in [0, {len(self.nodes) - 1}], "
-                f"got {check.shown(node)}"
-            )
 
 
 @dataclass(frozen=True)
@@ -231,6 +50,10 @@ class Manipulator:
     base_stiffness : float or None
         Rotational stiffness of the base (N m/rad): required with ``base="spring"`` (positive,
         finite), refused with any other base.
+    joint_masses : sequence of (float, float)
+        A point mass m (kg) and rotary inertia J (kg m^2) at each joint between arms (a motor
+        at the elbow), from the base outwards: ``n_arms - 1`` pairs, or none (default). They
+        enter M and the weight like the tip payload.
 
     >>> robot = paper_manipulator()
     >>> [round(b, 1) for b in robot.beta_deg]
@@ -244,6 +67,7 @@ class Manipulator:
     tip_inertia: float = 0.0
     hub_inertia: float = 0.0
     base_stiffness: float | None = None
+    joint_masses: tuple[tuple[float, float], ...] = ()
 
     def __post_init__(self):
         arms = tuple(self.arms) if not isinstance(self.arms, Arm) else (self.arms,)
@@ -264,6 +88,7 @@ class Manipulator:
         object.__setattr__(self, "arms", arms)
         object.__setattr__(self, "joint_angles_deg", angles)
         check.choice("Manipulator.base", self.base, BASES)
+        object.__setattr__(self, "joint_masses", _joint_masses(self.joint_masses, len(arms)))
         for name, unit in (
             ("tip_mass", "kg"),
             ("tip_inertia", "kg m^2"),
@@ -307,8 +132,10 @@ class Manipulator:
 
     @property
     def total_mass(self) -> float:
-        """Mass of the arms plus the payload (kg)."""
-        return sum(a.mass for a in self.arms) + self.tip_mass
+        """Mass of the arms plus the payload and the joint masses (kg)."""
+        return (
+            sum(a.mass for a in self.arms) + self.tip_mass + sum(m for m, _ in self.joint_masses)
+        )
 
     def with_angles(self, joint_angles_deg) -> Manipulator:
         """The same robot at other joint angles."""
@@ -355,9 +182,29 @@ class Manipulator:
             frame.add_spring(ids[0], "theta", self.base_stiffness)
         if self.hub_inertia:
             frame.add_mass(ids[0], 0.0, self.hub_inertia)
+        for node, (m, j) in zip(ids[1:-1], self.joint_masses, strict=False):
+            if m or j:
+                frame.add_mass(node, m, j)
         if self.tip_mass or self.tip_inertia:
             frame.add_mass(ids[-1], self.tip_mass, self.tip_inertia)
         return frame
+
+
+def _joint_masses(value, n_arms: int) -> tuple[tuple[float, float], ...]:
+    """``Manipulator.joint_masses`` checked: none, or ``n_arms - 1`` pairs (m, J) of finite
+    numbers >= 0, as a tuple of float pairs (hashable: a Manipulator is a cache key)."""
+    try:
+        pairs = tuple(tuple(p) for p in value)
+        ok = all(len(p) == 2 for p in pairs) and len(pairs) in (0, n_arms - 1)
+        floats = tuple((check.as_float(m), check.as_float(j)) for m, j in pairs) if ok else ()
+    except TypeError:
+        ok, floats = False, ()
+    if not ok or not all(m is not None and j is not None and m >= 0 and j >= 0 for m, j in floats):
+        raise ValueError(
+            f"Manipulator.joint_masses must be {n_arms - 1} pair(s) (m kg, J kg m^2) of finite "
+            f"numbers >= 0, one per joint between arms (or none), got {check.shown(value)}"
+        )
+    return tuple((float(m), float(j)) for m, j in floats)  # type: ignore[arg-type]
 
 
 def read_table1(path: Path | str | None = None) -> dict[str, float]:

@@ -1,24 +1,26 @@
-"""Prestress: the axial forces of the weight and of a steady base rate, the stiffness they
-add to a modal analysis (``fa.modal(..., gravity=9.81, base_rate=...)``), and the distance to
-buckling under them.
+"""Prestress: the axial forces of the weight, of a steady base rate and of a Frame's static
+nodal loads (:meth:`~flexarm.structure.Frame.add_load`), the stiffness they add to a modal
+analysis (``fa.modal(..., gravity=9.81, base_rate=...)``; a loaded Frame always), and the
+distance to buckling under them.
 
 The linearization about the static state keeps the undeformed geometry (small sag) and adds
 
 - ``K_G(N)``, the geometric stiffness of the static axial forces N
   (:func:`~flexarm.elements.geometric_stiffness_profile`), from ``K q = f`` under the weight
   (gravity along -Y of the drawing, in the plane) plus, with a base rate Omega, the
-  centrifugal load ``Omega^2 M_t r`` about the base. Each element carries N as it varies along
-  it (:func:`~flexarm.assembly.axial_force_profile`): linear under the weight, quadratic under
-  the centrifugal load; along a straight arm of length R turning about its root with a tip
-  mass m, ``N(s) = rho S Omega^2 (R^2 - s^2) / 2 + m Omega^2 R``. With the variation kept the
+  centrifugal load ``Omega^2 M_t r`` about the base, plus the nodal loads. Each element carries
+  N as it varies along it (:func:`~flexarm.assembly.axial_force_profile`): linear under the
+  weight, quadratic under the centrifugal load, constant between nodal loads; along a
+  straight arm of length R turning about its root with a tip mass m,
+  ``N(s) = rho S Omega^2 (R^2 - s^2) / 2 + m Omega^2 R``. With the variation kept the
   prestressed frequencies converge as h^4, like the unstressed ones;
 - with a base rate, the spin softening ``-Omega^2 M_t`` of the turning frame
   (:func:`~flexarm.assembly.translational_mass_matrix`), the other half of the centrifugal
   pair. The Coriolis coupling (gyroscopic, skew) is left out: it needs a quadratic eigenproblem.
 
-Both terms scale with the load (g and Omega^2), so the load factor at which the configuration
-buckles is the smallest positive lambda with ``K + lambda P`` singular
-(:func:`buckling_factor`); :func:`check_buckling` refuses a load at or past it and warns
+Both terms scale with the load (g, Omega^2 and the nodal loads together), so the load factor
+at which the configuration buckles is the smallest positive lambda with ``K + lambda P``
+singular (:func:`buckling_factor`); :func:`check_buckling` refuses a load at or past it and warns
 within :data:`NEAR_BUCKLING` of it.
 """
 
@@ -167,12 +169,21 @@ def _sparse_top(K, P) -> float:
         return 0.0
 
 
-def loads_named(gravity: float, base_rate: float) -> str:
+def loads_named(gravity: float, base_rate: float, loaded: bool = False) -> str:
     """What prestresses the model, in words (for the messages of :func:`check_buckling`)."""
     parts = (["its own weight"] if gravity else []) + (
         ["the centrifugal load of its base rate"] if base_rate else []
     )
+    parts += ["its nodal loads"] if loaded else []
     return " and ".join(parts) or "its loads"
+
+
+def prestress_source(gravity: float, base_rate: float, loaded: bool = False) -> str:
+    """The inputs a prestress message names first: ``gravity/base_rate``, with the nodal loads
+    of :meth:`~flexarm.structure.Frame.add_load` ``loads`` (alone) or ``.../loads``."""
+    if not loaded:
+        return "gravity/base_rate"
+    return "gravity/base_rate/loads" if gravity or base_rate else "loads"
 
 
 def factor_text(lam: float) -> str:
@@ -183,24 +194,25 @@ def factor_text(lam: float) -> str:
     return f"{lam:.{digits}g}"
 
 
-def buckling_message(lam: float, loads: str) -> str:
+def buckling_message(lam: float, loads: str, source: str = "gravity/base_rate") -> str:
     """The one line that refuses a load at or past buckling."""
     return (
-        f"gravity/base_rate: the model buckles under {loads}: λ_cr = {factor_text(lam)} "
+        f"{source}: the model buckles under {loads}: λ_cr = {factor_text(lam)} "
         "< 1 (K + K_G is not positive definite; its frequencies do not exist)"
     )
 
 
-def check_buckling(lam: float, gravity: float, base_rate: float) -> None:
+def check_buckling(lam: float, gravity: float, base_rate: float, loaded: bool = False) -> None:
     """Refuse (ValueError) a prestress at or past buckling (``lambda_cr <= 1``); warn
     (:class:`BucklingWarning`) within :data:`NEAR_BUCKLING` of it."""
-    loads = loads_named(gravity, base_rate)
+    loads = loads_named(gravity, base_rate, loaded)
+    source = prestress_source(gravity, base_rate, loaded)
     if lam <= 1.0:
-        raise ValueError(buckling_message(lam, loads))
+        raise ValueError(buckling_message(lam, loads, source))
     if lam < NEAR_BUCKLING:
         warnings.warn(
             BucklingWarning(
-                f"gravity/base_rate: the model is within {NEAR_BUCKLING - 1:.0%} of buckling "
+                f"{source}: the model is within {NEAR_BUCKLING - 1:.0%} of buckling "
                 f"under {loads}: λ_cr = {factor_text(lam)} (its lowest frequencies fall "
                 "to 0 as the load approaches lambda_cr times itself)"
             ),

@@ -22,7 +22,8 @@ from .shapes import end_of_arm_flexible
 def gravity_deflection(
     model, elements_per_arm=None, nodes=None, g: float = 9.81, element: str = "euler-bernoulli"
 ):
-    """Solve ``K q = f`` for the structure's own weight (and payload), gravity along -Y.
+    """Solve ``K q = f`` for the structure's own weight (and payload), gravity along -Y, and
+    a Frame's nodal loads.
 
     Returns ``(mesh, q)`` with q the full global DOF vector (zeros at supports). Needs a base
     that carries the weight (clamped): a pinned or free robot has no static equilibrium.
@@ -39,9 +40,10 @@ def gravity_deflection(
 def static_deflection(
     mesh: Mesh, g: float = 9.81, base_rate: float = 0.0, element: str = "euler-bernoulli"
 ) -> np.ndarray:
-    """Solve ``K q = f`` on a mesh for its weight (gravity ``g`` along -Y) and, if
-    ``base_rate`` is not 0, the centrifugal load of a steady turn at that rate (rad/s) about
-    the origin (the base of a Manipulator, :func:`~flexarm.assembly.centrifugal_load`).
+    """Solve ``K q = f`` on a mesh for its weight (gravity ``g`` along -Y), its static nodal
+    loads (:meth:`~flexarm.structure.Frame.add_load`) and, if ``base_rate`` is not 0, the
+    centrifugal load of a steady turn at that rate (rad/s) about the origin (the base of a
+    Manipulator, :func:`~flexarm.assembly.centrifugal_load`).
 
     Returns q, the full global DOF vector (zeros at supports). The base must carry the load
     (clamped): a pinned or free robot has no static equilibrium.
@@ -56,6 +58,8 @@ def static_deflection(
     f = gravity_load(mesh, M_full, g)
     if base_rate:
         f = f + centrifugal_load(mesh, translational_mass_matrix(mesh), base_rate)
+    if mesh.loaded:
+        f = f + mesh.point_loads.ravel()
     q = np.zeros(mesh.n_dof)
     q[mesh.free_dofs] = spla.spsolve(K.tocsc(), f[mesh.free_dofs])
     return q

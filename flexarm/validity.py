@@ -61,6 +61,7 @@ def warn_if_outside(mesh: Mesh, gravity: float, base_rate: float, element: str) 
     length = float(mesh.length.sum())
     sag = float(np.hypot(q[0::3], q[1::3]).max())
     load = f"gravity {gravity:g} m/s^2, base rate {base_rate:g} rad/s"
+    load += ", nodal loads" if mesh.loaded else ""
     if sag > SMALL_DEFLECTION * length:
         warnings.warn(
             SmallDeflectionWarning(

@@ -49,6 +49,8 @@ def run(args: argparse.Namespace) -> int:
         # null: no multiple of the load buckles the model (JSON has no infinity)
         buckling = None if lam is None or not np.isfinite(lam) else float(lam)
         data.update(gravity_m_s2=gravity, base_rate_rad_s=base_rate, buckling_factor=buckling)
+    if robot.joint_masses:  # the JSON of a robot without them stays as it was
+        data.update(joint_masses_kg_kg_m2=[list(pair) for pair in robot.joint_masses])
     data = check_finite(data)
     if args.json:
         print(to_json(data), file=out)

@@ -2,8 +2,8 @@
 
 ``--config robot.json`` (see :mod:`flexarm.config`) gives the arms, joint angles, base, payload
 and mesh; ``--theta1``, ``--theta2``, ``--base`` (with ``--base-stiffness`` for a spring base),
-``--hub-inertia`` and ``--tip-mass`` override it (or the Table I robot), and ``--nodes`` or
-``--elements-per-arm`` the mesh.
+``--hub-inertia``, ``--tip-mass`` and ``--joint-mass`` override it (or the Table I robot), and
+``--nodes`` or ``--elements-per-arm`` the mesh.
 """
 
 from __future__ import annotations
@@ -32,6 +32,8 @@ MODEL_HELP = {
     "tip_mass": "payload mass at the tip (kg)",
     "base_stiffness": "rotational stiffness of a spring base (N m/rad; with --base spring)",
     "hub_inertia": "rotary inertia of the hub at the base (kg m^2)",
+    "joint_mass": "mass (kg) and rotary inertia (kg m^2) at a joint between arms; once per "
+    "joint, from the base outwards",
 }
 
 
@@ -82,6 +84,14 @@ def add_model_options(p: argparse.ArgumentParser, **helps: str) -> None:
     p.add_argument("--tip-mass", type=float, help=text["tip_mass"])
     p.add_argument("--base-stiffness", type=float, help=text["base_stiffness"])
     p.add_argument("--hub-inertia", type=float, help=text["hub_inertia"])
+    p.add_argument(
+        "--joint-mass",
+        type=float,
+        nargs=2,
+        action="append",
+        metavar=("M", "J"),
+        help=text["joint_mass"],
+    )
 
 
 def add_prestress_options(p: argparse.ArgumentParser) -> None:
@@ -128,6 +138,8 @@ def robot_from_args(
         robot = _replace(robot, "--hub-inertia", hub_inertia=args.hub_inertia)
     if args.tip_mass is not None:
         robot = _replace(robot, "--tip-mass", tip_mass=args.tip_mass)
+    if args.joint_mass is not None:
+        robot = _replace(robot, "--joint-mass", joint_masses=args.joint_mass)
     n = args.elements_per_arm
     if n is None and args.nodes is None:
         n = n_config

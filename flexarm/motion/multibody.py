@@ -152,6 +152,11 @@ def simulate_exudyn(
             f"base {manipulator.base!r}, tip_mass {manipulator.tip_mass:g} kg, "
             f"tip_inertia {manipulator.tip_inertia:g} kg m^2"
         )
+    if any(m or j for m, j in manipulator.joint_masses):
+        raise ValueError(
+            "the Exudyn simulation models no joint masses, got joint_masses "
+            f"{list(manipulator.joint_masses)}"
+        )
     design_omega = check_design(shaper, design_omega)
     dt = EXUDYN_DT if dt is None else check.positive("dt", dt, "s")
     g = check.non_negative("g", g, "m/s^2")

@@ -31,6 +31,7 @@ The model, stated once (notebook ``10a_end_of_arm_dynamics`` repeats it with num
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from functools import cached_property
 
@@ -117,14 +118,7 @@ class RotatingArm:
             )
         self.body = manipulator.with_angles((0.0, *manipulator.joint_angles_deg[1:]))
         if manipulator.base != "clamped":  # pinned or free: the hub drives the base joint
-            self.body = Manipulator(
-                self.body.arms,
-                self.body.joint_angles_deg,
-                "clamped",
-                self.body.tip_mass,
-                self.body.tip_inertia,
-                self.body.hub_inertia,
-            )
+            self.body = dataclasses.replace(self.body, base="clamped")
         n = self.body.elements_per_arm(elements_per_arm, nodes)
         self.zeta = damping_ratio(damping)
         self.g = check.finite("g", g, "m/s^2")

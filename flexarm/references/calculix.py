@@ -150,7 +150,7 @@ def write_deck(
     if np.any(mesh.point_masses[:, 1] > 0):
         raise ValueError(
             "CalculiX 2.20 has no rotary inertia for point masses (no *ROTARY INERTIA): "
-            "set tip_inertia and hub_inertia to 0 for a CalculiX model"
+            "set tip_inertia, hub_inertia and the joint_masses' J to 0 for a CalculiX model"
         )
     if np.any(mesh.point_springs > 0):
         raise ValueError(

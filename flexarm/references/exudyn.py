@@ -161,6 +161,11 @@ def _check_robot(robot, gravity, elements_per_arm):
             "the Exudyn reference models a clamped hub without payload, got "
             f"base={robot.base!r}, tip_mass={robot.tip_mass:g}, tip_inertia={robot.tip_inertia:g}"
         )
+    if any(m or j for m, j in robot.joint_masses):
+        raise ValueError(
+            "the Exudyn reference models no joint masses, got joint_masses="
+            f"{list(robot.joint_masses)}"
+        )
     n = check.positive_int("elements_per_arm", elements_per_arm)
     return n, check.non_negative("gravity", gravity, "m/s^2")
 
