@@ -26,7 +26,7 @@ import flexarm as fa
 from flexarm import explorer
 from flexarm.cli import main
 from flexarm.config import MAX_CONFIG_BYTES, manipulator_from_dict, parse_config
-from flexarm.references import opensees
+from flexarm.references import exudyn, opensees
 
 #: Longest API message accepted (characters).
 MAX_CHARS = 300
@@ -85,6 +85,10 @@ CLI = [
     (["modal", "--tip-mass", "1" + "0" * 400], "--tip-mass"),  # float() of it is inf
     (["modal", "--tip-mass", "heavy"], "--tip-mass"),
     (["modal", "--base", "hinge"], "--base: Manipulator.base must be one of"),
+    (["modal", "--joint-mass", "-1", "0"], "--joint-mass: Manipulator.joint_masses must be"),
+    (["modal", "--joint-mass", "1", "nan"], "--joint-mass: Manipulator.joint_masses"),
+    (["modal", "--joint-mass", "1", "0", "--joint-mass", "1", "0"], "--joint-mass: Manipul"),
+    (["modal", "--joint-mass", "1"], "--joint-mass"),
     (["modal", "--base", ""], "--base"),
     (["modal", "--base", "CLAMPED"], "--base"),
     # simulate: the move, its duration and time step
@@ -203,6 +207,11 @@ CONFIG_FILES = [
     (robot_with(tip_mass=-1), "Manipulator.tip_mass"),
     (robot_with(tip_mass=BIG), "Manipulator.tip_mass"),
     (robot_with(hub_inertia="heavy"), "Manipulator.hub_inertia"),
+    (robot_with(joint_masses=[[1, 0], [1, 0]]), "Manipulator.joint_masses must be 1 pair"),
+    (robot_with(joint_masses=[[-1, 0]]), "Manipulator.joint_masses"),
+    (robot_with(joint_masses=[[1, "0"]]), "Manipulator.joint_masses"),
+    (robot_with(joint_masses=[1, 0]), "Manipulator.joint_masses"),
+    (robot_with(joint_masses=[[1, 0]]).replace("[[1,", "[[1e400,"), "Manipulator.joint_masses"),
     (robot_with(base="glued"), "Manipulator.base"),
     (robot_with(base=None), "Manipulator.base"),
     (robot_with(elements_per_arm=0), "elements_per_arm must be an integer >= 1"),
@@ -279,6 +288,18 @@ def frame(n_nodes=2):
     f = fa.Frame()
     for k in range(n_nodes):
         f.add_node(float(k), 0.0)
+    return f
+
+
+JOINTED = fa.paper_manipulator(joint_masses=[(0.5, 0.0)])
+
+
+def loaded_frame(fx=1.0):
+    """A clamped-free member of Table I loaded at its free end along its axis."""
+    f = frame()
+    f.add_member(0, 1, E=A.E, rho=A.rho, area=A.area, inertia=A.inertia, elements=4)
+    f.support(0)
+    f.add_load(1, fx=fx)
     return f
 
 
@@ -389,6 +410,23 @@ API = [
     ("Frame.add_mass mass", lambda: frame().add_mass(0, -1.0)),
     ("Frame.add_mass mass", lambda: frame().add_mass(0, BIG)),
     ("Frame.add_mass inertia", lambda: frame().add_mass(0, 1.0, np.nan)),
+    ("Frame.add_load node", lambda: frame().add_load(2, fx=1.0)),
+    ("Frame.add_load fx", lambda: frame().add_load(0, fx=np.inf)),
+    ("Frame.add_load fy", lambda: frame().add_load(0, fy="1")),
+    ("Frame.add_load moment", lambda: frame().add_load(0, moment=BIG)),
+    ("Manipulator.joint_masses", lambda: fa.Manipulator((A, A), (0, 0), joint_masses=None)),
+    ("Manipulator.joint_masses", lambda: fa.Manipulator((A,), (0,), joint_masses=[(1, 0)])),
+    ("Manipulator.joint_masses", lambda: fa.Manipulator((A, A), (0, 0), joint_masses=[(1,)])),
+    ("Manipulator.joint_masses", lambda: fa.paper_manipulator(joint_masses=[(-1.0, 0.0)])),
+    ("Manipulator.joint_masses", lambda: fa.paper_manipulator(joint_masses=[(1.0, -1e-9)])),
+    ("Manipulator.joint_masses", lambda: fa.paper_manipulator(joint_masses=[(np.nan, 0.0)])),
+    ("Manipulator.joint_masses", lambda: fa.paper_manipulator(joint_masses=[(1.0, np.inf)])),
+    ("Manipulator.joint_masses", lambda: fa.paper_manipulator(joint_masses=[(True, 0.0)])),
+    ("Manipulator.joint_masses", lambda: fa.paper_manipulator(joint_masses=5)),
+    ("Manipulator.joint_masses", lambda: fa.paper_manipulator(joint_masses=[(1.0, 0.0)] * 2)),
+    ("models no joint masses", lambda: exudyn.exudyn_frequencies(JOINTED)),
+    ("loads: method 'exact' has no prestress", lambda: fa.modal(loaded_frame(), method="exact")),
+    ("loads: the model buckles under its nodal loads", lambda: fa.modal(loaded_frame(-1e6))),
     # simulate and RotatingArm
     ("manipulator", lambda: fa.simulate("robot")),
     ("move_time", lambda: simulate(move_time=0.0)),

@@ -87,11 +87,11 @@ def build_robot(
     """Build and assemble the Exudyn model of ``robot`` with the hub angle ``theta1_of_t(t)``
     (rad, absolute; the robot's own ``theta1`` is not used) and the weight ``gravity`` (m/s^2)
     along -Y."""
+    n, g = _check_robot(robot, gravity, elements_per_arm)  # before the import: no Exudyn needed
     exu = import_exudyn()
     from exudyn import itemInterface as ii
     from exudyn.rigidBodyUtilities import RotationMatrixZ
 
-    n, g = _check_robot(robot, gravity, elements_per_arm)
     theta0 = check.finite("theta1_of_t(0)", theta1_of_t(0.0), "rad")
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
