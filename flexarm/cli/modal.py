@@ -59,6 +59,7 @@ def run(args: argparse.Namespace) -> int:
         f"flexarm modal: {result.n_nodes} nodes, {result.n_dof} DOF ({result.n_free_dof} free), "
         f"base {robot.base}"
         + (f" (k = {robot.base_stiffness:g} N m/rad)" if robot.base == "spring" else "")
+        + (f", joint masses (kg, kg m^2) {list(robot.joint_masses)}" if robot.joint_masses else "")
         + f", method {result.method}, element {result.element}"
         + (
             f", prestress: gravity {gravity:g} m/s^2, base rate {base_rate:g} rad/s"
