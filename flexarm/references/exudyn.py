@@ -87,11 +87,11 @@ def build_robot(
     """Build and assemble the Exudyn model of ``robot`` with the hub angle ``theta1_of_t(t)``
     (rad, absolute; the robot's own ``theta1`` is not used) and the weight ``gravity`` (m/s^2)
     along -Y."""
+    n, g = _check_robot(robot, gravity, elements_per_arm)  # before the import: no Exudyn needed
     exu = import_exudyn()
     from exudyn import itemInterface as ii
     from exudyn.rigidBodyUtilities import RotationMatrixZ
 
-    n, g = _check_robot(robot, gravity, elements_per_arm)
     theta0 = check.finite("theta1_of_t(0)", theta1_of_t(0.0), "rad")
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
@@ -160,6 +160,11 @@ def _check_robot(robot, gravity, elements_per_arm):
         raise ValueError(
             "the Exudyn reference models a clamped hub without payload, got "
             f"base={robot.base!r}, tip_mass={robot.tip_mass:g}, tip_inertia={robot.tip_inertia:g}"
+        )
+    if any(m or j for m, j in robot.joint_masses):
+        raise ValueError(
+            "the Exudyn reference models no joint masses, got joint_masses="
+            f"{list(robot.joint_masses)}"
         )
     n = check.positive_int("elements_per_arm", elements_per_arm)
     return n, check.non_negative("gravity", gravity, "m/s^2")
