@@ -26,14 +26,13 @@ def spectrum_figure(response, omega_axis, amplitude, omega1: float, window_end: 
     ax1.axvline(response.move_end, color="0.5", ls="--", lw=1)
     ax1.set(xlabel="t (s)", ylabel="end-of-arm error (mm)")
     ax1.legend(fontsize=8)
-    keep = omega_axis < 4 * omega1
-    bottom = amplitude[keep].max() * 1e-5
-    # below the axis the spectrum is round-off, different on every BLAS: clipped under it, so
-    # that no line crossing the axis' edge depends on it
-    ax2.semilogy(omega_axis, np.maximum(amplitude, bottom / 10), lw=1)
+    # a linear axis: the one sharp peak at omega1 is the finding; a log axis would show the
+    # spectrum's floor, whose relative round-off differs from one BLAS to another
+    ax2.plot(omega_axis, amplitude, lw=1)
     ax2.axvline(omega1, color="C3", ls="--", lw=1)
     ax2.text(omega1, amplitude.max(), rf" $\omega_1$ = {omega1:.2f} rad/s", color="C3", va="top")
-    ax2.set(xlim=(0, 4 * omega1), ylim=(bottom, None))
+    band = (omega_axis > omega1 / 2) & (omega_axis < 4 * omega1)  # the vibration, not the drift
+    ax2.set(xlim=(0, 4 * omega1), ylim=(0, 1.15 * amplitude[band].max()))
     ax2.set(xlabel=r"$\omega$ (rad/s)", ylabel="amplitude (mm)")
     fig.tight_layout()
     return fig
