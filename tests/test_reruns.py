@@ -43,7 +43,6 @@ RERUNS = {
 #: that it leaves this list.
 NOT_YET_GENERAL = {
     "04_table2_eigenfrequencies.ipynb": "the refinement rise of a pinned base's rigid mode",
-    "05_mode_shapes_9_nodes.ipynb": "mode 3's sign changes, stated for the clamped robot",
     "08a_convergence.ipynb": "1 - MAC < 1e-8 for modes 1-3, stated for theta2 = -15",
     "08b_independent_codes.ipynb": "CalculiX's cache holds the Table I robot only",
     "09_paper_errata.ipynb": "nodes is a pair, which the parameter rules refuse",
