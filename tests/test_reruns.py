@@ -42,7 +42,6 @@ RERUNS = {
 #: (issue 26, item 2, open). strict: a notebook that starts to complete fails the test, so
 #: that it leaves this list.
 NOT_YET_GENERAL = {
-    "04_table2_eigenfrequencies.ipynb": "the refinement rise of a pinned base's rigid mode",
     "08a_convergence.ipynb": "1 - MAC < 1e-8 for modes 1-3, stated for theta2 = -15",
     "08b_independent_codes.ipynb": "CalculiX's cache holds the Table I robot only",
     "09_paper_errata.ipynb": "nodes is a pair, which the parameter rules refuse",

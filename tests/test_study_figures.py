@@ -112,6 +112,26 @@ def test_table2_errors_are_the_relative_errors_to_the_exact_column():
     assert "0.12%" in text and "5e-8" in text and "2.5 times" in text
 
 
+def test_table2_errors_leave_a_rigid_mode_out_and_report_it():
+    """A pinned base: mode 1 is 0 in every computed column, so it has no relative error."""
+    exact = np.array([0.0, 20.0, 30.0])
+    t = pd.DataFrame(
+        {
+            "flexarm 21 nodes": exact * (1 + 1e-6),
+            "exact": exact,
+            "opensees (21 nodes)": exact * (1 + 1e-6),
+            "paper 9 nodes": np.array([15.0, 15.0, 15.0]),
+        },
+        index=pd.RangeIndex(1, 4, name="mode"),
+    )
+    err = table2.table2_errors(t, ["paper 9 nodes"])
+    assert np.isnan(err["21 nodes, mode 1"]) and err["21 nodes, mode 3"] == pytest.approx(1e-6)
+    assert err["opensees"] == 0.0 and err["rigid"] == 0.0
+    assert err["printed"] == pytest.approx(0.25)
+    t.loc[1, "opensees (21 nodes)"] = 1e-3
+    assert table2.table2_errors(t, ["paper 9 nodes"])["rigid"] == 1e-3
+
+
 # --- notebook 07: Figure 9, static ----------------------------------------------------------
 
 

@@ -184,3 +184,13 @@ def test_refinement_never_rises_beyond_the_stated_round_off_floor():
     table = ref.table()
     assert list(table.index) == [3, 5, 9, 21, 101, 401]
     assert "round-off floor" not in table  # machine-dependent: asserted, never printed
+
+
+def test_refinement_of_a_pinned_base_leaves_its_rigid_mode_out_of_the_relative_changes():
+    """A pinned base's rigid rotation is exactly 0 on every mesh (no 0/0 in the comparisons)."""
+    from flexarm.verification.convergence import refinement
+
+    ref = refinement(fa.paper_manipulator(base="pinned"), (1, 4, 10), n_modes=3)
+    assert ref.flexible.tolist() == [False, True, True]
+    assert np.all(ref.omega[:, 0] == 0) and np.all(ref.swept[:, 0] == 0)
+    assert np.all(np.isnan(ref.rise[:, 0])) and np.all(ref.rise[:, 1:] < 0)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from importlib import resources
 
+import numpy as np
 import pandas as pd
 
 from ..analysis import modal
@@ -75,16 +76,24 @@ def calculix_columns(n_modes: int = 3) -> pd.DataFrame:
 def table2_errors(table2: pd.DataFrame, printed_columns) -> dict[str, float]:
     """Relative errors ``|omega / omega_exact - 1|`` behind notebook 04's claims: the 21-node FEM
     for modes 1 and 3, OpenSeesPy against the 21-node FEM, CalculiX's worst (when cached) and the
-    paper's printed columns' best."""
+    paper's printed columns' best. Over the flexible modes only: a rigid-body mode (a pinned or
+    free base) is exactly 0 in every computed column and has no relative error (NaN for the
+    21-node FEM's mode 1 or 3 when that mode is rigid); ``"rigid"`` is the largest computed
+    |omega| of the rigid-body modes (0 when there are none)."""
+    flexible = table2["exact"] > 0
 
     def rel(col):
-        return (table2[col] / table2["exact"] - 1).abs()
+        return (table2[col] / table2["exact"] - 1).abs()[flexible]
 
+    fem = rel("flexarm 21 nodes")
+    opensees = table2["opensees (21 nodes)"] / table2["flexarm 21 nodes"] - 1
+    computed = [c for c in table2 if c not in set(printed_columns)]
     errors = {
-        "21 nodes, mode 1": rel("flexarm 21 nodes")[1],
-        "21 nodes, mode 3": rel("flexarm 21 nodes")[3],
-        "opensees": (table2["opensees (21 nodes)"] / table2["flexarm 21 nodes"] - 1).abs().max(),
+        "21 nodes, mode 1": fem.get(1, np.nan),
+        "21 nodes, mode 3": fem.get(3, np.nan),
+        "opensees": opensees.abs()[flexible].max(),
         "printed": min(rel(c).min() for c in printed_columns),
+        "rigid": float(table2.loc[~flexible, computed].abs().to_numpy().max(initial=0.0)),
     }
     if "CalculiX fine" in table2:
         errors["calculix"] = max(rel("CalculiX fine").max(), rel("CalculiX (21 nodes)").max())

@@ -117,10 +117,20 @@ class Refinement:
     swept: np.ndarray
 
     @property
+    def flexible(self) -> np.ndarray:
+        """The modes (columns) that are not rigid-body modes. A rigid-body mode of a pinned or
+        free base is exactly 0 on every mesh in both solvers (the one step that builds a
+        ModalResult checks the supports' rigid-body count), so its relative changes are 0/0:
+        comparisons of relative changes (:attr:`rise`, omega / swept) take these columns only."""
+        return ~np.all((self.omega == 0) & (self.swept == 0), axis=0)
+
+    @property
     def rise(self) -> np.ndarray:
         """Relative change of each frequency from one mesh to the next finer one (> 0: a rise,
-        which Rayleigh-Ritz forbids beyond round-off)."""
-        return np.diff(self.omega, axis=0) / self.omega[1:]
+        which Rayleigh-Ritz forbids beyond round-off); NaN for a rigid-body mode, exactly 0 on
+        both meshes (see :attr:`flexible`)."""
+        change, finer = np.diff(self.omega, axis=0), self.omega[1:]
+        return np.divide(change, finer, out=np.full_like(change, np.nan), where=finer != 0)
 
     def table(self, n_arms: int = 2) -> pd.DataFrame:
         """omega by number of nodes, to the 4 decimals that every machine repeats (the floor,
