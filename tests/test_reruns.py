@@ -30,7 +30,8 @@ RERUNS = {
     "07_rigid_vs_flexible.ipynb": [("nodes", "41")],
     "08a_convergence.ipynb": [("theta2", "0.0")],
     "08b_independent_codes.ipynb": [("theta2", "0.0")],
-    "09_paper_errata.ipynb": [("nodes", "(9, 41)")],
+    # a list: papermill injects a tuple as its text, "(9, 41)"; the parameters cell is a list
+    "09_paper_errata.ipynb": [("nodes", "[9, 41]")],
     "10a_end_of_arm_dynamics.ipynb": [("theta2", "-15.0")],
     "10b_input_shaping.ipynb": [("move_time", "0.8")],
     "11_performance.ipynb": [("saved_run", "'bench_quick.json'")],
@@ -44,7 +45,6 @@ RERUNS = {
 NOT_YET_GENERAL = {
     "08a_convergence.ipynb": "1 - MAC < 1e-8 for modes 1-3, stated for theta2 = -15",
     "08b_independent_codes.ipynb": "CalculiX's cache holds the Table I robot only",
-    "09_paper_errata.ipynb": "nodes is a pair, which the parameter rules refuse",
     "10a_end_of_arm_dynamics.ipynb": "the shaped coupled-vs-Exudyn bound of the straight robot",
     "10b_input_shaping.ipynb": "'both shapers cut the residual by more than 99 %' at 1 s only",
     "11_performance.ipynb": "the quick saved run has no targets",
