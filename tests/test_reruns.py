@@ -47,7 +47,6 @@ NOT_YET_GENERAL = {
     "08b_independent_codes.ipynb": "CalculiX's cache holds the Table I robot only",
     "10a_end_of_arm_dynamics.ipynb": "the shaped coupled-vs-Exudyn bound of the straight robot",
     "10b_input_shaping.ipynb": "'both shapers cut the residual by more than 99 %' at 1 s only",
-    "11_performance.ipynb": "the quick saved run has no targets",
     "12_payload_and_hub.ipynb": "the payload's omega1 numbers of the kinked robot",
 }
 
