@@ -45,7 +45,6 @@ RERUNS = {
 NOT_YET_GENERAL = {
     "08a_convergence.ipynb": "1 - MAC < 1e-8 for modes 1-3, stated for theta2 = -15",
     "10a_end_of_arm_dynamics.ipynb": "the shaped coupled-vs-Exudyn bound of the straight robot",
-    "10b_input_shaping.ipynb": "'both shapers cut the residual by more than 99 %' at 1 s only",
     "12_payload_and_hub.ipynb": "the payload's omega1 numbers of the kinked robot",
 }
 
