@@ -28,11 +28,12 @@ def spectrum_figure(response, omega_axis, amplitude, omega1: float, window_end: 
     ax1.legend(fontsize=8)
     # a linear axis: the one sharp peak at omega1 is the finding; a log axis would show the
     # spectrum's floor, whose relative round-off differs from one BLAS to another
+    band = (omega_axis > omega1 / 2) & (omega_axis < 4 * omega1)  # the vibration, not the drift
+    top = 1.15 * amplitude[band].max()
     ax2.plot(omega_axis, amplitude, lw=1)
     ax2.axvline(omega1, color="C3", ls="--", lw=1)
-    ax2.text(omega1, amplitude.max(), rf" $\omega_1$ = {omega1:.2f} rad/s", color="C3", va="top")
-    band = (omega_axis > omega1 / 2) & (omega_axis < 4 * omega1)  # the vibration, not the drift
-    ax2.set(xlim=(0, 4 * omega1), ylim=(0, 1.15 * amplitude[band].max()))
+    ax2.text(omega1, top, rf" $\omega_1$ = {omega1:.2f} rad/s", color="C3", va="top")
+    ax2.set(xlim=(0, 4 * omega1), ylim=(0, top))
     ax2.set(xlabel=r"$\omega$ (rad/s)", ylabel="amplitude (mm)")
     fig.tight_layout()
     return fig
