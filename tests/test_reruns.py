@@ -43,7 +43,6 @@ RERUNS = {
 #: (issue 26, item 2, open). strict: a notebook that starts to complete fails the test, so
 #: that it leaves this list.
 NOT_YET_GENERAL = {
-    "08a_convergence.ipynb": "1 - MAC < 1e-8 for modes 1-3, stated for theta2 = -15",
     "10a_end_of_arm_dynamics.ipynb": "the shaped coupled-vs-Exudyn bound of the straight robot",
     "12_payload_and_hub.ipynb": "the payload's omega1 numbers of the kinked robot",
 }

@@ -194,3 +194,16 @@ def test_refinement_of_a_pinned_base_leaves_its_rigid_mode_out_of_the_relative_c
     assert ref.flexible.tolist() == [False, True, True]
     assert np.all(ref.omega[:, 0] == 0) and np.all(ref.swept[:, 0] == 0)
     assert np.all(np.isnan(ref.rise[:, 0])) and np.all(ref.rise[:, 1:] < 0)
+
+
+def test_nodal_difference_ignores_the_sign_of_a_mode_but_not_its_shape():
+    """A mode is defined up to its sign: the straight robot at theta1 = 45 deg has u = -v at
+    every node, and the largest-entry sign convention is then decided by round-off."""
+    from flexarm.verification.modal_assurance import max_nodal_difference
+
+    r = fa.modal(fa.paper_manipulator(joint_angles_deg=(45.0, 0.0)), nodes=9, n_modes=3)
+    q = r.modes
+    assert np.all(max_nodal_difference(q, -q) == 0)
+    bent = q.copy()
+    bent[5] += 0.01 * np.abs(q).max(axis=0)
+    assert np.allclose(max_nodal_difference(q, -bent), 0.01)

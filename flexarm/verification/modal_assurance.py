@@ -29,8 +29,16 @@ def mac(a: np.ndarray, b: np.ndarray, mass) -> np.ndarray:
 
 def max_nodal_difference(reference: np.ndarray, other: np.ndarray) -> np.ndarray:
     """Largest nodal difference of the paired columns, relative to each reference column's
-    largest entry: ``max |ref - other| / max |ref|`` per mode (same scaling and signs)."""
-    return np.abs(reference - other).max(axis=0) / np.abs(reference).max(axis=0)
+    largest entry: ``max |ref - s other| / max |ref|`` per mode (same scaling), with ``s`` the
+    sign that aligns the two (a mode is defined up to its sign, and where two entries of a
+    mode tie in magnitude, as u and v of a straight arm at 45 deg, the largest-entry sign
+    convention is decided by round-off).
+
+    >>> max_nodal_difference(np.array([[1.0], [-2.0]]), np.array([[-1.0], [2.1]])).round(3)
+    array([0.05])
+    """
+    sign = np.where(np.einsum("ij,ij->j", reference, other) < 0, -1.0, 1.0)
+    return np.abs(reference - sign * other).max(axis=0) / np.abs(reference).max(axis=0)
 
 
 def shape_table(mac_values: np.ndarray, difference: np.ndarray) -> pd.DataFrame:
