@@ -39,15 +39,6 @@ RERUNS = {
 }
 
 
-#: Notebooks whose claims do not yet hold for the re-run above: the first claim that breaks
-#: (issue 26, item 2, open). strict: a notebook that starts to complete fails the test, so
-#: that it leaves this list.
-NOT_YET_GENERAL = {
-    "10a_end_of_arm_dynamics.ipynb": "the shaped coupled-vs-Exudyn bound of the straight robot",
-    "12_payload_and_hub.ipynb": "the payload's omega1 numbers of the kinked robot",
-}
-
-
 def git_status() -> str:
     done = subprocess.run(
         ["git", "status", "--porcelain", "--", "notebooks", "figures", "data", "README.md"],
@@ -78,15 +69,7 @@ def test_every_numbered_notebook_has_a_rerun():
     assert sorted(RERUNS) == numbered
 
 
-@pytest.mark.parametrize(
-    "notebook",
-    [
-        pytest.param(n, marks=pytest.mark.xfail(reason=NOT_YET_GENERAL[n], strict=True))
-        if n in NOT_YET_GENERAL
-        else n
-        for n in sorted(RERUNS)
-    ],
-)
+@pytest.mark.parametrize("notebook", sorted(RERUNS))
 def test_a_rerun_with_other_parameters_completes_and_touches_nothing(notebook, tmp_path):
     before = git_status()
     arguments = [f"notebooks/{notebook}"]
