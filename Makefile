@@ -29,7 +29,7 @@ reproduce: venv
 ## environment users have: no BLAS variable set) and notebook 11 with its timing cells
 ## regenerated. `make reproduce` keeps those cells as committed.
 bench: venv
-	env -u OPENBLAS_NUM_THREADS $(PY) -m flexarm bench --json --output data/results/bench.json >/dev/null
+	env -u OPENBLAS_NUM_THREADS $(PY) -m flexarm.study.bench --json --output data/results/bench.json >/dev/null
 	$(PY) tools/reproduce.py --machine-outputs notebooks/11_performance.ipynb
 
 ## All tests: lint (ruff, import layers, mypy), unit/property tests with doctests, then the

@@ -21,13 +21,13 @@ from .prestress import BucklingWarning
 from .results import AccuracyWarning, ModalResult, SolverCheckError
 from .sweeping import sweep
 
-#: Submodules imported on first use: they load matplotlib (plotting) or pandas tables only
-#: notebooks need. ``fa.plotting`` works as if imported.
-_LAZY_SUBMODULES = ("explorer", "plotting", "report")
+#: Submodules imported on first use: they load matplotlib. ``fa.plotting`` works as if
+#: imported. (The study, :mod:`flexarm.study`, is imported by name: the library never does.)
+_LAZY_SUBMODULES = ("plotting",)
 
 
 def __getattr__(name: str):
-    """Import the notebook-side submodules (matplotlib) only when first used."""
+    """Import the plotting submodule (matplotlib) only when first used."""
     if name in _LAZY_SUBMODULES:
         from importlib import import_module
 

@@ -32,3 +32,15 @@ def within_estimates(got, want, *estimates, k: float = 10.0):
     got, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
     allowance = k * sum(np.asarray(e, dtype=float) for e in estimates) + EPS_SLACK
     return float(np.max(np.abs(got - want) / (allowance * np.abs(want))))
+
+
+def run_cli(capsys, *argv):
+    """Run ``python -m flexarm *argv`` in-process (``bench ...``: the study's benchmark command,
+    ``python -m flexarm.study.bench``); return (exit status, stdout, stderr)."""
+    from flexarm.cli import main
+    from flexarm.study.bench.__main__ import main as bench_main
+
+    argv = list(argv)
+    code = bench_main(argv[1:]) if argv[:1] == ["bench"] else main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err

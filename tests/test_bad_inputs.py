@@ -21,12 +21,12 @@ import time
 
 import numpy as np
 import pytest
+from shared import run_cli
 
 import flexarm as fa
-from flexarm import explorer
-from flexarm.cli import main
 from flexarm.config import MAX_CONFIG_BYTES, manipulator_from_dict, parse_config
 from flexarm.references import exudyn, opensees
+from flexarm.study import explorer
 
 #: Longest API message accepted (characters).
 MAX_CHARS = 300
@@ -233,9 +233,7 @@ CONFIG_FILES = [
 
 
 def run(capsys, argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+    return run_cli(capsys, *argv)
 
 
 def assert_one_clean_line(code, out, err, needle):

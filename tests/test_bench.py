@@ -5,7 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from flexarm import bench, cli
+from flexarm.study import bench
+from flexarm.study.bench.__main__ import main as bench_main
 
 
 @pytest.fixture(scope="module")
@@ -81,13 +82,13 @@ def test_fitted_slope_of_a_linear_and_a_quadratic_cost():
 def test_cli_bench_json(monkeypatch, capsys, tmp_path):
     monkeypatch.setitem(bench.MODES, "quick", bench.TINY)
     out = tmp_path / "bench.json"
-    assert cli.main(["bench", "--quick", "--json", "--output", str(out)]) == 0
+    assert bench_main(["--quick", "--json", "--output", str(out)]) == 0
     printed = json.loads(capsys.readouterr().out)
     assert printed["mode"] == "quick" and json.loads(out.read_text())["mode"] == "quick"
 
 
 def test_cli_bench_rejects_unknown_options(capsys):
-    assert cli.main(["bench", "--fast"]) == 2
+    assert bench_main(["--fast"]) == 2
     assert "flexarm: error:" in capsys.readouterr().err
 
 

@@ -17,10 +17,11 @@ import pandas as pd
 import pytest
 
 import flexarm as fa
+from flexarm import study
 from flexarm.mesh import mesh_model
-from flexarm.paper import calculix_cache as cc
 from flexarm.references import calculix as cx
-from flexarm.verification.timoshenko_effects import with_arms
+from flexarm.study.paper import calculix_cache as cc
+from flexarm.study.verification.timoshenko_effects import with_arms
 
 needs_ccx = pytest.mark.skipif(
     not cx.available(), reason="CalculiX not on PATH: apt-get install calculix-ccx"
@@ -141,7 +142,7 @@ def test_deck_arguments_are_validated(kwargs, match):
 
 
 def test_parser_reads_the_stored_dat_sample_and_matches_the_cache():
-    dat = (fa.report.REFERENCE / "calculix_paper_9nodes.dat").read_text()
+    dat = (study.REFERENCE / "calculix_paper_9nodes.dat").read_text()
     table = cx.parse_eigenvalues(dat)
     assert table["mode"].tolist() == list(range(1, cc.PAPER_MODES + 1))
     np.testing.assert_allclose(table.omega_rad_s**2, table.eigenvalue, rtol=2e-6)

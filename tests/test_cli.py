@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import pytest
+from shared import run_cli
 
 from flexarm import paper_manipulator
 from flexarm.cli import main
@@ -36,10 +37,7 @@ README_ROBOT = {
 }
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = run_cli
 
 
 def test_json_gives_the_paper_configuration_frequencies(capsys):
@@ -303,7 +301,7 @@ def test_a_non_finite_result_is_an_error_not_nan_text(monkeypatch, capsys):
 
 
 def test_bench_json_is_strict_a_failed_measurement_is_null(monkeypatch, capsys, tmp_path):
-    import flexarm.cli.bench as command
+    import flexarm.study.bench.__main__ as command
 
     monkeypatch.setattr(command, "run_benchmark", lambda mode, progress: {"omega1": float("nan")})
     path = tmp_path / "bench.json"

@@ -255,7 +255,7 @@ def test_the_small_deflection_warning_marks_the_range():
 def test_the_attribution_terms_add_up_to_the_coupled_model():
     """One coupling term at a time on top of the linear model: small perturbations, so their
     changes of the residual add up to the coupled model's (measured within 0.04 points)."""
-    from flexarm.motion import comparison
+    from flexarm.study import model_comparison as comparison
 
     arm9 = RotatingArm(fa.paper_manipulator(joint_angles_deg=(0.0, 0.0)), nodes=9)
     table = comparison.attribution(arm9, "rest-to-rest", 0.37, 90.0)

@@ -10,7 +10,7 @@ from shared import ARM, RHO, E, I, S
 from flexarm import elements as el
 from flexarm._numerics import shear_modulus
 from flexarm.references import dynamic_stiffness as ds
-from flexarm.verification.closed_forms import bending_omega, clamped_clamped_roots
+from flexarm.study.verification.closed_forms import bending_omega, clamped_clamped_roots
 
 C_BAR = np.sqrt(E / RHO)
 #: kappa G S of the Table I section (Timoshenko)

@@ -15,6 +15,7 @@ from shared import RHO, E, I, S
 import flexarm as fa
 from flexarm import motion as dyn
 from flexarm.statics import gravity_deflection
+from flexarm.study import response_studies as studies
 
 
 @pytest.fixture(scope="module")
@@ -154,7 +155,8 @@ def test_modal_truncation_converges_in_k(paper_arm):
     reference (its own last row, 60 free DOF), and one mode is already within 1 %."""
     robot = fa.paper_manipulator(joint_angles_deg=(0.0, 0.0))
     command = dyn.command_for("rest-to-rest", 1.0, 90.0)
-    table = dyn.modal_convergence(robot, command, (1, 2, 3, 6, 10, 20), nodes=21, physics="linear")
+    meshes = (1, 2, 3, 6, 10, 20)
+    table = studies.modal_convergence(robot, command, meshes, nodes=21, physics="linear")
     assert table.index.tolist() == [1, 2, 3, 6, 10, 20, paper_arm.n_free]
     np.testing.assert_array_equal(table.omega_k_rad_s, paper_arm.omega[table.index - 1])
     errors = table.max_diff_m.to_numpy()
@@ -416,16 +418,16 @@ def test_robot_shaper_sensitivity_follows_the_closed_form(one_mode_no_weight):
     arm = one_mode_no_weight
     command = dyn.command_for("rest-to-rest", 2.5 * 2 * np.pi / arm.omega1, 90.0)
     ratios = [0.7, 0.9, 1.0, 1.2]
-    table = dyn.design_sensitivity(arm, command, "zv", ratios, physics="linear")
+    table = studies.design_sensitivity(arm, command, "zv", ratios, physics="linear")
     expected = [dyn.shaper_residual(dyn.zv_shaper(q * arm.omega1), arm.omega1) for q in ratios]
     np.testing.assert_allclose(table["relative_residual"], expected, atol=2e-3)
 
 
 def test_spectrum_of_the_turn_error_peaks_at_omega1(paper_arm):
     r = paper_arm.simulate(dyn.command_for("turn", 2.0), settle=2.0, physics="linear")
-    omega, amplitude = dyn.spectrum(r.t, r.error_components()[:, 1])
+    omega, amplitude = studies.spectrum(r.t, r.error_components()[:, 1])
     resolution = omega[1]
-    peak = dyn.dominant_frequency(omega, amplitude, above=5 * 2 * np.pi / 2.0)
+    peak = studies.dominant_frequency(omega, amplitude, above=5 * 2 * np.pi / 2.0)
     assert abs(peak - paper_arm.omega1) <= resolution
 
 
@@ -449,14 +451,14 @@ def test_impulse_and_shaping_tables():
     """The tables of notebook 10b: each shaper's amplitudes sum to 1 (the shaped move ends at
     the same angle), and the unshaped row's reduction is zero while a ZV run's is its own."""
     shapers = {"zv": dyn.zv_shaper(10.0), "zvd": dyn.zvd_shaper(10.0, 0.05)}
-    impulses = dyn.impulse_table(shapers)
+    impulses = studies.impulse_table(shapers)
     assert impulses.amplitude.groupby(level="shaper").sum().tolist() == pytest.approx([1, 1])
     assert impulses.loc["zvd"].time_s.tolist() == shapers["zvd"].times.tolist()
     arm9 = dyn.RotatingArm(fa.paper_manipulator(joint_angles_deg=(0, 0)), nodes=9, n_modes=4)
     move = dyn.command_for("rest-to-rest", 1.0, 90.0)
     runs = {"none": arm9.simulate(move)}
     runs["zv"] = arm9.simulate(dyn.shape(move, dyn.zv_shaper(arm9.design_omega(move))))
-    table = dyn.shaping_table(runs)
+    table = studies.shaping_table(runs)
     assert table.reduction_percent["none"] == 0.0
     ratio = runs["zv"].residual_amplitude / runs["none"].residual_amplitude
     assert table.reduction_percent["zv"] == pytest.approx(100 * (1 - ratio), rel=1e-12)

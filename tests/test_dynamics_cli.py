@@ -3,6 +3,7 @@
 import json
 
 import pytest
+from shared import run_cli
 
 from flexarm import paper_manipulator
 from flexarm.cli import main
@@ -10,9 +11,7 @@ from flexarm.motion import simulate
 
 
 def run(capsys, *argv):
-    code = main(["simulate", *argv])
-    out, err = capsys.readouterr()
-    return code, out, err
+    return run_cli(capsys, "simulate", *argv)
 
 
 def test_json_matches_the_library(capsys):

@@ -1,6 +1,6 @@
 """Element matrices (Eq. 1-3, 9) against their derivation from the shape functions.
 
-The sympy derivations (flexarm.verification.symbolic) are integrated on first use, inside the
+The sympy derivations (flexarm.study.verification.symbolic) are integrated on first use, inside the
 tests, and cached: collecting this module costs no integration.
 """
 
@@ -12,7 +12,7 @@ from shared import ARM, RHO, E, I, S
 
 from flexarm import elements as el
 from flexarm._numerics import AXIAL, BENDING, shear_modulus
-from flexarm.verification import symbolic
+from flexarm.study.verification import symbolic
 
 BENDING_BLOCK = np.ix_(BENDING, BENDING)
 AXIAL_BLOCK = np.ix_(AXIAL, AXIAL)

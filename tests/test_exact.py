@@ -30,7 +30,7 @@ from flexarm.cli import main
 from flexarm.references import dynamic_stiffness as ds
 from flexarm.references import frame_stiffness as fs
 from flexarm.references import wittrick_williams as ww
-from flexarm.verification.closed_forms import (
+from flexarm.study.verification.closed_forms import (
     bending_omega,
     cantilever_roots,
     clamped_clamped_roots,

@@ -9,7 +9,7 @@ from shared import RHO, E, I, S
 import flexarm as fa
 from flexarm.references import exact_modes as em
 from flexarm.references import wittrick_williams as ww
-from flexarm.verification.closed_forms import cantilever_roots
+from flexarm.study.verification.closed_forms import cantilever_roots
 
 
 def test_exact_mode_shapes_of_the_cantilever_are_the_closed_form():

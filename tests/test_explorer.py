@@ -1,4 +1,4 @@
-"""The explorer page without a browser (flexarm.explorer.App driven through its widgets): it
+"""The explorer page without a browser (flexarm.study.explorer.App driven through its widgets): it
 shows flexarm's numbers for the state its widgets show, its figure states a physical scale and
 animates the mode, and its Fig. 9 panel is omega_1 against theta_1.
 (tests/test_explorer_browser.py drives the served page in chromium.)"""
@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import flexarm as fa
-from flexarm import explorer
-from flexarm.explorer import FRAMES, App, State
+from flexarm.study import explorer
+from flexarm.study.explorer import FRAMES, App, State
 
 pytest.importorskip("ipywidgets")
 

@@ -8,6 +8,7 @@ import sys
 
 import numpy as np
 import pytest
+from shared import run_cli
 
 from flexarm import paper_manipulator
 from flexarm.cli import main
@@ -19,9 +20,7 @@ MOVE = ["--move", "rest-to-rest", "--time", "1", "--angle", "90", "--json"]
 
 
 def run(capsys, *argv):
-    code = main(["simulate", *argv])
-    out, err = capsys.readouterr()
-    return code, out, err
+    return run_cli(capsys, "simulate", *argv)
 
 
 def needs_exudyn():

@@ -48,6 +48,41 @@ def test_modules_are_short(path):
     assert n <= MAX_LINES, f"{path.relative_to(PACKAGE)} has {n} lines: split it by concept"
 
 
-def test_modal_and_sweep_are_functions_of_the_api():
-    assert callable(fa.modal) and callable(fa.sweep)
-    assert not hasattr(fa.modal, "__path__")
+def _flexarm_imports(path: Path, root: Path = PACKAGE.parent) -> set[str]:
+    """Every flexarm module a file imports, at the top or inside a function (absolute names)."""
+    import ast
+
+    package = ".".join(path.relative_to(root).with_suffix("").parts)
+    if path.name != "__init__.py":
+        package = package.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.startswith("flexarm")}
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parts = package.split(".")
+                base = ".".join(parts[: len(parts) - node.level + 1] + ([base] if base else []))
+            if base.startswith("flexarm"):
+                found |= {base} | {f"{base}.{a.name}" for a in node.names}
+    return found
+
+
+LIBRARY = sorted(p for p in PACKAGE.rglob("*.py") if "study" not in p.relative_to(PACKAGE).parts)
+
+
+@pytest.mark.parametrize("path", LIBRARY, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_the_library_never_imports_the_study(path):
+    """The study (flexarm.study) imports the library; no library module imports the study,
+    not even inside a function (a stricter reading than the import-linter contract's)."""
+    upward = sorted(m for m in _flexarm_imports(path) if m.startswith("flexarm.study"))
+    assert not upward, f"{path.relative_to(PACKAGE)} imports {upward}"
+
+
+def test_the_import_scan_sees_a_study_import(tmp_path):
+    """The scan above can fail: it finds relative and function-level imports of the study."""
+    probe = tmp_path / "flexarm" / "probe.py"
+    probe.parent.mkdir()
+    probe.write_text("import numpy\n\n\ndef f():\n    from .study import claims\n")
+    assert "flexarm.study.claims" in _flexarm_imports(probe, root=tmp_path)

@@ -9,7 +9,7 @@ from shared import ARM
 import flexarm as fa
 from flexarm import analysis, dense, eigen
 from flexarm.assembly import apply_boundary_conditions, global_matrices
-from flexarm.verification.modal_assurance import mac
+from flexarm.study.verification.modal_assurance import mac
 
 ROBOTS = {
     "clamped": fa.paper_manipulator(),

@@ -8,7 +8,7 @@ from shared import RHO, E, I, S
 
 import flexarm as fa
 from flexarm.eigen import SingularStiffnessError
-from flexarm.verification import closed_forms
+from flexarm.study.verification import closed_forms
 
 
 def cantilever_omega(length, n=3):

@@ -1,5 +1,5 @@
 """The mode figures' physical scale and the shape comparisons of notebooks 05 and 06
-(flexarm.plotting), and where a mode crosses the robot (flexarm.verification.mode_counts),
+(flexarm.plotting), and where a mode crosses the robot (flexarm.study.verification.mode_counts),
 against the closed-form cantilever."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import pytest
 
 import flexarm as fa
 from flexarm import plotting
-from flexarm.verification.mode_counts import crossings, transverse_along
+from flexarm.study.verification.mode_counts import crossings, transverse_along
 
 #: Nodes of the clamped-free beam's modes 2 and 3, x / L (Blevins, Table 8-1).
 CANTILEVER_NODES = {2: [0.7834], 3: [0.5036, 0.8677]}

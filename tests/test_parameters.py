@@ -1,4 +1,4 @@
-"""flexarm.report.check_parameters: the cell after a notebook's ``parameters`` cell refuses a
+"""flexarm.study.check_parameters: the cell after a notebook's ``parameters`` cell refuses a
 bad value with ONE ValueError line naming the parameter and what is allowed (issue 11, item 7),
 and every notebook of 01-09 calls it with all of its parameters."""
 
@@ -11,7 +11,7 @@ import pytest
 
 import flexarm as fa
 from flexarm import _validate
-from flexarm.report import check_parameters
+from flexarm.study import check_parameters
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 

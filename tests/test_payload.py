@@ -11,8 +11,9 @@ from shared import ARM, RHO, E, I, S, rel
 
 import flexarm as fa
 from flexarm import motion as dyn
+from flexarm import study
 from flexarm.motion import payload as pl
-from flexarm.motion import payload_tables as pt
+from flexarm.study import payload_tables as pt
 
 
 def tip_mass_roots(mu, j=0.0, n=3):
@@ -160,7 +161,7 @@ def test_bad_inputs_are_one_line(quick, call, message):
     assert "\n" not in str(info.value)
 
 
-# --- the tables and README block of notebook 12 (flexarm.motion.payload_tables) ---
+# --- the tables and README block of notebook 12 (flexarm.study.payload_tables) ---
 
 #: The ZV band at 5 %: |cos(pi q / 2)| <= 0.05 for |q - 1| <= 2 arcsin(0.05) / pi.
 ZV_HALF_WIDTH = 2 * np.arcsin(0.05) / np.pi
@@ -274,5 +275,5 @@ def test_move_residual_table_and_readme_block():
 @pytest.mark.parametrize("name", ["max_payload", "payload_step", "quick_move_time"])
 def test_notebook_parameter_rules_refuse_non_positive(name):
     with pytest.raises(ValueError, match=f"{name} must be a positive") as info:
-        fa.report.check_parameters(**{name: 0.0}, rules=pt.PARAMETER_RULES)
+        study.check_parameters(**{name: 0.0}, rules=pt.PARAMETER_RULES)
     assert "\n" not in str(info.value)

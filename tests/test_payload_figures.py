@@ -1,4 +1,4 @@
-"""The figures of notebook 12 (flexarm.payload_figures): each draws exactly the data it is given
+"""The figures of notebook 12 (flexarm.study.figures): each draws exactly the data it is given
 (relative frequencies start at 1, the limits sit where base_limits puts them, residuals in % and
 mm) on the axes the notebook describes."""
 
@@ -8,9 +8,9 @@ import pandas as pd
 import pytest
 
 import flexarm as fa
-from flexarm import payload_figures as pf
 from flexarm.motion import payload as pl
-from flexarm.motion import payload_tables as pt
+from flexarm.study import figures as pf
+from flexarm.study import payload_tables as pt
 
 
 @pytest.fixture(autouse=True)

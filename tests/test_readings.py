@@ -13,9 +13,9 @@ from shared import RHO, E, I, S
 import flexarm as fa
 from flexarm import elements as el
 from flexarm.mesh import mesh_model
-from flexarm.paper import errata as er
-from flexarm.paper import readings as rd
-from flexarm.paper.table2 import read_paper_table2
+from flexarm.study.paper import errata as er
+from flexarm.study.paper import readings as rd
+from flexarm.study.paper.table2 import read_paper_table2
 
 L = 0.25  # one element of the 9-node mesh (m)
 

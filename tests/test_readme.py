@@ -5,7 +5,7 @@ import doctest
 import re
 from pathlib import Path
 
-from flexarm.report import readme_blocks, sync_readme
+from flexarm.study.readme import readme_blocks, sync_readme
 
 ROOT = Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text()

@@ -46,7 +46,7 @@ def tiny_notebook(path: Path) -> Path:
         "x = 1.0\ntheta1, theta2 = 45.0, -15.0", metadata={"tags": ["parameters"]}
     )
     check = new_code_cell(
-        "from flexarm.report import check_parameters\n"
+        "from flexarm.study import check_parameters\n"
         "check_parameters(theta1=theta1, theta2=theta2)\n"
         "assert x > 0, 'x must be positive'\nprint(x)"
     )

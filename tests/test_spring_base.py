@@ -9,11 +9,10 @@ import json
 import numpy as np
 import pytest
 import scipy.optimize as so
-from shared import ARM, EPS_SLACK, RHO, E, I, S, rel
+from shared import ARM, EPS_SLACK, RHO, E, I, S, rel, run_cli
 
 import flexarm as fa
 from flexarm.assembly import global_matrices
-from flexarm.cli import main
 from flexarm.config import ConfigError, load_config
 from flexarm.mesh import mesh_model, rigid_body_count
 from flexarm.references import opensees
@@ -292,10 +291,7 @@ ROBOT = {
 }
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = run_cli
 
 
 def test_robot_json_and_cli_give_the_same_spring_base(capsys, tmp_path):

@@ -2,7 +2,7 @@
 
 Round-off differs between BLAS kernels (SkylakeX, Haswell, Sandybridge, ...). The tables of
 data/results must print the same on all of them, so each is written at the precision its
-result supports (:func:`flexarm.report.stable_digits`). A machine-independent proxy for "another
+result supports (:func:`flexarm.study.stable_digits`). A machine-independent proxy for "another
 kernel": scale E and rho by 1 +- 1e-13, a perturbation of round-off size, recompute the key
 tables as their notebooks do, and require the committed bytes back.
 """
@@ -15,9 +15,9 @@ import pandas as pd
 import pytest
 
 import flexarm as fa
-from flexarm.paper import table2 as paper
-from flexarm.report import RESULTS, stable_digits, stable_number
-from flexarm.verification import convergence
+from flexarm.study import RESULTS, stable_digits, stable_number
+from flexarm.study.paper import table2 as paper
+from flexarm.study.verification import convergence
 
 #: Relative size of the perturbation: a few hundred eps, like the spread between kernels.
 PERTURBATION = 1e-13
@@ -31,7 +31,7 @@ def perturbed(robot, sign: float):
 
 
 def as_csv(df: pd.DataFrame, index: bool = True, **precision) -> str:
-    """The bytes :func:`flexarm.report.write_table` writes for ``df``."""
+    """The bytes :func:`flexarm.study.write_table` writes for ``df``."""
     buffer = io.StringIO()
     stable_digits(df, **precision).to_csv(buffer, index=index, lineterminator="\n")
     return buffer.getvalue()

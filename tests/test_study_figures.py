@@ -9,12 +9,12 @@ import pandas as pd
 import pytest
 
 import flexarm as fa
-from flexarm import study_figures
 from flexarm.assembly import element_matrices
-from flexarm.paper import figure9, reading_tables, table2
 from flexarm.references import frame_stiffness
-from flexarm.report import DOF_LABELS, wide_display
-from flexarm.verification import (
+from flexarm.study import DOF_LABELS, wide_display
+from flexarm.study import figures as study_figures
+from flexarm.study.paper import figure9, reading_tables, table2
+from flexarm.study.verification import (
     assembly_checks,
     convergence,
     eigen_checks,

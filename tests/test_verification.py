@@ -1,4 +1,4 @@
-"""flexarm.verification: the FEM convergence table, the closed forms of the Timoshenko beam,
+"""flexarm.study.verification: the FEM convergence table, the closed forms of the Timoshenko beam,
 the mode-shape comparison (MAC), the crossings of a mode shape and the shear studies of
 notebooks 05, 06, 08a and 08b."""
 
@@ -7,15 +7,15 @@ import pytest
 from shared import ARM, RHO, E, I, S, rel
 
 import flexarm as fa
-from flexarm.verification.closed_forms import (
+from flexarm.study.verification.closed_forms import (
     cantilever_roots,
     clamped_clamped_roots,
     simply_supported_beam,
     simply_supported_timoshenko,
 )
-from flexarm.verification.convergence import convergence_table, local_orders, observed_order
-from flexarm.verification.modal_assurance import mac, max_nodal_difference
-from flexarm.verification.timoshenko_effects import (
+from flexarm.study.verification.convergence import convergence_table, local_orders, observed_order
+from flexarm.study.verification.modal_assurance import mac, max_nodal_difference
+from flexarm.study.verification.timoshenko_effects import (
     RIGID_SHEAR,
     simply_supported_errors,
     slenderness_ratios,
@@ -173,7 +173,7 @@ def test_refinement_never_rises_beyond_the_stated_round_off_floor():
     """Rayleigh-Ritz: the frequencies fall with refinement; the Cholesky solve may rise only
     within k = 10 times the two meshes' own round-off estimates (which grow with the mesh),
     the sweep falls strictly (notebook 04)."""
-    from flexarm.verification.convergence import refinement
+    from flexarm.study.verification.convergence import refinement
 
     ref = refinement(fa.paper_manipulator(), (1, 2, 4, 10, 50, 200), n_modes=3)
     assert np.all(ref.rise <= 10 * (ref.floor[1:] + ref.floor[:-1]))
@@ -188,7 +188,7 @@ def test_refinement_never_rises_beyond_the_stated_round_off_floor():
 
 def test_refinement_of_a_pinned_base_leaves_its_rigid_mode_out_of_the_relative_changes():
     """A pinned base's rigid rotation is exactly 0 on every mesh (no 0/0 in the comparisons)."""
-    from flexarm.verification.convergence import refinement
+    from flexarm.study.verification.convergence import refinement
 
     ref = refinement(fa.paper_manipulator(base="pinned"), (1, 4, 10), n_modes=3)
     assert ref.flexible.tolist() == [False, True, True]
@@ -199,7 +199,7 @@ def test_refinement_of_a_pinned_base_leaves_its_rigid_mode_out_of_the_relative_c
 def test_nodal_difference_ignores_the_sign_of_a_mode_but_not_its_shape():
     """A mode is defined up to its sign: the straight robot at theta1 = 45 deg has u = -v at
     every node, and the largest-entry sign convention is then decided by round-off."""
-    from flexarm.verification.modal_assurance import max_nodal_difference
+    from flexarm.study.verification.modal_assurance import max_nodal_difference
 
     r = fa.modal(fa.paper_manipulator(joint_angles_deg=(45.0, 0.0)), nodes=9, n_modes=3)
     q = r.modes

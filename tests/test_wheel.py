@@ -48,7 +48,7 @@ def test_installed_wheel_runs_from_another_directory(installed, tmp_path):
         "import flexarm as fa, pathlib;"
         "print(pathlib.Path(fa.__file__).parent.parent);"
         "print(fa.paper_manipulator().total_mass);"
-        "from flexarm.paper.table2 import read_paper_table2;"
+        "from flexarm.study.paper.table2 import read_paper_table2;"
         "print(read_paper_table2().loc[1].tolist())"
     )
     out = run_outside(target, tmp_path, "-c", code)

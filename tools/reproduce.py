@@ -9,7 +9,7 @@ one error line, exit 2); VALUE is read as a Python literal (``9``, ``-15.0``, ``
 or else kept as a string.
 
 Every notebook runs in a staging folder (the notebook's figures and tables are written there:
-``FLEXARM_OUTPUT``, read by :mod:`flexarm.report`), so a failed run (a false claim, a bad
+``FLEXARM_OUTPUT``, read by :mod:`flexarm.study.outputs`), so a failed run (a false claim, a bad
 parameter, an interrupt) writes nothing anywhere.
 
 * Without ``-p`` (the paper's parameters) a successful run replaces the committed notebook
@@ -21,7 +21,7 @@ parameter, an interrupt) writes nothing anywhere.
 * With ``-p`` nothing committed is touched: the executed notebook, its figures and tables go
   to ``runs/<notebook>-<name>-<value>.../`` (ignored by git), and the path is printed. Claims
   about the paper's configuration are skipped there, each with a line saying so
-  (:func:`flexarm.report.claim`, ``FLEXARM_CHANGED``).
+  (:func:`flexarm.study.claim`, ``FLEXARM_CHANGED``).
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ from pathlib import Path
 import nbformat
 import papermill
 
-from flexarm.report import sync_readme
+from flexarm.study import sync_readme
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"

@@ -1,6 +1,6 @@
-"""The command-line interface: ``python -m flexarm modal|simulate|bench ...``.
+"""The command-line interface: ``python -m flexarm modal|simulate ...``.
 
-One module per subcommand (:mod:`.modal`, :mod:`.simulate`, :mod:`.bench`), each with
+One module per subcommand (:mod:`.modal`, :mod:`.simulate`), each with
 ``add_parser(sub)`` and ``run(args)``, which writes its output to ``args.out``; the model and
 mesh options they share, ``--config robot.json`` included, are in :mod:`.options`; what reaches
 stdout and stderr is in :mod:`.output`.
@@ -34,11 +34,11 @@ import numpy as np
 from ..eigen import SingularStiffnessError
 from ..references.errors import ReferenceSolverError
 from ..results import SolverCheckError
-from . import bench, modal, simulate
+from . import modal, simulate
 from .options import CLIError
 from .output import NonFiniteResult, one_line, quiet_stdout
 
-SUBCOMMANDS = (modal, simulate, bench)
+SUBCOMMANDS = (modal, simulate)
 #: Exceptions that are the user's input or environment, reported as ``flexarm: error:``
 #: with exit status 2 (ConfigError is a ValueError; SolverCheckError and
 #: SingularStiffnessError are LinAlgErrors; MemoryError: the memory guard of
@@ -66,25 +66,26 @@ class _Parser(argparse.ArgumentParser):
         raise CLIError(message)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``flexarm`` parser with every subcommand of :data:`SUBCOMMANDS` and ``--debug``."""
+def build_parser(subcommands=SUBCOMMANDS) -> argparse.ArgumentParser:
+    """The ``flexarm`` parser with every subcommand of ``subcommands`` and ``--debug``."""
     parser = _Parser(prog="flexarm", description="Modal analysis of flexible manipulators.")
     parser.add_argument("--debug", action="store_true", help=DEBUG_HELP)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for command in SUBCOMMANDS:
+    for command in subcommands:
         command.add_parser(sub)
     for p in sub.choices.values():  # --debug after the subcommand too
         p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=DEBUG_HELP)
     return parser
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: list[str] | None = None, subcommands=SUBCOMMANDS) -> int:
     """Run the CLI; return the exit status (0, 2 for an expected error, 1 for an internal one,
-    130 when interrupted)."""
+    130 when interrupted). ``subcommands`` lets another entry point (the study's benchmark,
+    ``python -m flexarm.study.bench``) share this one handler of every outcome."""
     argv = sys.argv[1:] if argv is None else list(argv)
     debug = "--debug" in argv
     try:
-        args = build_parser().parse_args(argv)
+        args = build_parser(subcommands).parse_args(argv)
         debug = bool(args.debug)
         with quiet_stdout(forward=debug) as out, warnings.catch_warnings(record=True) as caught:
             args.out = out

@@ -6,7 +6,8 @@ Modules, bottom up: :mod:`~flexarm.motion.integrators` (exact modal oscillators,
 :mod:`~flexarm.motion.commands` (cycloidal and shaped base commands),
 :mod:`~flexarm.motion.response` (the time response), :mod:`~flexarm.motion.coupled` (the
 floating-frame coupling terms), :mod:`~flexarm.motion.rotating` (the robot in the turning
-frame, :func:`simulate`) and :mod:`~flexarm.motion.studies` (tables).
+frame, :func:`simulate`). The tables of the motion studies are the study's
+(:mod:`flexarm.study.response_studies`).
 """
 
 from .commands import MOVES, Command, Cycloidal, ShapedCommand, command_for, shape
@@ -40,16 +41,6 @@ from .shapers import (
     zv_shaper,
     zvd_shaper,
 )
-from .studies import (
-    compare_newmark,
-    design_sensitivity,
-    dominant_frequency,
-    impulse_table,
-    modal_convergence,
-    residual_sweep,
-    shaping_table,
-    spectrum,
-)
 
 __all__ = [
     "DEFAULT_PHYSICS",
@@ -68,28 +59,20 @@ __all__ = [
     "Shaper",
     "SmallDeflectionWarning",
     "command_for",
-    "compare_newmark",
     "cycloidal_residual",
     "damping_ratio",
-    "design_sensitivity",
-    "dominant_frequency",
     "gyroscopic_matrix",
-    "impulse_table",
     "integrate_coupled",
     "integrate_modal",
     "load_coefficients",
     "load_fields",
     "make_shaper",
-    "modal_convergence",
     "newmark",
     "oscillator_step",
-    "residual_sweep",
     "shape",
     "shaper_residual",
     "shaper_residual_curve",
-    "shaping_table",
     "simulate",
-    "spectrum",
     "tolerance_band",
     "transition",
     "zv_shaper",

@@ -1,0 +1,90 @@
+"""The speed targets of the benchmark (issue 13), each against what one run measured.
+
+Every target is a dict ``{"name", "target", "measured", "met"}`` (``met`` is None where the
+run could not measure it); :func:`targets` derives them from a :func:`~flexarm.study.bench.run`
+result, and :func:`collect_time` times ``pytest --collect-only`` in a source checkout.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+#: One 21-node modal solve, model building included, against OpenSeesPy (x faster).
+SINGLE_SOLVE_RATIO = 10.0
+#: fa.sweep, 21-node model, one core (configurations per second).
+SWEEP_RATE = 20_000.0
+#: fa.sweep against fa.modal, relative, per configuration.
+SWEEP_EQUALITY = 1e-9
+#: pytest --collect-only, seconds.
+COLLECT_S = 3.0
+
+
+def collect_time(root: Path | None = None) -> float | None:
+    """Wall time (s) of ``python -m pytest --collect-only -q`` in the source checkout, or
+    None outside one (an installed wheel has no tests)."""
+    root = Path(__file__).resolve().parents[3] if root is None else root
+    if not (root / "tests").is_dir() or not (root / "pyproject.toml").is_file():
+        return None
+    env = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
+    command = [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider"]
+    t = time.perf_counter()
+    done = subprocess.run(command, cwd=root, env=env, capture_output=True, timeout=120)
+    elapsed = time.perf_counter() - t
+    return elapsed if done.returncode == 0 else None
+
+
+def targets(result: dict) -> list[dict]:
+    """The targets of issue 13 with what ``result`` measured."""
+    s, s9, w = result["single_solve"], result.get("single_solve_9"), result["sweep"]
+    rows = [
+        _row(
+            "one 21-node modal solve, model building included, vs OpenSeesPy",
+            f">= {SINGLE_SOLVE_RATIO:g}x",
+            s["ratio"],
+            lambda r: r >= SINGLE_SOLVE_RATIO,
+            "{:.1f}x",
+        ),
+        _row(
+            "the same, a model never solved before (caches emptied)",
+            "(reported)",
+            s.get("ratio_cold"),
+            None,
+            "{:.1f}x",
+        ),
+    ]
+    if s9 is not None:
+        rows.append(_row("one 9-node modal solve vs OpenSeesPy", "(reported)", s9["ratio"], None))
+    rows += [
+        _row(
+            f"fa.sweep, {w['n_configs']} configurations of the 21-node model, one core",
+            f">= {SWEEP_RATE:,.0f} configs/s",
+            w["configs_per_s"],
+            lambda r: r >= SWEEP_RATE,
+            "{:,.0f} configs/s",
+        ),
+        _row(
+            "fa.sweep equals fa.modal (max relative difference)",
+            f"<= {SWEEP_EQUALITY:g}",
+            w.get("max_rel_difference_vs_modal"),
+            lambda d: d <= SWEEP_EQUALITY,
+            "{:.1e}",
+        ),
+        _row(
+            "pytest --collect-only",
+            f"< {COLLECT_S:g} s",
+            result.get("collect_only_s"),
+            lambda t: t < COLLECT_S,
+            "{:.2f} s",
+        ),
+    ]
+    return rows
+
+
+def _row(name, target, measured, test, fmt="{:.1f}x") -> dict:
+    shown = None if measured is None else fmt.format(measured)
+    met = None if measured is None or test is None else bool(test(measured))
+    return {"name": name, "target": target, "measured": measured, "shown": shown, "met": met}
