@@ -13,6 +13,7 @@ eigenproblem solved by the paper's Cholesky reduction (Eq. 16-24).
 from . import shapes, statics  # noqa: F401  (fa.shapes, fa.statics as before)
 from .analysis import METHODS, modal
 from .assembly import apply_boundary_conditions, assemble, assemble_boolean, global_matrices
+from .control import ClosedLoopModes, closed_loop_modes
 from .elements import consistent_mass, rotation, stiffness
 from .mesh import Mesh, boolean_matrix, mesh_frame, mesh_model
 from .model import Arm, Frame, Manipulator, paper_manipulator, read_table1
@@ -40,6 +41,7 @@ __all__ = [
     "AccuracyWarning",
     "Arm",
     "BucklingWarning",
+    "ClosedLoopModes",
     "Frame",
     "Manipulator",
     "Mesh",
@@ -50,6 +52,7 @@ __all__ = [
     "assemble",
     "assemble_boolean",
     "boolean_matrix",
+    "closed_loop_modes",
     "consistent_mass",
     "global_matrices",
     "mesh_frame",
