@@ -83,7 +83,7 @@ class ClosedLoopModes:
         """``-Re lambda / |lambda|``: in (0, 1) for a damped oscillation, 1 for a real pole,
         negative for an unstable one, NaN for a rigid pole at 0 (undefined)."""
         with np.errstate(invalid="ignore", divide="ignore"):
-            z = -self.poles.real / np.abs(self.poles)
+            z = -self.poles.real / np.abs(self.poles) + 0.0  # no -0.0
         z[: self.n_rigid] = np.nan
         return z
 

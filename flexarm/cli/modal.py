@@ -1,6 +1,11 @@
 """``python -m flexarm modal``: the frequencies of a manipulator (Table I by default).
 
 python -m flexarm modal --nodes 21 --base pinned --modes 3 --json
+python -m flexarm modal --kp 1e4 --kd 50 --hub-inertia 0.1 --json
+
+``--kp``/``--kd`` (and ``--strain-rate-gain``) put the base joint on a PD motor
+(:func:`flexarm.closed_loop_modes`): the output adds each mode's ``damping_ratio`` (null for the
+rigid pole at 0 of kp = 0) and the gains.
 """
 
 from __future__ import annotations
@@ -11,9 +16,10 @@ import sys
 import numpy as np
 
 from ..analysis import METHODS, modal
+from ..control import closed_loop_modes
 from ..elements import ELEMENTS
 from ..results import ModalResult
-from .options import add_model_options, add_prestress_options, robot_from_args
+from .options import CLIError, add_model_options, add_prestress_options, robot_from_args
 from .output import check_finite, to_json
 
 
@@ -25,6 +31,13 @@ def add_parser(sub) -> None:
     p.add_argument("--modes", type=int, default=6, help="number of modes (default 6)")
     p.add_argument("--method", default="cholesky", help=f"solver: {', '.join(METHODS)}")
     p.add_argument("--element", default="euler-bernoulli", help=f"element: {', '.join(ELEMENTS)}")
+    p.add_argument("--kp", type=float, help="PD motor at the base joint: kp (N m/rad)")
+    p.add_argument("--kd", type=float, help="PD motor at the base joint: kd (N m s/rad)")
+    p.add_argument(
+        "--strain-rate-gain",
+        type=float,
+        help="motor torque -ks kappa' on the root curvature rate: ks (N m^2 s; with --kp/--kd)",
+    )
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(run=run)
 
@@ -33,6 +46,8 @@ def run(args: argparse.Namespace) -> int:
     """Solve the eigenproblem (Eq. 16-24) and print omega and f of the lowest modes."""
     out = getattr(args, "out", None) or sys.stdout
     robot, n = robot_from_args(args)
+    if (args.kp, args.kd, args.strain_rate_gain) != (None, None, None):
+        return run_closed_loop(args, robot, n, out)
     gravity, base_rate = args.gravity, args.base_rate
     result = modal(
         robot,
@@ -98,3 +113,64 @@ def buckling_text(lam: float) -> str:
     if not np.isfinite(lam):
         return "no multiple of the load buckles the model (λ_cr = inf)"
     return f"the load buckles the model at λ_cr = {lam:.6g} times itself"
+
+
+def run_closed_loop(args: argparse.Namespace, robot, n: int, out) -> int:
+    """``--kp``/``--kd``: the closed-loop modes of the robot on a PD motor."""
+    for option, value, default in (
+        ("--gravity", args.gravity, 0.0),
+        ("--base-rate", args.base_rate, 0.0),
+        ("--method", args.method, "cholesky"),
+        ("--element", args.element, "euler-bernoulli"),
+    ):
+        if value != default:
+            raise CLIError(
+                f"{option}: the closed-loop modes (--kp/--kd) use the unstressed "
+                f"Euler-Bernoulli model and its own solver, got {value}"
+            )
+    if args.kp is None and args.strain_rate_gain is not None and args.kd is None:
+        raise CLIError("--strain-rate-gain: give --kp and/or --kd with it")
+    result = closed_loop_modes(
+        robot,
+        kp=0.0 if args.kp is None else args.kp,
+        kd=0.0 if args.kd is None else args.kd,
+        strain_rate_gain=0.0 if args.strain_rate_gain is None else args.strain_rate_gain,
+        n_modes=args.modes,
+        elements_per_arm=n,
+    )
+    zeta = [None if np.isnan(z) else float(z) for z in result.damping_ratio]
+    data = check_finite(
+        {
+            "omega_rad_s": [float(w) for w in result.omega],
+            "freq_hz": [float(w / (2 * np.pi)) for w in result.omega],
+            "damping_ratio": zeta,
+            "n_nodes": result.mesh.n_nodes,
+            "n_dof": result.mesh.n_dof,
+            "method": "closed-loop",
+            "kp_N_m_rad": result.kp,
+            "kd_N_m_s_rad": result.kd,
+            "strain_rate_gain_N_m2_s": result.strain_rate_gain,
+            "hub_inertia_kg_m2": result.hub_inertia,
+            "total_inertia_kg_m2": result.total_inertia,
+        }
+    )
+    if args.json:
+        print(to_json(data), file=out)
+        return 0
+    print(
+        f"flexarm modal: {result.mesh.n_nodes} nodes, PD motor at the base joint: kp = "
+        f"{result.kp:g} N m/rad, kd = {result.kd:g} N m s/rad"
+        + (f", ks = {result.strain_rate_gain:g} N m^2 s" if result.strain_rate_gain else "")
+        + f", hub inertia {result.hub_inertia:g} kg m^2 (robot {result.total_inertia:.6g} "
+        "kg m^2 about the joint)",
+        file=out,
+    )
+    if not result.stable:
+        print("the closed loop is UNSTABLE (a pole with a positive real part)", file=out)
+    print(f"{'mode':>4}  {'omega (rad/s)':>14}  {'f (Hz)':>12}  {'zeta':>10}", file=out)
+    for k, (w, f, z) in enumerate(
+        zip(data["omega_rad_s"], data["freq_hz"], zeta, strict=True), start=1
+    ):
+        shown = "rigid" if z is None else f"{z:.6f}"
+        print(f"{k:>4}  {w:>14.4f}  {f:>12.4f}  {shown:>10}", file=out)
+    return 0

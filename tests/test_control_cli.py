@@ -1,0 +1,59 @@
+"""``modal --kp --kd`` and ``simulate --control pd`` on the command line: strict JSON, the
+numbers of the API, bad gains refused in one line with exit status 2."""
+
+import json
+
+import pytest
+
+import flexarm as fa
+from flexarm.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_modal_with_gains_adds_the_damping_ratio(capsys):
+    code, out, _ = run(
+        capsys, "modal", "--kp", "1e4", "--kd", "50", "--hub-inertia", "0.1", "--modes", "3",
+        "--json",
+    )  # fmt: skip
+    assert code == 0
+    data = json.loads(out)
+    api = fa.closed_loop_modes(fa.paper_manipulator(), 1e4, 50.0, hub_inertia=0.1, n_modes=3)
+    assert data["omega_rad_s"] == api.omega.tolist()
+    assert data["damping_ratio"] == api.damping_ratio.tolist()
+    assert data["kp_N_m_rad"] == 1e4 and data["hub_inertia_kg_m2"] == 0.1
+    assert all(0 < z < 1 for z in data["damping_ratio"])
+
+
+def test_modal_without_gain_has_a_rigid_pole_whose_damping_is_null(capsys):
+    code, out, _ = run(capsys, "modal", "--kp", "0", "--modes", "2", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["omega_rad_s"][0] == 0.0 and data["damping_ratio"][0] is None
+    code, out, _ = run(capsys, "modal", "--kp", "0", "--modes", "2")
+    assert code == 0 and out.splitlines()[-2].split()[-1] == "rigid"
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["--kp", "-1"], "kp must be a non-negative finite number"),
+        (["--kp", "inf"], "kp must be a non-negative finite number"),
+        (["--kp", "1e4", "--kd", "nan"], "kd must be a non-negative finite number"),
+        (["--kd", "-3"], "kd must be a non-negative finite number"),
+        (["--kp", "1", "--hub-inertia", "-1"], "hub_inertia must be a non-negative"),
+        (["--kp", "1", "--strain-rate-gain", "inf"], "strain_rate_gain must be a finite"),
+        (["--kp", "1", "--gravity", "9.81"], "--gravity: the closed-loop modes"),
+        (["--kp", "1", "--method", "eigh"], "--method: the closed-loop modes"),
+        (["--kp", "1", "--base", "spring", "--base-stiffness", "1"], "base must be one of"),
+        (["--kp", "x"], "argument --kp: invalid float value"),
+    ],
+)
+def test_modal_refuses_bad_gains_in_one_line(capsys, argv, needle):
+    code, out, err = run(capsys, "modal", *argv)
+    assert code == 2 and out == "", err
+    assert err.startswith("flexarm: error: ") and err.count("\n") == 1, err
+    assert needle in err, err
