@@ -11,7 +11,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from . import elements as el
-from ._numerics import shear_modulus
+from .element_types import Element, element_type
 from .mesh import Mesh, boolean_matrix
 
 
@@ -21,23 +21,11 @@ def element_matrices(mesh: Mesh, element: str = "euler-bernoulli"):
     return el.to_global(k, mesh.beta), el.to_global(m, mesh.beta)
 
 
-def local_element_matrices(mesh: Mesh, element: str = "euler-bernoulli"):
-    """Local-axis stiffness and mass of every element (Eq. 2-3), each (n_elements, 6, 6).
-
-    They depend on the sections and lengths only, not on the angles of the arms.
-    """
-    if element == "euler-bernoulli":
-        k = el.stiffness(mesh.E, mesh.area, mesh.inertia, mesh.length)
-        m = el.consistent_mass(mesh.rho, mesh.area, mesh.length)
-    elif element == "timoshenko":
-        G = shear_modulus(mesh.E, mesh.poisson)
-        k = el.timoshenko_stiffness(mesh.E, G, mesh.area, mesh.inertia, mesh.length, mesh.kappa)
-        phi = el.shear_parameter(mesh.E, G, mesh.area, mesh.inertia, mesh.length, mesh.kappa)
-        m = el.timoshenko_mass(mesh.rho, mesh.area, mesh.inertia, mesh.length, phi)
-    else:
-        allowed = ", ".join(repr(e) for e in el.ELEMENTS)
-        raise ValueError(f"element must be one of {allowed}, got {element!r}")
-    return k, m
+def local_element_matrices(mesh: Mesh, element: str | Element = "euler-bernoulli"):
+    """Local-axis stiffness and mass of every element (Eq. 2-3), each (n_elements, 6, 6):
+    :meth:`Element.local_matrices <flexarm.element_types.Element.local_matrices>` of the
+    element named ``element``. They depend on the sections and lengths only."""
+    return element_type(element).local_matrices(mesh)
 
 
 def assemble(mesh: Mesh, matrices: np.ndarray) -> sp.csr_matrix:

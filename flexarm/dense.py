@@ -59,11 +59,7 @@ class Topology:
         """Global-axis ke, me (n_el, 6, 6) and the local ke (for the energy check), once."""
         if element not in self.matrices:
             k, m = local_element_matrices(mesh, element)
-            T = self.rotation
-            Tt = np.swapaxes(T, -1, -2)
-            ke, me = Tt @ k @ T, Tt @ m @ T
-            ke = 0.5 * (ke + np.swapaxes(ke, -1, -2))  # as elements.to_global
-            me = 0.5 * (me + np.swapaxes(me, -1, -2))
+            ke, me = (el.to_global(a, mesh.beta, self.rotation) for a in (k, m))
             self.matrices[element] = (ke, me, k)
         return self.matrices[element]
 

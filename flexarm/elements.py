@@ -14,8 +14,6 @@ import numpy as np
 
 from ._numerics import BENDING
 
-ELEMENTS = ("euler-bernoulli", "timoshenko")
-
 
 def stiffness(E, area, inertia, length):
     """Local stiffness Ke of the Euler-Bernoulli frame element (Eq. 1-2).
@@ -245,9 +243,10 @@ def rotation(beta):
     return t
 
 
-def to_global(local, beta):
-    """Transform local element matrices to global axes: ``T^T A T`` (Eq. 9)."""
-    t = rotation(beta)
+def to_global(local, beta, t=None):
+    """Transform local element matrices to global axes: ``T^T A T`` (Eq. 9); ``t`` is
+    ``rotation(beta)`` if already computed."""
+    t = rotation(beta) if t is None else t
     g = np.swapaxes(t, -1, -2) @ local @ t
     return 0.5 * (g + np.swapaxes(g, -1, -2))  # exactly symmetric, despite round-off
 

@@ -7,7 +7,7 @@ import threadpoolctl
 from shared import ARM
 
 import flexarm as fa
-from flexarm import analysis, dense, eigen
+from flexarm import dense, eigen, solvers
 from flexarm.assembly import apply_boundary_conditions, global_matrices
 from flexarm.study.verification.modal_assurance import mac
 
@@ -23,7 +23,7 @@ ROBOTS = {
 def reference(model, monkeypatch, **kw):
     """The same solve through scipy.sparse assembly (the lean path switched off)."""
     with monkeypatch.context() as m:
-        m.setattr(analysis, "DENSE_DOF", -1)
+        m.setattr(solvers, "DENSE_DOF", -1)
         return fa.modal(model, **kw)
 
 

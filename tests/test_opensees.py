@@ -15,7 +15,7 @@ from shared import within_estimates
 
 import flexarm as fa
 from flexarm.assembly import apply_boundary_conditions, global_matrices
-from flexarm.elements import ELEMENTS
+from flexarm.element_types import ELEMENTS
 from flexarm.mesh import mesh_model
 from flexarm.references import opensees
 

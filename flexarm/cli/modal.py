@@ -17,7 +17,7 @@ import numpy as np
 
 from ..analysis import METHODS, modal
 from ..control import closed_loop_modes
-from ..elements import ELEMENTS
+from ..element_types import ELEMENTS
 from ..results import ModalResult
 from .options import CLIError, add_model_options, add_prestress_options, robot_from_args
 from .output import check_finite, to_json

@@ -47,7 +47,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import _validate as check
-from ..elements import ELEMENTS
+from ..element_types import ELEMENTS
 from ..mesh import Mesh
 from .calculix_output import (
     ccx_message,

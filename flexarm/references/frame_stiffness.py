@@ -16,8 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate as check
-from .._numerics import AXIAL, BENDING, shear_modulus
-from ..elements import ELEMENTS, to_global
+from .._numerics import AXIAL, BENDING
+from ..element_types import ELEMENTS, element_type
+from ..elements import to_global
 from ..mesh import Mesh, rigid_body_count
 from .dynamic_stiffness import (
     CLAMPED_CLAMPED_LAMBDA,
@@ -286,9 +287,7 @@ def exact_frame(mesh: Mesh, split=SPLIT, element: str = "euler-bernoulli") -> Ex
         mass=mass,
         spring=spring,
     )
-    if element == "timoshenko":
-        G = shear_modulus(mesh.E[first], mesh.poisson[first])
-        props["shear"] = each(mesh.kappa[first] * G * mesh.area[first])
+    props |= {k: each(v) for k, v in element_type(element).exact_properties(mesh, first).items()}
     _check_frequency_scale(props)
     diag = np.diag(ExactFrame(**props, static=np.zeros(len(mass))).assembled(0.0))
     if ((diag <= 0.0) & (mass <= 0.0)).any():

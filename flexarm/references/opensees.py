@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 
 from .. import _validate as check
-from .._numerics import dense, normalize_signs, shear_modulus
+from .._numerics import dense, normalize_signs
 from ..assembly import global_matrices, point_mass_matrix
-from ..elements import ELEMENTS
+from ..element_types import ELEMENTS, element_type
 from ..mesh import Mesh
 from .console import captured_output, last_line, quiet_exit
 from .errors import ReferenceSolverError, one_line
@@ -172,34 +172,13 @@ def build_model(
         if m or j:
             ops.mass(k + 1, float(m), float(m), float(j))
     _springs(ops, mesh)
-    G = shear_modulus(mesh.E, mesh.poisson)
+    kind = element_type(element)
     for e, (i, j) in enumerate(mesh.connectivity):
         ops.geomTransf("Linear", e + 1)
         line_mass: tuple[str | float, ...] = ("-mass", float(mesh.rho[e] * mesh.area[e]))
         line_mass += ("-cMass",) if mass == "consistent" else ()
-        args: tuple[float, ...]
-        if element == "euler-bernoulli":
-            args = (mesh.area[e], mesh.E[e], mesh.inertia[e])
-            ops.element(
-                "elasticBeamColumn",
-                e + 1,
-                int(i) + 1,
-                int(j) + 1,
-                *map(float, args),
-                e + 1,
-                *line_mass,
-            )
-        else:
-            args = (mesh.E[e], G[e], mesh.area[e], mesh.inertia[e], mesh.kappa[e] * mesh.area[e])
-            ops.element(
-                "ElasticTimoshenkoBeam",
-                e + 1,
-                int(i) + 1,
-                int(j) + 1,
-                *map(float, args),
-                e + 1,
-                *line_mass,
-            )
+        properties = kind.opensees_properties(mesh, e)
+        ops.element(kind.opensees, e + 1, int(i) + 1, int(j) + 1, *properties, e + 1, *line_mass)
 
 
 def _springs(ops, mesh: Mesh) -> None:

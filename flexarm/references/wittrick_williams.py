@@ -30,12 +30,14 @@ bending ones): two orientations of the same robot agree to 3e-12.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
 from functools import partial
 
 import numpy as np
 
 from .. import _validate as check
-from ..elements import ELEMENTS
+from ..element_types import Element, EulerBernoulli, Timoshenko, element_type
 from ..mesh import Mesh, mesh_model
 from ..model import Manipulator
 from .errors import ReferenceSolverError
@@ -201,10 +203,12 @@ def exact_frequencies(
     [39.2506, 236.2319]
     """
     n_modes = check.positive_int("n_modes", n_modes)
-    check.choice("element", element, ELEMENTS)
-    mesh = _mesh(model)
-    if element == "timoshenko":  # short pieces: no poles below the frequencies sought
-        return natural_frequencies(timoshenko_pieces(mesh), n_modes, rtol)
+    return _solution(element).frequencies(_mesh(model), n_modes, rtol)
+
+
+def _euler_bernoulli_frequencies(mesh: Mesh, n_modes: int, rtol: float) -> np.ndarray:
+    """Euler-Bernoulli members cut at :data:`SPLIT_FRACTIONS`, re-solving any root found near
+    a pole of the dynamic stiffness with the next cut."""
     omega, todo = None, np.ones(n_modes, dtype=bool)
     for split in SPLIT_FRACTIONS:
         frame = exact_frame(mesh, split)
@@ -235,19 +239,8 @@ def exact_count_check(mesh: Mesh, omega, element: str = "euler-bernoulli") -> np
     >>> exact_count_check(mesh, w).tolist(), exact_count_check(mesh, w * 1.001).tolist()
     ([0.0, 0.0, 0.0], [1.0, 1.0, 1.0])
     """
-    check.choice("element", element, ELEMENTS)
+    J = _solution(element).counter(mesh)
     omega = np.asarray(omega, dtype=float).ravel()
-    if element == "timoshenko":
-        pieces = timoshenko_pieces(mesh)
-
-        def J(w):
-            return pieces(w).count(w)
-    else:
-        frames = [exact_frame(mesh, split) for split in SPLIT_FRACTIONS]
-
-        def J(w):
-            return max(frames, key=lambda f: pole_distance(f, w)).count(w)
-
     positive = omega[omega > 0.0]
     # below every computed frequency, where -omega^2 M beats round-off
     probe = 0.5 * positive.min() if positive.size else 1e-3 * exact_frame(mesh, 1).start_omega()
@@ -273,10 +266,50 @@ def eigenvalue_count(model, omega: float, element: str = "euler-bernoulli") -> i
     1
     """
     omega = check.non_negative("omega", omega, "rad/s")
-    check.choice("element", element, ELEMENTS)
-    if element == "timoshenko":
-        return timoshenko_pieces(_mesh(model))(omega).count(omega)
-    return exact_frame(_mesh(model)).count(omega)
+    return _solution(element).count(_mesh(model), omega)
+
+
+def _euler_bernoulli_counter(mesh: Mesh):
+    """J(omega) on the cut of :data:`SPLIT_FRACTIONS` farthest from a pole at omega."""
+    frames = [exact_frame(mesh, split) for split in SPLIT_FRACTIONS]
+    return lambda w: max(frames, key=lambda f: pole_distance(f, w)).count(w)
+
+
+def _timoshenko_counter(mesh: Mesh):
+    """J(omega) on pieces short enough to have no pole below omega."""
+    pieces = timoshenko_pieces(mesh)
+    return lambda w: pieces(w).count(w)
+
+
+@dataclass(frozen=True)
+class _ExactSolution:
+    """How the exact solution of one kind of element finds and counts frequencies."""
+
+    frequencies: Callable[[Mesh, int, float], np.ndarray]
+    counter: Callable[[Mesh], Callable[[float], int]]
+    count: Callable[[Mesh, float], int]
+
+
+#: The exact member solution of each kind of element (:mod:`flexarm.element_types`).
+EXACT_SOLUTIONS: dict[type[Element], _ExactSolution] = {
+    EulerBernoulli: _ExactSolution(
+        _euler_bernoulli_frequencies,
+        _euler_bernoulli_counter,
+        lambda mesh, w: exact_frame(mesh).count(w),
+    ),
+    Timoshenko: _ExactSolution(  # short pieces: no poles below the frequencies sought
+        lambda mesh, n, rtol: natural_frequencies(timoshenko_pieces(mesh), n, rtol),
+        _timoshenko_counter,
+        lambda mesh, w: timoshenko_pieces(mesh)(w).count(w),
+    ),
+}
+
+
+def _solution(element) -> _ExactSolution:
+    kind = element_type(element)
+    if type(kind) not in EXACT_SOLUTIONS:
+        raise ReferenceSolverError(f"method 'exact' has no member solution for element {kind}")
+    return EXACT_SOLUTIONS[type(kind)]
 
 
 def _mesh(model) -> Mesh:

@@ -48,7 +48,7 @@ from .. import _validate as check
 from .._memory import ALWAYS_FITS, MEMORY_FRACTION, available_bytes, human
 from .._threads import single_blas_thread
 from ..analysis import modal
-from ..elements import ELEMENTS
+from ..element_types import ELEMENTS
 from ..model import Manipulator
 from ..results import ACCURACY_RTOL, UNUSABLE_ERROR, AccuracyWarning, SolverCheckError
 from .chain import Chain, Configurations

@@ -1,0 +1,112 @@
+"""The kinds of frame element, as objects: what each one knows about itself.
+
+An :class:`Element` gives its local stiffness and mass (Eq. 1-3, or the Timoshenko pair), its
+geometric stiffness under an axial force, the member properties its exact (dynamic
+stiffness) solution needs, and the names an independent code gives it. A new kind of element is
+one new class registered in :data:`ELEMENT_TYPES`; nothing else branches on its name.
+
+>>> element_type("timoshenko").shear_flexible, element_type("euler-bernoulli").opensees
+(True, 'elasticBeamColumn')
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+import numpy as np
+
+from . import _validate as check
+from . import elements as el
+from ._numerics import shear_modulus
+
+
+class Element:
+    """One kind of 2-D frame element with 3 DOF per node (u, v, theta)."""
+
+    #: The name users pass (``element="..."``).
+    name: ClassVar[str]
+    #: OpenSees' element type for the same beam theory.
+    opensees: ClassVar[str]
+    #: Whether bending has shear flexibility (kappa G S) and rotary inertia.
+    shear_flexible: ClassVar[bool]
+
+    def local_matrices(self, mesh) -> tuple[np.ndarray, np.ndarray]:
+        """Local-axis stiffness and mass of every element of ``mesh``, each (n_elements, 6, 6);
+        they depend on the sections and lengths only, not on the angles of the arms."""
+        raise NotImplementedError
+
+    def geometric_stiffness(self, profile, length, axial: bool = True) -> np.ndarray:
+        """Local geometric stiffness K_G under an axial force varying along the element
+        (:func:`flexarm.elements.geometric_stiffness_profile`); the same Hermite shapes for
+        both kinds, whose bending shapes converge at O(h^4) with it."""
+        return el.geometric_stiffness_profile(profile, length, axial)
+
+    def exact_properties(self, mesh, elements: np.ndarray) -> dict[str, np.ndarray]:
+        """Member properties beyond E, rho, S, I that the exact member solution needs, for
+        the given elements (one per member)."""
+        return {}
+
+    def opensees_properties(self, mesh, e: int) -> tuple[float, ...]:
+        """Element ``e``'s section and material in the order OpenSees' element takes them."""
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}()"
+
+
+class EulerBernoulli(Element):
+    """The paper's element: Euler-Bernoulli bending, Hermite cubics, consistent mass (Eq. 1-3)."""
+
+    name = "euler-bernoulli"
+    opensees = "elasticBeamColumn"
+    shear_flexible = False
+
+    def local_matrices(self, mesh):
+        k = el.stiffness(mesh.E, mesh.area, mesh.inertia, mesh.length)
+        m = el.consistent_mass(mesh.rho, mesh.area, mesh.length)
+        return k, m
+
+    def opensees_properties(self, mesh, e):
+        return tuple(map(float, (mesh.area[e], mesh.E[e], mesh.inertia[e])))
+
+
+class Timoshenko(Element):
+    """Shear-flexible bending with rotary inertia (interdependent interpolation), with each
+    arm's ``poisson`` (G) and ``shear_coefficient`` (kappa)."""
+
+    name = "timoshenko"
+    opensees = "ElasticTimoshenkoBeam"
+    shear_flexible = True
+
+    def local_matrices(self, mesh):
+        G = shear_modulus(mesh.E, mesh.poisson)
+        k = el.timoshenko_stiffness(mesh.E, G, mesh.area, mesh.inertia, mesh.length, mesh.kappa)
+        phi = el.shear_parameter(mesh.E, G, mesh.area, mesh.inertia, mesh.length, mesh.kappa)
+        m = el.timoshenko_mass(mesh.rho, mesh.area, mesh.inertia, mesh.length, phi)
+        return k, m
+
+    def exact_properties(self, mesh, elements):
+        G = shear_modulus(mesh.E[elements], mesh.poisson[elements])
+        return {"shear": mesh.kappa[elements] * G * mesh.area[elements]}
+
+    def opensees_properties(self, mesh, e):
+        G = shear_modulus(mesh.E[e], mesh.poisson[e])
+        values = (mesh.E[e], G, mesh.area[e], mesh.inertia[e], mesh.kappa[e] * mesh.area[e])
+        return tuple(map(float, values))
+
+
+#: Every kind of element, by the name users pass.
+ELEMENT_TYPES: dict[str, Element] = {e.name: e for e in (EulerBernoulli(), Timoshenko())}
+#: The names ``element=`` accepts.
+ELEMENTS = tuple(ELEMENT_TYPES)
+
+
+def element_type(element: str | Element) -> Element:
+    """The :class:`Element` named ``element`` (an Element is returned as it is); any other
+    value is one ValueError line naming the allowed names."""
+    if isinstance(element, Element):
+        return element
+    return ELEMENT_TYPES[check.choice("element", element, ELEMENTS)]
+
+
+__all__ = ["ELEMENTS", "ELEMENT_TYPES", "Element", "EulerBernoulli", "Timoshenko", "element_type"]
