@@ -41,3 +41,39 @@ def test_summary_and_bad_gains():
         simulate_pd(ROBOT, 0.0, 1.0, nodes=9)
     with pytest.raises(ValueError, match="torque_limit must be a positive finite"):
         simulate_pd(ROBOT, 1e4, 1.0, torque_limit=-1.0, nodes=9)
+
+
+def test_the_newton_jacobian_is_the_derivative_of_the_equations():
+    """ServoArm.tangent against central differences of ServoArm.rate_of at a moving, deflected
+    state (the error of the differences, ~h^2 |F'''|, is far below the 1e-6 asked)."""
+    from flexarm.motion.coupled import Coupling
+    from flexarm.motion.feedback import Motor, ServoArm
+    from flexarm.motion.rotating import RotatingArm
+
+    arm = RotatingArm(ROBOT, None, 9, 6, 0.01, 9.81)
+    servo = ServoArm(arm, Motor(2e4, 300.0), "coupled", Coupling())
+    k, rng = servo.k, np.random.default_rng(1)
+    y = np.r_[0.7, 1e-3 * rng.normal(size=k), 5.0, 1e-2 * rng.normal(size=k)]
+    f = servo.rate_of(1.0, y)[0]
+    M, K, D = servo.tangent(False, y, f[k + 1 :])
+    n = k + 1
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, np.hstack([K, D]))]])
+    J = np.empty_like(A)
+    for j in range(len(y)):
+        e = np.zeros_like(y)
+        e[j] = 1e-6 * max(1.0, abs(y[j]))
+        J[:, j] = (servo.rate_of(1.0, y + e)[0] - servo.rate_of(1.0, y - e)[0]) / (2 * e[j])
+    assert np.abs(A - J).max() <= 1e-6 * np.abs(J).max()
+
+
+def test_a_torque_limit_caps_the_torque_and_slows_the_move():
+    free = simulate_pd(ROBOT, 2e4, 300.0, move_time=1.0, nodes=9)
+    capped = simulate_pd(ROBOT, 2e4, 300.0, move_time=1.0, nodes=9, torque_limit=100.0)
+    assert free.peak_torque > 100.0 and capped.peak_torque == 100.0
+    assert capped.hub_overshoot_deg > free.hub_overshoot_deg
+
+
+def test_the_hub_inertia_must_be_positive():
+    for j in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match="hub_inertia must be a positive finite"):
+            simulate_pd(ROBOT, 2e4, 300.0, nodes=9, hub_inertia=j)

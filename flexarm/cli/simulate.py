@@ -13,6 +13,9 @@ and ``--base`` are refused here.
 its JSON has the same fields plus ``"method": "exudyn"``. It refuses ``--damping``, ``--modes``
 and a payload or a pinned/free base, which it does not model.
 
+``--control pd --kp K [--kd D] [--torque-limit T] --hub-inertia J`` drives the hub by a PD
+motor instead of prescribing it (:mod:`flexarm.cli.closed_loop`, its own JSON fields).
+
 Every value is checked by :func:`flexarm.motion.simulate` itself (the API and the CLI refuse
 the same things); this module only maps the option names, ``move_time`` to ``--time`` and so
 on (:data:`OPTION_NAMES`), in the messages too.
@@ -28,6 +31,7 @@ from ..model import Manipulator, paper_manipulator
 from ..motion import DEFAULT_PHYSICS, MOVES, PHYSICS, SHAPERS, simulate
 from ..motion.multibody import simulate_exudyn
 from ..motion.rotating import EIGEN_METHODS
+from . import closed_loop
 from .options import CLIError, add_model_options, robot_from_args
 from .output import check_finite, to_json
 
@@ -41,6 +45,10 @@ OPTION_NAMES = {
     "damping": "--damping",
     "dt": "--dt",
     "elements_per_arm": "--elements-per-arm",
+    "hub_inertia": "--hub-inertia",
+    "torque_limit": "--torque-limit",
+    "kp": "--kp",
+    "kd": "--kd",
 }
 #: The fields of ``--json`` (then ``physics``, and ``method`` for exudyn): ``design_omega_rad_s``
 #: is the shaper's design frequency (null without a shaper), ``deflection_ratio`` the largest
@@ -101,6 +109,7 @@ def add_parser(sub) -> None:
         theta2="theta2 (deg, default 0 as in VI)",
         base="not here: the base is clamped to the turning hub",
     )
+    closed_loop.add_options(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(run=run)
 
@@ -113,6 +122,9 @@ def run(args: argparse.Namespace) -> int:
     if args.base is not None:
         raise CLIError("--base: simulate clamps the base to the turning hub (Section VI)")
     robot, n = robot_from_args(args, default=straight_robot)
+    if args.control == "pd":
+        return closed_loop.run_pd(args, robot, n, out, option_names)
+    closed_loop.check_no_motor(args)
     if args.method == "exudyn":
         return run_exudyn(args, robot, n, out)
     try:
