@@ -17,47 +17,21 @@ from .commands import Command
 SETTLE_TOLERANCE = 1e-3
 
 
-@dataclass(frozen=True, eq=False)
-class ClosedLoopResponse:
-    """The closed-loop time response: times, hub angle and rate, modal coordinates, torque."""
+class ServoMetrics:
+    """The figures of merit of a closed-loop run, from its ``t``, ``move_index``, ``torque``,
+    ``theta``, ``theta_final`` (the hub's final static angle), ``command`` and ``distance()``
+    (the tip's distance from its final static position at every sample); shared by flexarm's
+    run and Exudyn's (:mod:`flexarm.motion.feedback_exudyn`)."""
 
-    servo: Any  # the ServoArm of flexarm.motion.feedback
-    command: Command
     t: np.ndarray
     move_index: int
-    y: np.ndarray  # (n_t, 2k + 2): theta, eta, Omega, eta'
     torque: np.ndarray
-    final: np.ndarray  # the static state at the final reference angle
+    command: Command
+    theta: np.ndarray
+    theta_final: float
 
-    @property
-    def theta(self) -> np.ndarray:
-        return self.y[:, 0]
-
-    @property
-    def move_end(self) -> float:
-        return float(self.t[self.move_index])
-
-    def _tip(self, y: np.ndarray) -> np.ndarray:
-        arm = self.servo.arm
-        k = self.servo.k
-        u = y[..., 1 : 1 + k] @ arm.modes[arm.tip_dofs].T
-        body = arm.tip_body + u
-        theta = np.atleast_1d(y[..., 0])
-        return rotate(theta, np.atleast_2d(body))
-
-    @cached_property
-    def tip(self) -> np.ndarray:
-        """The end of the arm in the fixed frame (n_t, 2), hub rotation and deflection."""
-        return self._tip(self.y)
-
-    @cached_property
-    def tip_final(self) -> np.ndarray:
-        """The end of the arm at the final static equilibrium (2,)."""
-        return self._tip(self.final)[0]
-
-    def distance(self) -> np.ndarray:
-        """Distance of the tip from its final static position at every sample (m)."""
-        return np.linalg.norm(self.tip - self.tip_final, axis=1)
+    def distance(self) -> np.ndarray:  # pragma: no cover - defined by each run
+        raise NotImplementedError
 
     @property
     def residual_amplitude(self) -> float:
@@ -88,7 +62,54 @@ class ClosedLoopResponse:
         """Largest excursion of the hub past its final static angle, in the move's direction
         (deg, >= 0)."""
         direction = np.sign(self.command.theta(self.command.end_time) - self.command.theta(0.0))
-        return float(max(0.0, np.degrees((direction * (self.theta - self.final[0])).max())))
+        return float(max(0.0, np.degrees((direction * (self.theta - self.theta_final)).max())))
+
+
+@dataclass(frozen=True, eq=False)
+class ClosedLoopResponse(ServoMetrics):
+    """The closed-loop time response: times, hub angle and rate, modal coordinates, torque."""
+
+    servo: Any  # the ServoArm of flexarm.motion.feedback
+    command: Command
+    t: np.ndarray
+    move_index: int
+    y: np.ndarray  # (n_t, 2k + 2): theta, eta, Omega, eta'
+    torque: np.ndarray
+    final: np.ndarray  # the static state at the final reference angle
+
+    @property
+    def theta(self) -> np.ndarray:  # type: ignore[override]
+        return self.y[:, 0]
+
+    @property
+    def theta_final(self) -> float:  # type: ignore[override]
+        return float(self.final[0])
+
+    @property
+    def move_end(self) -> float:
+        return float(self.t[self.move_index])
+
+    def _tip(self, y: np.ndarray) -> np.ndarray:
+        arm = self.servo.arm
+        k = self.servo.k
+        u = y[..., 1 : 1 + k] @ arm.modes[arm.tip_dofs].T
+        body = arm.tip_body + u
+        theta = np.atleast_1d(y[..., 0])
+        return rotate(theta, np.atleast_2d(body))
+
+    @cached_property
+    def tip(self) -> np.ndarray:
+        """The end of the arm in the fixed frame (n_t, 2), hub rotation and deflection."""
+        return self._tip(self.y)
+
+    @cached_property
+    def tip_final(self) -> np.ndarray:
+        """The end of the arm at the final static equilibrium (2,)."""
+        return self._tip(self.final)[0]
+
+    def distance(self) -> np.ndarray:
+        """Distance of the tip from its final static position at every sample (m)."""
+        return np.linalg.norm(self.tip - self.tip_final, axis=1)
 
     def summary(self) -> dict:
         """The numbers ``simulate --control pd`` prints."""

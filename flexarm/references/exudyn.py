@@ -76,6 +76,7 @@ class ExudynRobot:
     theta0: float
     static: bool = True
     exu: Any = field(default=None, repr=False)
+    hub_node: int = -1
 
 
 def build_robot(
@@ -83,10 +84,16 @@ def build_robot(
     theta1_of_t: Callable[[float], float],
     gravity: float = 0.0,
     elements_per_arm: int = ELEMENTS_PER_ARM,
+    servo: Callable | None = None,
 ) -> ExudynRobot:
     """Build and assemble the Exudyn model of ``robot`` with the hub angle ``theta1_of_t(t)``
     (rad, absolute; the robot's own ``theta1`` is not used) and the weight ``gravity`` (m/s^2)
-    along -Y."""
+    along -Y.
+
+    ``servo(ii, mbs, ground, coordinate, offset) -> hub inertia`` replaces the prescribed hub
+    angle: it adds the drive between the ground's and the hub's rotation coordinate markers
+    (:mod:`flexarm.references.exudyn_servo`), ``offset(t)`` being the hub command minus its
+    initial value (0 while the model is static), and returns the hub's rotary inertia."""
     n, g = _check_robot(robot, gravity, elements_per_arm)  # before the import: no Exudyn needed
     exu = import_exudyn()
     from exudyn import itemInterface as ii
@@ -104,10 +111,17 @@ def build_robot(
         ii.MarkerNodeCoordinate(nodeNumber=mbs.AddNode(ii.NodePointGround()), coordinate=0)
     )
     hub_node = mbs.AddNode(ii.NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, theta0]))
-    # the hub is held on all three coordinates: its mass only enters the constraint forces
-    hub = mbs.AddObject(ii.ObjectRigidBody2D(nodeNumber=hub_node, mass=1.0, inertia=1.0))
-    for k in range(3):
-        coordinate = mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=k))
+    model.hub_node = hub_node
+    # the hub is held on x and y (its mass only enters the constraint forces); its rotation
+    # is prescribed, or driven by the servo (then the inertia is the servo's hub's)
+    markers = [
+        mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=k)) for k in range(3)
+    ]
+    inertia = 1.0
+    if servo is not None:
+        inertia = servo(ii, mbs, ground, markers[2], lambda t: hub_offset(mbs, t, 0, 0.0))
+    hub = mbs.AddObject(ii.ObjectRigidBody2D(nodeNumber=hub_node, mass=1.0, inertia=inertia))
+    for k, coordinate in enumerate(markers if servo is None else markers[:2]):
         offset = dict(offsetUserFunction=hub_offset) if k == 2 else {}
         mbs.AddObject(ii.CoordinateConstraint(markerNumbers=[ground, coordinate], **offset))
     previous = mbs.AddMarker(ii.MarkerBodyRigid(bodyNumber=hub, localPosition=[0.0, 0.0, 0.0]))
