@@ -22,7 +22,8 @@ mass, G the gyroscopic matrix, K_G(N_a) the prestress of the tangential inertia'
 
 A motor with rotor inertia is needed: ``hub_inertia > 0`` (:func:`check_hub_inertia`). Checked
 against Exudyn's robot on the same motor (:mod:`flexarm.motion.feedback_exudyn`,
-tests/test_feedback_exudyn.py). The strain-rate term of :func:`flexarm.closed_loop_modes` is not in the time response.
+tests/test_feedback_exudyn.py). The strain-rate term of :func:`flexarm.closed_loop_modes` is
+not in the time response.
 
 Integration: the trapezoidal rule on the 2k + 2 first-order states (A-stable, second order in
 dt, no numerical damping), each step solved by Newton's method from the linear extrapolation of
