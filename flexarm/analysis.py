@@ -24,6 +24,7 @@ from .diagnosis import calculix_advice, exact_advice, prestressed_mesh_advice, s
 from .elements import ELEMENTS
 from .mesh import Mesh, element_count, free_motion_summary, mesh_model
 from .model import Manipulator
+from .prestressed_exact import exact_prestressed
 from .prestress import (
     buckling_factor,
     check_buckling,
@@ -60,7 +61,7 @@ PRESTRESS_UNSTABLE = (
     "load (or the base rate a frequency) of the model"
 )
 #: The methods that take ``gravity`` and ``base_rate`` (they solve flexarm's own K + K_G).
-PRESTRESS_METHODS = ("cholesky", "eigh", "sparse")
+PRESTRESS_METHODS = ("cholesky", "eigh", "sparse", "exact")
 
 
 @dataclass(frozen=True)
@@ -344,6 +345,9 @@ def modal(
             unstable = f"{unstable} (λ_cr = {factor_text(lam)})"
             solve = _fem(method, P, unstable)
             accuracy = replace(prestressed_rayleigh(P), advice=prestressed_mesh_advice)
+            if method == "exact":  # the same static state, solved exactly
+                fem = _fem("cholesky", P, unstable)
+                solve, accuracy = exact_prestressed(mesh, gravity, base_rate, element, fem)
         raw = solve(mesh, n_modes, element, shift)
         result = finalize(raw, mesh, n_modes, method, element, accuracy, lam)
     if prestressed:  # the numbers are right for the model: is the model right?

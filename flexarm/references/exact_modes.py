@@ -25,7 +25,9 @@ from .frame_stiffness import ExactFrame, short_pieces
 MULTIPLE_ROOT_RTOL = 1e-9
 
 
-def mode_shapes(mesh: Mesh, omega, element: str = "euler-bernoulli") -> np.ndarray:
+def mode_shapes(
+    mesh: Mesh, omega, element: str = "euler-bernoulli", frame_at=None
+) -> np.ndarray:
     """Exact mode shapes at the nodes of ``mesh`` for the exact frequencies ``omega`` (rad/s).
 
     Returns an (n_dof, n_modes) array in global DOF order (u, v, theta per node; theta is the
@@ -41,6 +43,9 @@ def mode_shapes(mesh: Mesh, omega, element: str = "euler-bernoulli") -> np.ndarr
     point masses, the exact counterpart of ``q^T M q = 1`` (a standard property of exact
     dynamic stiffness matrices; at omega -> 0 it is the consistent mass of Eq. 3).
 
+    ``frame_at`` (omega -> frame without poles up to omega) replaces the short pieces: the
+    prestressed frame (:mod:`~flexarm.references.prestressed_frame`) gives its own.
+
     >>> from flexarm.references.wittrick_williams import exact_frequencies
     >>> robot = paper_manipulator()
     >>> mesh = fa.mesh_model(robot, elements_per_arm=4)
@@ -49,7 +54,7 @@ def mode_shapes(mesh: Mesh, omega, element: str = "euler-bernoulli") -> np.ndarr
     ((27, 2), True)
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    frame_at = short_pieces(mesh, element)
+    frame_at = short_pieces(mesh, element) if frame_at is None else frame_at
     modes = np.zeros((mesh.n_dof, len(omega)))
     k = 0
     while k < len(omega):
@@ -113,7 +118,11 @@ def _mesh_displacements(mesh: Mesh, frame: ExactFrame, omega: float, q: np.ndarr
         piece = np.minimum((frac * n_pieces).astype(int), n_pieces - 1)
         xi = frac * n_pieces - piece
         p = m * n_pieces + piece
-        u, v, psi = _piece_field(frame, omega, p, xi, local[p])
+        field = getattr(frame, "piece_field", None)  # a prestressed frame's own solution
+        if field is None:
+            u, v, psi = _piece_field(frame, omega, p, xi, local[p])
+        else:
+            u, v, psi = field(omega, p, xi, local[p])
         c, s = np.cos(frame.beta[p])[:, None], np.sin(frame.beta[p])[:, None]
         out[chain, 0] = c * u - s * v
         out[chain, 1] = s * u + c * v

@@ -86,26 +86,33 @@ class ExactFrame:
         d = self.static + omega**2 * self.mass
         return np.where(d > 0.0, 1.0 / np.sqrt(np.where(d > 0.0, d, 1.0)), 1.0)
 
-    def assembled(self, omega: float) -> np.ndarray:
-        """The assembled, unscaled dynamic stiffness ``K(omega)`` of the free DOF (dense)."""
+    def local_stiffness(self, omega: float) -> np.ndarray:
+        """The pieces' local dynamic stiffness (n_members, 6, 6) at omega."""
         if self.shear is None:
-            local = member_dynamic_stiffness(
+            return member_dynamic_stiffness(
                 self.E, self.rho, self.area, self.inertia, self.length, omega
             )
-        else:
-            local = np.zeros((self.n_members, 6, 6))
-            local[:, AXIAL[:, None], AXIAL[None, :]] = axial_dynamic_stiffness(
-                self.E, self.rho, self.area, self.length, omega
-            )
-            local[:, BENDING[:, None], BENDING[None, :]] = timoshenko_bending_dynamic_stiffness(
-                self.E, self.shear, self.rho, self.area, self.inertia, self.length, omega
-            )
-        d = to_global(local, self.beta)
+        local = np.zeros((self.n_members, 6, 6))
+        local[:, AXIAL[:, None], AXIAL[None, :]] = axial_dynamic_stiffness(
+            self.E, self.rho, self.area, self.length, omega
+        )
+        local[:, BENDING[:, None], BENDING[None, :]] = timoshenko_bending_dynamic_stiffness(
+            self.E, self.shear, self.rho, self.area, self.inertia, self.length, omega
+        )
+        return local
+
+    def point_inertia(self, omega: float) -> np.ndarray:
+        """What the point masses and inertias take from K's diagonal: ``omega^2 m``."""
+        return omega**2 * self.mass
+
+    def assembled(self, omega: float) -> np.ndarray:
+        """The assembled, unscaled dynamic stiffness ``K(omega)`` of the free DOF (dense)."""
+        d = to_global(self.local_stiffness(omega), self.beta)
         K = np.zeros((self.n_free + 1, self.n_free + 1))  # the last row/column collects fixed DOF
         idx = np.where(self.dofs < 0, self.n_free, self.dofs)
         np.add.at(K, (idx[:, :, None], idx[:, None, :]), d)
         K = K[:-1, :-1]
-        K[np.diag_indices(self.n_free)] -= omega**2 * self.mass
+        K[np.diag_indices(self.n_free)] -= self.point_inertia(omega)
         if self.spring is not None:
             K[np.diag_indices(self.n_free)] += self.spring
         return K
