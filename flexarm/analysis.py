@@ -24,7 +24,6 @@ from .diagnosis import calculix_advice, exact_advice, prestressed_mesh_advice, s
 from .elements import ELEMENTS
 from .mesh import Mesh, element_count, free_motion_summary, mesh_model
 from .model import Manipulator
-from .prestressed_exact import exact_prestressed
 from .prestress import (
     buckling_factor,
     check_buckling,
@@ -34,6 +33,7 @@ from .prestress import (
     prestress_source,
     prestressed_rayleigh,
 )
+from .prestressed_exact import exact_prestressed
 from .references import calculix, exact, opensees, wittrick_williams
 from .results import (
     RAYLEIGH,

@@ -17,12 +17,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from .diagnosis import exact_advice
 from .mesh import Mesh
 from .prestress import prestress_axial_profile, prestress_source
 from .references.errors import ReferenceSolverError
 from .references.exact_modes import mode_shapes
 from .references.prestressed_frame import prestressed_count_check, prestressed_frequencies
-from .diagnosis import exact_advice
 from .results import AccuracyCheck, RawEigen
 
 #: The members' fitted axial force must reproduce the static profile to this fraction of the
@@ -81,7 +81,9 @@ def exact_prestressed(mesh: Mesh, gravity: float, base_rate: float, element: str
         try:
             modes = mode_shapes(mesh, omega, element, frame_at=frame_at)
         except (OverflowError, FloatingPointError) as exc:
-            raise ReferenceSolverError(f"the exact prestressed mode shapes overflow: {exc}")
+            raise ReferenceSolverError(
+                f"the exact prestressed mode shapes overflow ({exc}); use method 'cholesky'"
+            ) from exc
         state["frame_at"] = frame_at
         return RawEigen(omega**2, modes, mesh_vectors=False)
 

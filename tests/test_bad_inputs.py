@@ -425,7 +425,14 @@ API = [
     ("Manipulator.joint_masses", lambda: fa.paper_manipulator(joint_masses=5)),
     ("Manipulator.joint_masses", lambda: fa.paper_manipulator(joint_masses=[(1.0, 0.0)] * 2)),
     ("models no joint masses", lambda: exudyn.exudyn_frequencies(JOINTED)),
-    ("loads: method 'exact' has no prestress", lambda: fa.modal(loaded_frame(), method="exact")),
+    (
+        "loads: method 'opensees' has no prestress",
+        lambda: fa.modal(loaded_frame(), method="opensees"),
+    ),
+    (
+        "element: method 'exact' solves a prestress (loads) with 'euler-bernoulli' members only",
+        lambda: fa.modal(loaded_frame(), method="exact", element="timoshenko"),
+    ),
     ("loads: the model buckles under its nodal loads", lambda: fa.modal(loaded_frame(-1e6))),
     # simulate and RotatingArm
     ("manipulator", lambda: fa.simulate("robot")),

@@ -188,8 +188,8 @@ def test_methods_agree_and_defaults_are_unchanged():
 
 def test_refusals():
     robot = fa.paper_manipulator()
-    with pytest.raises(ValueError, match="method 'exact' has no prestress"):
-        fa.modal(robot, gravity=G, method="exact")
+    with pytest.raises(ValueError, match="method 'opensees' has no prestress"):
+        fa.modal(robot, gravity=G, method="opensees")
     with pytest.raises(ValueError, match="clamped"):
         fa.modal(fa.paper_manipulator(base="pinned"), gravity=G)
     with pytest.raises(ValueError, match="gravity must be a finite number"):

@@ -25,9 +25,7 @@ from .frame_stiffness import ExactFrame, short_pieces
 MULTIPLE_ROOT_RTOL = 1e-9
 
 
-def mode_shapes(
-    mesh: Mesh, omega, element: str = "euler-bernoulli", frame_at=None
-) -> np.ndarray:
+def mode_shapes(mesh: Mesh, omega, element: str = "euler-bernoulli", frame_at=None) -> np.ndarray:
     """Exact mode shapes at the nodes of ``mesh`` for the exact frequencies ``omega`` (rad/s).
 
     Returns an (n_dof, n_modes) array in global DOF order (u, v, theta per node; theta is the

@@ -47,18 +47,22 @@ class PrestressedFrame(ExactFrame):
     spin2: float = 0.0
     translational: np.ndarray | None = None
 
-    def _props(self):
+    def _props(self) -> tuple:
         return self.E, self.rho, self.area, self.inertia, self.length, self.tension
 
     def local_stiffness(self, omega: float) -> np.ndarray:
-        return prestressed_member_stiffness(*self._props(), omega**2 + self.spin2)
+        E, rho, area, inertia, length, tension = self._props()
+        lam = omega**2 + self.spin2
+        return prestressed_member_stiffness(E, rho, area, inertia, length, tension, lam)
 
     def point_inertia(self, omega: float) -> np.ndarray:
-        return omega**2 * self.mass + self.spin2 * self.translational
+        trans = self.mass if self.translational is None else self.translational
+        return omega**2 * self.mass + self.spin2 * trans
 
     def bound(self) -> float:
         """Below this ``omega^2 + Omega^2`` no piece has a clamped-clamped mode."""
-        return float(clamped_bound(*self._props())[0].min())
+        E, rho, area, inertia, length, tension = self._props()
+        return float(clamped_bound(E, rho, area, inertia, length, tension)[0].min())
 
     def clamped_count(self, omega: float) -> int:
         """J0 = 0: the pieces are shorter than any clamped-clamped mode at omega."""
@@ -68,8 +72,9 @@ class PrestressedFrame(ExactFrame):
 
     def piece_field(self, omega: float, p, xi, d):
         """Local (u, v, rotation) at fractions xi of pieces p from their end motions d."""
-        props = (a[p] for a in self._props())
-        return piece_motion(*props, omega**2 + self.spin2, xi, d)
+        E, rho, area, inertia, length, tension = (a[p] for a in self._props())
+        lam = omega**2 + self.spin2
+        return piece_motion(E, rho, area, inertia, length, tension, lam, xi, d)
 
 
 def piece_tension(tension: np.ndarray, n: int) -> np.ndarray:
@@ -111,7 +116,7 @@ def prestressed_pieces(mesh: Mesh, tension, spin2: float = 0.0) -> Callable[[flo
         return frames[n]
 
     def fits(f, omega):
-        bound, nu = clamped_bound(*f._props())
+        bound, nu = clamped_bound(*f._props()[:5], f.tension)
         need = omega**2 + spin2
         return bool(need < PIECE_RATIO * bound.min() and nu.max() <= NU_MAX), bound.min(), need
 
