@@ -288,8 +288,9 @@ def modal(
     gravity : float
         Weight's acceleration (m/s^2) along -Y of the drawing, in the plane. If not 0, K
         becomes ``K + K_G(N)`` with N the static axial forces under the weight
-        (:mod:`~flexarm.prestress`); needs a clamped base and method "cholesky", "eigh" or
-        "sparse". 0 (default): no prestress, the unchanged analysis.
+        (:mod:`~flexarm.prestress`); needs a clamped base and method "cholesky", "eigh",
+        "sparse" or "exact" (Euler-Bernoulli: :mod:`~flexarm.prestressed_exact`). 0
+        (default): no prestress, the unchanged analysis.
     base_rate : float
         Steady base rate Omega (rad/s) about the base: adds the centrifugal pair
         ``K_G(N_centrifugal) - Omega^2 M_t`` (no Coriolis); same methods and base as gravity.

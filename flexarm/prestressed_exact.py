@@ -89,7 +89,11 @@ def exact_prestressed(mesh: Mesh, gravity: float, base_rate: float, element: str
 
     def estimate(result) -> np.ndarray:
         miscount = prestressed_count_check(state["frame_at"], result.omega)
-        fem = np.sqrt(np.sort(fem_solve(result.mesh, result.n_modes, element, None).omega_squared))
+        try:  # the FEM bound only where the FEM itself answers
+            fem2 = fem_solve(result.mesh, result.n_modes, element, None).omega_squared
+        except (ValueError, np.linalg.LinAlgError):
+            return miscount
+        fem = np.sqrt(np.clip(np.sort(fem2), 0.0, None))
         fem = fem[: result.n_modes]
         excess = np.clip(result.omega / fem - 1.0, 0.0, None)
         return np.maximum(miscount, excess * (excess > BOUND_RTOL))

@@ -183,7 +183,7 @@ def test_rotating_cantilever_is_wright_1982(lam):
 def _fem(robot, n, **kw):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        return fa.modal(robot, elements_per_arm=n, n_modes=3, **kw)
+        return fa.modal(robot, elements_per_arm=n, **{"n_modes": 3, **kw})
 
 
 def test_table1_robot_under_gravity_exact_is_the_converged_fem():
@@ -219,6 +219,31 @@ def test_masses_weight_and_turn_together_converge_at_order_4():
     err = [_fem(robot, n, **kw).omega / exact.omega - 1 for n in (5, 10)]
     order = np.log2(err[0] / err[1])
     assert np.all(err[1] > 0) and np.all((order > 3.7) & (order < 4.3)), order
+
+
+def portal(n: int) -> fa.Frame:
+    """A clamped portal frame of Table I members (1 m columns, 1.2 m beam, n elements each),
+    a 0.4 kg mass at a knee and a nodal load at the other: statically indeterminate."""
+    f = fa.Frame()
+    a, b, c, d = (f.add_node(x, y) for x, y in ((0, 0), (0, 1), (1.2, 1), (1.2, 0)))
+    for p, q in ((a, b), (b, c), (c, d)):
+        f.add_member(p, q, E=E, rho=RHO, area=S, inertia=I, elements=n)
+    f.support(a)
+    f.support(d)
+    f.add_mass(b, 0.4)
+    f.add_load(c, fx=30.0, fy=-200.0)
+    return f
+
+
+def test_indeterminate_frame_is_exact_on_any_mesh_and_bounds_the_fem():
+    """The portal's static axial forces (weight and load) are nodally exact on any mesh, so the
+    exact frequencies do not depend on it; the FEM converges to them from above (measured on
+    omega1-4 at 8 elements per member: +8.1e-7, +3.1e-5, +6.6e-5, +8.2e-5)."""
+    one = _exact(portal(1), n_modes=4, gravity=9.81)
+    five = _exact(portal(5), n_modes=4, gravity=9.81)
+    assert within_estimates(five.omega, one.omega, np.full(4, RTOL)) <= 1.0
+    errors = [_fem(portal(n), None, n_modes=4, gravity=9.81).omega / one.omega - 1 for n in (4, 8)]
+    assert np.all(errors[1] > 0) and np.all(errors[1] < errors[0] / 8)
 
 
 def test_exact_prestressed_modes_are_the_fem_modes():
