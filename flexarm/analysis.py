@@ -33,8 +33,8 @@ from .prestress import (
     prestress_source,
     prestressed_rayleigh,
 )
-from .prestressed_exact import exact_prestressed
 from .references import calculix, exact, opensees, wittrick_williams
+from .references.prestressed_exact import exact_prestressed
 from .results import (
     RAYLEIGH,
     AccuracyCheck,
@@ -60,7 +60,7 @@ PRESTRESS_UNSTABLE = (
     "gravity/base_rate: K + K_G is not positive definite: the prestress reaches a buckling "
     "load (or the base rate a frequency) of the model"
 )
-#: The methods that take ``gravity`` and ``base_rate`` (they solve flexarm's own K + K_G).
+#: The methods that take ``gravity`` and ``base_rate`` (K + K_G, or "exact": its continuum).
 PRESTRESS_METHODS = ("cholesky", "eigh", "sparse", "exact")
 
 
@@ -289,8 +289,8 @@ def modal(
         Weight's acceleration (m/s^2) along -Y of the drawing, in the plane. If not 0, K
         becomes ``K + K_G(N)`` with N the static axial forces under the weight
         (:mod:`~flexarm.prestress`); needs a clamped base and method "cholesky", "eigh",
-        "sparse" or "exact" (Euler-Bernoulli: :mod:`~flexarm.prestressed_exact`). 0
-        (default): no prestress, the unchanged analysis.
+        "sparse" or "exact" (Euler-Bernoulli members,
+        :mod:`~flexarm.references.prestressed_exact`). 0 (default): no prestress.
     base_rate : float
         Steady base rate Omega (rad/s) about the base: adds the centrifugal pair
         ``K_G(N_centrifugal) - Omega^2 M_t`` (no Coriolis); same methods and base as gravity.

@@ -36,9 +36,9 @@ import flexarm as fa
 from flexarm.cli import main
 from flexarm.mesh import mesh_model
 from flexarm.prestress import BucklingWarning
-from flexarm.prestressed_exact import member_tension
 from flexarm.references.beam_column import prestressed_member_stiffness
 from flexarm.references.dynamic_stiffness import member_dynamic_stiffness
+from flexarm.references.prestressed_exact import member_tension
 from flexarm.references.prestressed_frame import prestressed_frame, prestressed_frequencies
 from flexarm.references.wittrick_williams import RTOL, exact_frequencies
 

@@ -1,12 +1,12 @@
 """The exact prestressed frame: members under static axial forces, in a frame that may turn.
 
 Every member carries the static axial force N(s) of its loads, a polynomial of degree 2 at
-most along it (given per member, from the static solution: :mod:`flexarm.prestressed_exact`),
-and the frame may turn steadily at Omega (spin softening ``-Omega^2`` on every translational
-inertia). Each member is cut into pieces solved exactly by their power series
-(:mod:`~flexarm.references.beam_column`), assembled like the unstressed frame
-(:class:`~flexarm.references.frame_stiffness.ExactFrame`), and its frequencies are counted
-and converged by the Wittrick-Williams algorithm
+most along it (given per member, from the static solution:
+:mod:`~flexarm.references.prestressed_exact`), and the frame may turn steadily at Omega (spin
+softening ``-Omega^2`` on every translational inertia). Each member is cut into pieces
+solved exactly by their power series (:mod:`~flexarm.references.beam_column`), assembled
+like the unstressed frame (:class:`~flexarm.references.frame_stiffness.ExactFrame`), and
+its frequencies are counted and converged by the Wittrick-Williams algorithm
 (:func:`~flexarm.references.wittrick_williams.natural_frequencies`).
 
 J0, the count of the pieces' own clamped-clamped frequencies below omega, is made 0 by

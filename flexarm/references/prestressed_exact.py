@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from .diagnosis import exact_advice
-from .mesh import Mesh
-from .prestress import prestress_axial_profile, prestress_source
-from .references.errors import ReferenceSolverError
-from .references.exact_modes import mode_shapes
-from .references.prestressed_frame import prestressed_count_check, prestressed_frequencies
-from .results import AccuracyCheck, RawEigen
+from ..diagnosis import exact_advice
+from ..mesh import Mesh
+from ..prestress import prestress_axial_profile, prestress_source
+from ..results import AccuracyCheck, RawEigen
+from .errors import ReferenceSolverError
+from .exact_modes import mode_shapes
+from .prestressed_frame import prestressed_count_check, prestressed_frequencies
 
 #: The members' fitted axial force must reproduce the static profile to this fraction of the
 #: largest force (else a load sits inside a member: the exact solver cannot take it).
