@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import warnings
 from collections import OrderedDict
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -31,6 +32,7 @@ from .prestress import (
     prestress_source,
 )
 from .references import calculix, exact, opensees, wittrick_williams
+from .references.prestressed_exact import exact_prestressed
 from .results import (
     RAYLEIGH,
     AccuracyCheck,
@@ -39,7 +41,15 @@ from .results import (
     SolverCheckError,
     finalize,
 )
-from .solvers import PRESTRESS_UNSTABLE, Cholesky, Eigh, ReferenceSolver, Solver, Sparse
+from .solvers import (
+    PRESTRESS_UNSTABLE,
+    Cholesky,
+    Eigh,
+    Prestress,
+    ReferenceSolver,
+    Solver,
+    Sparse,
+)
 from .validity import warn_if_outside
 
 #: CalculiX's 3-D shear-flexible model may differ from flexarm's Timoshenko FEM by this much
@@ -84,12 +94,37 @@ def _calculix_agreement(result: ModalResult) -> np.ndarray:
         return np.where(fem > 0, np.abs(result.omega / fem - 1.0), 0.0)
 
 
+@dataclass(frozen=True)
+class ExactSolver(ReferenceSolver):
+    """The exact reference: unstressed, the dynamic stiffness of the members; under a
+    prestress, their power-series solution in the same static state
+    (:mod:`~flexarm.references.prestressed_exact`), whose check is the Wittrick-Williams count
+    and the prestressed FEM upper bound."""
+
+    takes_prestress = True
+
+    def solve(self, mesh, n_modes, element, shift, prestress: Prestress | None = None):
+        if prestress is None:
+            return super().solve(mesh, n_modes, element, shift)
+        fem_prestress = Prestress(prestress.matrix, unstable=prestress.unstable)
+
+        def fem(mesh, n_modes, element, shift):
+            return Cholesky().solve(mesh, n_modes, element, shift, fem_prestress)
+
+        g, rate = prestress.gravity, prestress.base_rate
+        solve, prestress.state["check"] = exact_prestressed(mesh, g, rate, element, fem)
+        return solve(mesh, n_modes, element, shift)
+
+    def accuracy(self, prestress: Prestress | None = None) -> AccuracyCheck:
+        return self.check if prestress is None else prestress.state["check"]
+
+
 #: Every method of :func:`modal`, by name.
 METHOD_REGISTRY: dict[str, Solver] = {
     "cholesky": Cholesky(),
     "eigh": Eigh(),
     "sparse": Sparse(),
-    "exact": ReferenceSolver(
+    "exact": ExactSolver(
         exact.modal_exact,
         AccuracyCheck(
             "the Wittrick-Williams count and the FEM upper bound", _exact_check, 0.0, exact_advice
@@ -147,8 +182,9 @@ def modal(
     gravity : float
         Weight's acceleration (m/s^2) along -Y of the drawing, in the plane. If not 0, K
         becomes ``K + K_G(N)`` with N the static axial forces under the weight
-        (:mod:`~flexarm.prestress`); needs a clamped base and method "cholesky", "eigh" or
-        "sparse". 0 (default): no prestress, the unchanged analysis.
+        (:mod:`~flexarm.prestress`); needs a clamped base and method "cholesky", "eigh",
+        "sparse" or "exact" (Euler-Bernoulli members,
+        :mod:`~flexarm.references.prestressed_exact`). 0 (default): no prestress.
     base_rate : float
         Steady base rate Omega (rad/s) about the base: adds the centrifugal pair
         ``K_G(N_centrifugal) - Omega^2 M_t`` (no Coriolis); same methods and base as gravity.
@@ -193,7 +229,7 @@ def modal(
             f"{source}: method {method!r} has no prestress; use one of "
             + ", ".join(repr(m) for m in PRESTRESS_METHODS)
         )
-    lam, P, unstable = None, None, ""
+    lam, prestress = None, None
     with single_blas_thread(len(mesh.free_dofs) <= SINGLE_THREAD_DOF):
         if prestressed:
             P = prestress_matrix(mesh, gravity, base_rate, element)
@@ -201,8 +237,9 @@ def modal(
             check_buckling(lam, gravity, base_rate, mesh.loaded)
             unstable = PRESTRESS_UNSTABLE.replace("gravity/base_rate", source, 1)
             unstable = f"{unstable} (λ_cr = {factor_text(lam)})"
-        raw = solver.solve(mesh, n_modes, element, shift, P, unstable)
-        result = finalize(raw, mesh, n_modes, method, element, solver.accuracy(P), lam)
+            prestress = Prestress(P, gravity, base_rate, unstable)
+        raw = solver.solve(mesh, n_modes, element, shift, prestress)
+        result = finalize(raw, mesh, n_modes, method, element, solver.accuracy(prestress), lam)
     if prestressed:  # the numbers are right for the model: is the model right?
         warn_if_outside(mesh, gravity, base_rate, element)
     return result

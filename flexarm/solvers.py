@@ -11,7 +11,8 @@ CalculiX). Every solver returns raw eigenpairs; :func:`flexarm.results.finalize`
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
@@ -36,6 +37,20 @@ OVERFLOW_MESSAGE = (
 )
 
 
+@dataclass
+class Prestress:
+    """The prestress of one :func:`~flexarm.modal` call: the geometric stiffness ``matrix``
+    (sparse, all DOF) of the static state under ``gravity``, ``base_rate`` and the model's
+    loads, why K + K_G may fail to factor (``unstable``), and ``state`` a solver may keep
+    between its solve and its accuracy check."""
+
+    matrix: Any
+    gravity: float = 0.0
+    base_rate: float = 0.0
+    unstable: str = PRESTRESS_UNSTABLE
+    state: dict = field(default_factory=dict)
+
+
 class Solver:
     """A way to solve the eigenproblem of a mesh (see the module docstring)."""
 
@@ -43,12 +58,12 @@ class Solver:
     #: Whether :meth:`solve` takes a prestress (geometric stiffness) K_G.
     takes_prestress: bool = False
 
-    def solve(self, mesh: Mesh, n_modes: int, element, shift, prestress=None, unstable=""):
-        """Raw eigenpairs (:class:`~flexarm.results.RawEigen`) of the ``n_modes`` lowest modes;
-        ``unstable`` says why K + K_G cannot be factored, if it cannot."""
+    def solve(self, mesh: Mesh, n_modes: int, element, shift, prestress: Prestress | None = None):
+        """Raw eigenpairs (:class:`~flexarm.results.RawEigen`) of the ``n_modes`` lowest modes
+        of ``mesh``, under ``prestress`` if given."""
         raise NotImplementedError
 
-    def accuracy(self, prestress=None) -> AccuracyCheck:
+    def accuracy(self, prestress: Prestress | None = None) -> AccuracyCheck:
         """The accuracy check :func:`~flexarm.results.finalize` runs on this solver's result."""
         raise NotImplementedError
 
@@ -79,20 +94,20 @@ class FEMSolver(Solver):
             )
         return shift
 
-    def accuracy(self, prestress=None) -> AccuracyCheck:
+    def accuracy(self, prestress: Prestress | None = None) -> AccuracyCheck:
         if prestress is None:
             return RAYLEIGH
-        return replace(prestressed_rayleigh(prestress), advice=prestressed_mesh_advice)
+        return replace(prestressed_rayleigh(prestress.matrix), advice=prestressed_mesh_advice)
 
     def memory(self, n_free: int, n_modes: int) -> float:
         return dense_bytes(n_free, n_modes)
 
-    def solve(self, mesh, n_modes, element, shift, prestress=None, unstable=""):
+    def solve(self, mesh, n_modes, element, shift, prestress: Prestress | None = None):
         if prestress is None and self.dense_lane and len(mesh.free_dofs) <= DENSE_DOF:
             return self._solve_dense(mesh, n_modes, element, shift)
         K_full, M_full = global_matrices(mesh, element)
         if prestress is not None:
-            K_full = (K_full + prestress).tocsr()
+            K_full = (K_full + prestress.matrix).tocsr()
         for name, A in (("stiffness", K_full), ("mass", M_full)):
             if not np.all(np.isfinite(A.data)):
                 raise ValueError(OVERFLOW_MESSAGE.format(name))
@@ -102,7 +117,7 @@ class FEMSolver(Solver):
             w2, q = self.eigenpairs(K, M, n_modes, alpha, mesh, element)
         except (eigen.SingularStiffnessError, np.linalg.LinAlgError) as exc:
             if prestress is not None:
-                raise ValueError(unstable or PRESTRESS_UNSTABLE) from None
+                raise ValueError(prestress.unstable) from None
             _raise_singular(mesh, exc)
         modes = np.zeros((mesh.n_dof, q.shape[1]))
         modes[mesh.free_dofs] = q
@@ -179,11 +194,11 @@ class ReferenceSolver(Solver):
     mesh_vectors: bool = True
     bytes_needed: Callable[[int, int], float] = sparse_bytes
 
-    def solve(self, mesh, n_modes, element, shift, prestress=None, unstable=""):
+    def solve(self, mesh, n_modes, element, shift, prestress: Prestress | None = None):
         w2, modes = self.function(mesh, n_modes, element)
         return RawEigen(np.asarray(w2, dtype=float), modes, mesh_vectors=self.mesh_vectors)
 
-    def accuracy(self, prestress=None) -> AccuracyCheck:
+    def accuracy(self, prestress: Prestress | None = None) -> AccuracyCheck:
         return self.check
 
     def memory(self, n_free: int, n_modes: int) -> float:
@@ -225,6 +240,7 @@ __all__ = [
     "Cholesky",
     "Eigh",
     "FEMSolver",
+    "Prestress",
     "ReferenceSolver",
     "Solver",
     "Sparse",
