@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 
 import flexarm as fa
+from flexarm import plotting
 from flexarm.assembly import element_matrices
 from flexarm.references import frame_stiffness
 from flexarm.study import DOF_LABELS, wide_display
@@ -50,7 +51,9 @@ def test_assembly_checks_hold_on_the_9_node_mesh(robot):
     assert list(diffs.index) == ["K: Boolean vs scatter", "M: Boolean vs scatter"]
     assert diffs.max() < 1e-14
     K, M = fa.assemble(mesh, ke), fa.assemble(mesh, me)
-    assert assembly_checks.relative_difference(K, K) == 0.0
+    # max |K - 1.01 K| / max |K| = 0.01 by hand; and the measure is relative to its 2nd argument
+    assert assembly_checks.relative_difference(1.01 * K, K) == pytest.approx(0.01, rel=1e-12)
+    assert assembly_checks.relative_difference(K, 2.0 * K) == pytest.approx(0.5, rel=1e-12)
     rigid = assembly_checks.rigid_body_checks(mesh, K, M, robot.total_mass)
     # a rigid translation carries the whole mass; rigid motions store no energy
     assert rigid["r_x^T M r_x (kg)"] == pytest.approx(robot.total_mass, rel=1e-13)
@@ -214,6 +217,13 @@ def test_shape_table_and_mode_figure(robot):
     assert len(fig.axes) == 3
     assert fig.axes[0].get_title().endswith(f"{exact.omega[0]:.2f} rad/s")
     assert fig.axes[0].get_legend().texts[-1].get_text() == "FEM, 9 nodes"
+    # the drawn nodes are the FEM mode's nodal u, v at the exact mode's scale (10 % of the arm)
+    for k, ax in enumerate(fig.axes):
+        scale = plotting.mode_scale(exact.mesh, exact.modes[:, k])
+        want = fem.mesh.coords + scale * fem.nodal(k)[:, :2]
+        nodes = ax.lines[-1]
+        np.testing.assert_allclose(nodes.get_xdata(), want[:, 0], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(nodes.get_ydata(), want[:, 1], rtol=0, atol=1e-15)
 
 
 # --- notebook 08b: Timoshenko and peer codes ------------------------------------------------

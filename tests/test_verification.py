@@ -157,7 +157,10 @@ def test_mac_is_one_for_the_same_shape_and_zero_for_mass_orthogonal_ones():
     q, M = fem.modes, fem.M
     np.testing.assert_allclose(mac(q, -2.5 * q, M), 1.0, rtol=1e-12)
     assert mac(q, q[:, [1, 2, 0]], M).max() < 1e-12  # M-orthogonal modes
-    assert (max_nodal_difference(q, q) == 0).all()
+    # a sign flip is no difference; an offset of 1 % of each column's largest entry is 0.01
+    offset = 0.01 * np.abs(q).max(axis=0)
+    np.testing.assert_allclose(max_nodal_difference(q, -q), 0.0, atol=0.0)
+    np.testing.assert_allclose(max_nodal_difference(q, q + offset), 0.01, rtol=1e-12)
 
 
 def test_exact_and_fem_mode_shapes_agree_on_the_paper_mesh():
