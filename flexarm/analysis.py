@@ -402,3 +402,19 @@ def _shift_for(method: str, K, M, shift: float | None, mesh: Mesh) -> float:
             f"{eigen.SINGULAR_MESSAGE}: {free_motion_summary(mesh)}; pass shift=None for one"
         )
     return shift
+
+
+__all__ = [
+    "CALCULIX_RTOL",
+    "EXACT_BOUND_RTOL",
+    "MESH_CACHE_SIZE",
+    "METHODS",
+    "METHOD_REGISTRY",
+    "Method",
+    "OVERFLOW_MESSAGE",
+    "PRESTRESS_METHODS",
+    "PRESTRESS_UNSTABLE",
+    "clear_caches",
+    "fem_omega",
+    "modal",
+]

@@ -174,3 +174,23 @@ def centrifugal_load(mesh: Mesh, M, base_rate: float, center=(0.0, 0.0)) -> np.n
     r = np.zeros((mesh.n_nodes, 3))
     r[:, :2] = mesh.coords - np.asarray(center, dtype=float)
     return base_rate**2 * (M @ r.ravel())
+
+
+__all__ = [
+    "apply_boundary_conditions",
+    "assemble",
+    "assemble_boolean",
+    "axial_force_profile",
+    "axial_forces",
+    "centrifugal_load",
+    "element_axial_loads",
+    "element_matrices",
+    "geometric_stiffness_matrix",
+    "global_matrices",
+    "gravity_load",
+    "local_element_matrices",
+    "point_mass_matrix",
+    "point_spring_matrix",
+    "rigid_translation",
+    "translational_mass_matrix",
+]

@@ -248,3 +248,21 @@ def _no_unknown(obj, allowed, where):
         raise ValueError(
             f"unknown field(s) {names}{more} in {where}; allowed: {', '.join(allowed)}"
         )
+
+
+__all__ = [
+    "ARM_FIELDS",
+    "ARM_OPTIONAL",
+    "ConfigError",
+    "MAX_CONFIG_BYTES",
+    "MAX_DEPTH",
+    "ROBOT_OPTIONAL",
+    "SHOWN_FIELDS",
+    "SHOWN_PATH_CHARS",
+    "load_config",
+    "manipulator_from_dict",
+    "nesting_depth",
+    "parse_config",
+    "read_config_text",
+    "shown_path",
+]

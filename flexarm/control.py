@@ -292,3 +292,15 @@ def _check_accuracy(poles, estimate, backward, n_rigid: int) -> None:
             ),
             stacklevel=3,
         )
+
+
+__all__ = [
+    "BACKWARD_TOL",
+    "ClosedLoopModes",
+    "MOTOR_BASES",
+    "ZERO_RTOL",
+    "closed_loop_modes",
+    "motor_model",
+    "rigid_rotation",
+    "root_curvature",
+]

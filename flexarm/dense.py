@@ -153,3 +153,13 @@ def dense_system(mesh: Mesh, element: str = "euler-bernoulli") -> DenseSystem:
     K[diagonal, diagonal] += top.point_spring
     M[diagonal, diagonal] += top.point_mass
     return DenseSystem(K, M, mesh, element)
+
+
+__all__ = [
+    "DENSE_DOF",
+    "DenseSystem",
+    "Topology",
+    "clear_topologies",
+    "dense_system",
+    "topology",
+]

@@ -116,3 +116,17 @@ def calculix_advice(result: Any) -> str:
         "CalculiX's 3-D beam model and the Timoshenko FEM are two discretizations, not "
         "round-off: refine the mesh to bring them together"
     )
+
+
+__all__ = [
+    "DENSE_ADVICE_DOF",
+    "SOFT_SPRING_RATIO",
+    "SPRING_DOF",
+    "bending_scales",
+    "calculix_advice",
+    "exact_advice",
+    "mesh_advice",
+    "prestressed_mesh_advice",
+    "soft_spring",
+    "soft_spring_advice",
+]

@@ -236,3 +236,19 @@ SINGULAR_MESSAGE = (
     "K is singular (the supports leave rigid-body motion free); solve with a shift "
     "alpha > 0 of the order of omega^2, (K + alpha M) q0 = (omega^2 + alpha) M q0 (Eq. 24)"
 )
+
+
+__all__ = [
+    "AUTO_SHIFT_FRACTION",
+    "SINGULAR_MESSAGE",
+    "SINGULAR_PIVOT_RTOL",
+    "SPARSE_MAXITER",
+    "SPARSE_TOL",
+    "SingularStiffnessError",
+    "auto_shift",
+    "cholesky_factor",
+    "cholesky_reduction",
+    "solve_cholesky_reduction",
+    "solve_eigh",
+    "solve_sparse",
+]

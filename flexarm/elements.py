@@ -254,3 +254,17 @@ def to_global(local, beta):
 
 def _zeros(shape):
     return np.zeros((*shape, 6, 6))
+
+
+__all__ = [
+    "ELEMENTS",
+    "consistent_mass",
+    "geometric_stiffness",
+    "geometric_stiffness_profile",
+    "rotation",
+    "shear_parameter",
+    "stiffness",
+    "timoshenko_mass",
+    "timoshenko_stiffness",
+    "to_global",
+]

@@ -326,3 +326,16 @@ def massless_free_dofs(mesh: Mesh) -> str:
     frame_id = {int(m): k for k, m in enumerate(mesh.frame_nodes)}  # lone nodes are frame nodes
     shown = ", ".join(f"node {frame_id.get(d // 3, d // 3)} {names[d % 3]}" for d in bad[:6])
     return shown + (f" and {len(bad) - 6} more" if len(bad) > 6 else "")
+
+
+__all__ = [
+    "Mesh",
+    "boolean_matrix",
+    "element_count",
+    "free_motion_summary",
+    "massless_free_dofs",
+    "mesh_frame",
+    "mesh_model",
+    "rigid_body_count",
+    "rigid_body_modes",
+]

@@ -242,3 +242,12 @@ def paper_manipulator(**overrides) -> Manipulator:
     fields: dict[str, Any] = dict(arms=(arm, arm), joint_angles_deg=(t["theta1"], t["theta2"]))
     fields.update(overrides)
     return Manipulator(**fields)
+
+
+__all__ = [
+    "BASES",
+    "Manipulator",
+    "TABLE1_CSV",
+    "paper_manipulator",
+    "read_table1",
+]

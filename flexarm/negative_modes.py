@@ -29,3 +29,10 @@ def negative_cause(buckling_factor: float | None = None) -> str:
         assert buckling_factor is not None
         return f"the prestress buckles the model (λ_cr = {buckling_factor:.4g})"
     return "round-off has made K indefinite"
+
+
+__all__ = [
+    "BUCKLING_EXPLAINS",
+    "is_buckled",
+    "negative_cause",
+]

@@ -309,3 +309,29 @@ def end_of_arm_figure(theta1, rigid, sag, magnification: float, title: str, arro
     axes[1].legend(fontsize=8)
     fig.suptitle(title, fontsize=10)
     return fig
+
+
+__all__ = [
+    "ARM_FRACTION",
+    "DEFORMED",
+    "DIFFERENCE_FLOOR",
+    "NODES",
+    "STYLE",
+    "UNDEFORMED",
+    "animate_mode",
+    "arm_length",
+    "difference_figure",
+    "displacement_along",
+    "end_of_arm_figure",
+    "mode_figure",
+    "mode_scale",
+    "omega_against_theta1",
+    "plot_mesh",
+    "plot_mode",
+    "polyline",
+    "save_figure",
+    "scale_note",
+    "shape_difference",
+    "spy",
+    "use_style",
+]

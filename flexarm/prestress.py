@@ -245,3 +245,23 @@ def prestressed_rayleigh(P) -> AccuracyCheck:
         return np.where(np.isfinite(err), err, 1.0)
 
     return AccuracyCheck("the prestressed element-energy Rayleigh quotient", estimate)
+
+
+__all__ = [
+    "BucklingWarning",
+    "NEAR_BUCKLING",
+    "ROUND_OFF_MU",
+    "buckling_factor",
+    "buckling_message",
+    "check_buckling",
+    "factor_text",
+    "loads_named",
+    "prestress_axial_forces",
+    "prestress_axial_profile",
+    "prestress_field",
+    "prestress_inputs",
+    "prestress_matrix",
+    "prestress_source",
+    "prestressed_rayleigh",
+    "reduced_buckling_factor",
+]

@@ -88,3 +88,17 @@ def aligned_sign(reference_tip: np.ndarray, mesh: Mesh, q: np.ndarray) -> np.nda
     """``q`` or ``-q``, whichever moves the tip in the direction of ``reference_tip``: a mode's
     sign is arbitrary, so shapes from two meshes are compared after aligning it."""
     return q if np.dot(tip_displacement(mesh, q), reference_tip) >= 0 else -q
+
+
+__all__ = [
+    "aligned_sign",
+    "deformed_shape",
+    "element_displacements",
+    "element_points",
+    "end_of_arm_flexible",
+    "end_of_arm_rigid",
+    "hermite",
+    "mode_scale",
+    "tip_displacement",
+    "tip_node",
+]

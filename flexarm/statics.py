@@ -81,3 +81,10 @@ def end_of_arm_under_gravity(
         rigid.append(robot.joints[-1])
         flexible.append(end_of_arm_flexible(robot, mesh, q))
     return np.array(rigid), np.array(flexible)
+
+
+__all__ = [
+    "end_of_arm_under_gravity",
+    "gravity_deflection",
+    "static_deflection",
+]

@@ -218,3 +218,11 @@ class Frame:
                 f"{name} must be a node index in [0, {len(self.nodes) - 1}], "
                 f"got {check.shown(node)}"
             )
+
+
+__all__ = [
+    "Arm",
+    "Frame",
+    "Member",
+    "NODE_DOFS",
+]

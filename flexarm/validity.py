@@ -83,3 +83,13 @@ def warn_if_outside(mesh: Mesh, gravity: float, base_rate: float, element: str) 
             ),
             stacklevel=3,
         )
+
+
+__all__ = [
+    "AxialStrainWarning",
+    "SMALL_AXIAL_STRAIN",
+    "SMALL_DEFLECTION",
+    "SmallDeflectionWarning",
+    "static_state",
+    "warn_if_outside",
+]

@@ -174,3 +174,12 @@ def run_closed_loop(args: argparse.Namespace, robot, n: int, out) -> int:
         shown = "rigid" if z is None else f"{z:.6f}"
         print(f"{k:>4}  {w:>14.4f}  {f:>12.4f}  {shown:>10}", file=out)
     return 0
+
+
+__all__ = [
+    "add_parser",
+    "buckling_text",
+    "result_json",
+    "run",
+    "run_closed_loop",
+]

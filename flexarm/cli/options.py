@@ -166,3 +166,13 @@ def _replace(robot: Manipulator, option: str, **change) -> Manipulator:
         return dataclasses.replace(robot, **change)
     except ValueError as exc:
         raise CLIError(f"{option}: {exc}") from None
+
+
+__all__ = [
+    "CLIError",
+    "MODEL_HELP",
+    "add_model_options",
+    "add_prestress_options",
+    "output_path",
+    "robot_from_args",
+]

@@ -132,3 +132,14 @@ def _flush() -> None:
         sys.stdout.flush()
     with contextlib.suppress(Exception):
         ctypes.CDLL(None).fflush(None)
+
+
+__all__ = [
+    "MAX_MESSAGE_CHARS",
+    "NonFiniteResult",
+    "check_finite",
+    "nan_to_null",
+    "one_line",
+    "quiet_stdout",
+    "to_json",
+]

@@ -236,3 +236,15 @@ def option_names(message: str) -> str:
     '--time must be a positive finite number (s), got 0.0'
     """
     return _KEYWORD.sub(lambda m: OPTION_NAMES[m.group(1)], message)
+
+
+__all__ = [
+    "METHODS",
+    "OPTION_NAMES",
+    "SUMMARY_KEYS",
+    "add_parser",
+    "option_names",
+    "run",
+    "run_exudyn",
+    "straight_robot",
+]

@@ -134,3 +134,13 @@ def command_for(
     angle = np.radians(angle_deg)
     start = np.radians(check.angle("start_deg", start_deg))
     return Cycloidal(angle, check.positive("move_time", move_time, "s"), start)
+
+
+__all__ = [
+    "Command",
+    "Cycloidal",
+    "MOVES",
+    "ShapedCommand",
+    "command_for",
+    "shape",
+]

@@ -235,3 +235,13 @@ def _static(
         return p / w**2
     D, _ = model.matrices(np.array([c[0], c[1], 0.0, 0.0]), 0.0, coupling)
     return np.linalg.solve(np.diag(w**2) + D, p)
+
+
+__all__ = [
+    "CoupledModel",
+    "Coupling",
+    "DEFAULT_PHYSICS",
+    "PHYSICS",
+    "gyroscopic_matrix",
+    "integrate_coupled",
+]

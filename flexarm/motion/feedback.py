@@ -399,3 +399,17 @@ def simulate_pd(
     y, torque = integrate_servo(servo, command, t)
     final = servo.equilibrium(float(command.theta(command.end_time)))
     return ClosedLoopResponse(servo, command, t, n_move, y, torque, final)
+
+
+__all__ = [
+    "ClosedLoopResponse",
+    "FEEDBACK_SETTLE_PERIODS",
+    "Motor",
+    "NEWTON_ITERATIONS",
+    "NEWTON_RTOL",
+    "REFRESH",
+    "SETTLE_TOLERANCE",
+    "ServoArm",
+    "integrate_servo",
+    "simulate_pd",
+]

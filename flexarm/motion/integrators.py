@@ -196,3 +196,13 @@ def newmark(
         u, a = u_new, a_new
         out[:, n + 1] = u, v, a
     return out[0], out[1], out[2]
+
+
+__all__ = [
+    "SMALL_STEP",
+    "damping_ratio",
+    "integrate_modal",
+    "newmark",
+    "oscillator_step",
+    "transition",
+]

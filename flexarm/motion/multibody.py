@@ -196,3 +196,10 @@ def simulate_exudyn(
     move_index = int(np.argmin(np.abs(history.t - command.end_time)))
     reach = sum(a.length for a in manipulator.arms)
     return MultibodyResponse(history, command, move_index, static_final, omega1, reach)
+
+
+__all__ = [
+    "EXUDYN_DT",
+    "MultibodyResponse",
+    "simulate_exudyn",
+]

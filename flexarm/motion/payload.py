@@ -219,3 +219,18 @@ def worst_residual(table: pd.DataFrame, column: str) -> tuple[float, float]:
     the payload (kg) at which it occurs."""
     i = int(np.argmax(table[column].to_numpy()))
     return float(table[column].iloc[i]), float(table.tip_mass_kg.iloc[i])
+
+
+__all__ = [
+    "LEVEL",
+    "base_limits",
+    "base_rotary_inertia",
+    "design_frequency",
+    "payload_frequencies",
+    "payload_robustness",
+    "spring_base",
+    "stiffness_for",
+    "stiffness_sweep",
+    "tolerated_payload",
+    "worst_residual",
+]

@@ -411,3 +411,8 @@ def simulate(
     w = arm.design_omega(command, physics) if design_omega is None else design_omega
     shaped = shape(command, make_shaper(shaper, w, arm.zeta))
     return arm.simulate(shaped, dt, settle, physics=physics)
+
+
+# fmt: off
+__all__ = ["BUCKLING_SAMPLES", "EIGEN_METHODS", "MAX_DT_PERIODS", "MAX_SAMPLES", "RotatingArm",
+    "SAMPLES_PER_PERIOD", "SETTLE_PERIODS", "simulate"]

@@ -162,3 +162,17 @@ def shaper_residual_curve(name: str, ratios: ArrayLike, zeta: float = 0.0) -> np
     design = zv_shaper if name == "zv" else zvd_shaper
     q = np.asarray(ratios, dtype=float).ravel()
     return np.array([float(shaper_residual(design(float(r), zeta), 1.0, zeta)) for r in q])
+
+
+__all__ = [
+    "SHAPERS",
+    "Shaper",
+    "check_design",
+    "cycloidal_residual",
+    "make_shaper",
+    "shaper_residual",
+    "shaper_residual_curve",
+    "tolerance_band",
+    "zv_shaper",
+    "zvd_shaper",
+]

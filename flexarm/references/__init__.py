@@ -7,3 +7,5 @@ quiet by ``console``) and ``calculix`` (a 3-D CalculiX model; ``calculix_output`
 files). A reference that cannot solve an input trustworthily raises
 ``errors.ReferenceSolverError`` with one line.
 """
+
+__all__: list[str] = []

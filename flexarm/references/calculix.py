@@ -400,3 +400,10 @@ def _boundary(mesh, n_nodes, planar):
     if planar:
         lines += ["NALL, 3, 3"]
     return ["*BOUNDARY", *lines] if lines else []
+
+
+# fmt: off
+__all__ = ["CCX", "CalculixResult", "ELEMENT_TYPES", "EQUATIONS_PER_ELEMENT", "INSTALL_HINT",
+    "IN_PLANE_Z_FRACTION", "MIN_EQUATIONS_PER_EIGENVALUE", "NEGATIVE_RTOL",
+    "SAFE_EQUATIONS_PER_EIGENVALUE", "TIMEOUT", "TooManyEigenvalues", "available", "ccx_version",
+    "max_modes", "modal_calculix", "rectangle", "run", "write_deck"]

@@ -88,3 +88,12 @@ def z_fractions(displacements: list[np.ndarray]) -> np.ndarray:
     for an in-plane mode (only the Poisson thickness change moves in Z), about 1 for an
     out-of-plane mode."""
     return np.array([np.sum(u[:, 2] ** 2) / np.sum(u**2) for u in displacements])
+
+
+__all__ = [
+    "ccx_message",
+    "equations",
+    "parse_eigenvalues",
+    "parse_frd_displacements",
+    "z_fractions",
+]

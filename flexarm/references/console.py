@@ -97,3 +97,11 @@ def _flush() -> None:
             stream.flush()
     with contextlib.suppress(Exception):
         ctypes.CDLL(None).fflush(None)
+
+
+__all__ = [
+    "QUIET_EXIT",
+    "captured_output",
+    "last_line",
+    "quiet_exit",
+]

@@ -271,3 +271,20 @@ def _as_count(x: np.ndarray, omega) -> np.ndarray:
             "are too far apart for the exact solver; use method 'cholesky'"
         )
     return x.astype(int)
+
+
+__all__ = [
+    "CLAMPED_CLAMPED_LAMBDA",
+    "MAX_COUNT",
+    "SERIES_BELOW",
+    "axial_dynamic_stiffness",
+    "bending_closed",
+    "bending_dynamic_stiffness",
+    "bending_series",
+    "clamped_axial_count",
+    "clamped_bending_count",
+    "member_dynamic_stiffness",
+    "state_matrix",
+    "timoshenko_bending_dynamic_stiffness",
+    "timoshenko_clamped_bound",
+]

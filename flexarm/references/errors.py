@@ -23,3 +23,9 @@ def one_line(text: str, limit: int = 200) -> str:
     """
     flat = " ".join(str(text).split())
     return flat if len(flat) <= limit else flat[: limit - 3] + "..."
+
+
+__all__ = [
+    "ReferenceSolverError",
+    "one_line",
+]

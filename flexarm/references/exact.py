@@ -47,3 +47,8 @@ def modal_exact(
             "overflow); use method 'cholesky'"
         )
     return omega**2, modes
+
+
+__all__ = [
+    "modal_exact",
+]

@@ -162,3 +162,9 @@ def _piece_field(frame: ExactFrame, omega: float, p, xi, d):
     a = state_matrix(ei, shear, rho, A, I, L, omega, rotary=timoshenko)
     y = expm_taylor(a * xi[:, None, None]) @ y0
     return u, L[:, None] * y[:, 0], y[:, 1]
+
+
+__all__ = [
+    "MULTIPLE_ROOT_RTOL",
+    "mode_shapes",
+]

@@ -340,3 +340,20 @@ def _rigid_tip(robot: Manipulator, theta: np.ndarray) -> np.ndarray:
     """The rigid robot's tip (n_t, 2) for hub angles ``theta`` (rad)."""
     body = robot.with_angles((0.0, *robot.joint_angles_deg[1:])).joints[-1]
     return rotate(theta, np.broadcast_to(body, (len(theta), 2)))
+
+
+__all__ = [
+    "ELEMENTS_PER_ARM",
+    "EXUDYN_VERSION",
+    "ExudynResponse",
+    "ExudynRobot",
+    "FRAMES",
+    "NEWTON_TOLERANCE",
+    "available",
+    "build_robot",
+    "exudyn_first_frequency",
+    "exudyn_frequencies",
+    "exudyn_response",
+    "exudyn_static_tip",
+    "import_exudyn",
+]

@@ -390,3 +390,16 @@ def short_pieces(mesh: Mesh, element: str = "euler-bernoulli") -> Callable[[floa
 def timoshenko_pieces(mesh: Mesh) -> Callable[[float], ExactFrame]:
     """:func:`short_pieces` of Timoshenko members."""
     return short_pieces(mesh, "timoshenko")
+
+
+__all__ = [
+    "ExactFrame",
+    "MAX_FRAME_DOF",
+    "OMEGA_RANGE",
+    "POLE_STEPS",
+    "SPLIT",
+    "exact_frame",
+    "pole_distance",
+    "short_pieces",
+    "timoshenko_pieces",
+]

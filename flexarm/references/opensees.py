@@ -228,3 +228,14 @@ def _normalize(mesh, modes, element, mass):
         )
     modal_mass = np.einsum("ij,ij->j", modes, M @ modes)
     return normalize_signs(modes / np.sqrt(modal_mass))
+
+
+__all__ = [
+    "MASSES",
+    "SOLVER",
+    "SOLVERS",
+    "available",
+    "build_model",
+    "import_opensees",
+    "modal_opensees",
+]

@@ -286,3 +286,19 @@ def _mesh(model) -> Mesh:
     if isinstance(model, Manipulator):
         return mesh_model(model, elements_per_arm=1)
     return mesh_model(model)
+
+
+__all__ = [
+    "BRENT_BRACKET",
+    "COUNT_CHECK_RTOL",
+    "MAX_BISECTIONS",
+    "MAX_BRENT",
+    "MAX_WORK",
+    "NEAR_POLE",
+    "RTOL",
+    "SPLIT_FRACTIONS",
+    "eigenvalue_count",
+    "exact_count_check",
+    "exact_frequencies",
+    "natural_frequencies",
+]

@@ -40,3 +40,10 @@ def claim(condition, statement: str, about: str | None = None) -> None:
         return
     if not bool(condition):
         raise ClaimError(f"claim does not hold: {statement}")
+
+
+__all__ = [
+    "ClaimError",
+    "changed_parameters",
+    "claim",
+]

@@ -59,3 +59,12 @@ def wide_display(rows: int = 200, width: int = 200, colwidth: int = 90) -> None:
     pd.set_option("display.max_rows", rows)
     pd.set_option("display.width", width)
     pd.set_option("display.max_colwidth", colwidth)
+
+
+__all__ = [
+    "DOF_LABELS",
+    "matrix_table",
+    "tidy",
+    "versions",
+    "wide_display",
+]

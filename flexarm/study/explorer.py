@@ -412,3 +412,9 @@ def show(theta1: float = 45.0, theta2: float = -15.0, nodes: int = 21, mode: int
     _, table = mode_view(theta1, theta2, nodes, mode)
     display(table)
     plt.show()
+
+
+# fmt: off
+__all__ = ["App", "BASE_CHOICES", "FRACTION", "GRAVITY", "MESHES", "State", "TURN_DEG", "View",
+    "frequency_table", "mode_index", "mode_view", "scale_note", "served", "shape", "show", "solve",
+    "table_html", "turn_curve"]

@@ -340,3 +340,24 @@ def residual_mm_figure(long: pd.DataFrame, angle_deg: float, move_time: float):
     )
     ax.legend(fontsize=8, ncol=2)
     return fig
+
+
+__all__ = [
+    "MODEL_COLORS",
+    "MODEL_LABELS",
+    "base_stiffness_figure",
+    "convergence_figure",
+    "exact_vs_fem_modes",
+    "misprint_figure",
+    "models_figure",
+    "payload_frequency_figure",
+    "readings_figure",
+    "residual_mm_figure",
+    "residual_vs_move_time_figure",
+    "sensitivity_figure",
+    "shaped_moves_figure",
+    "shaper_payload_figure",
+    "slenderness_figure",
+    "spectrum_figure",
+    "wittrick_williams_figure",
+]

@@ -199,3 +199,17 @@ def readme_summary(
         f"the coupled model stays within {small:.2f} % of Exudyn (large deflection matters "
         f"beyond)."
     )
+
+
+__all__ = [
+    "MODELS",
+    "MOVES_COMPARED",
+    "TERMS",
+    "attribution",
+    "compare_models",
+    "deflection_range",
+    "move_label",
+    "published",
+    "readme_summary",
+    "run_models",
+]

@@ -136,3 +136,22 @@ def _fmt(value, floatfmt):
     if isinstance(value, float):
         return "" if value != value else format(value, floatfmt)
     return str(value)
+
+
+__all__ = [
+    "CSV_DIGITS",
+    "DATA",
+    "FIGURES",
+    "OUTPUT",
+    "PERCENT_COLUMN",
+    "PERCENT_DECIMALS",
+    "REFERENCE",
+    "RESULTS",
+    "ROOT",
+    "SAVED_RESULTS",
+    "ZERO_RTOL",
+    "stable_digits",
+    "stable_number",
+    "write_markdown",
+    "write_table",
+]

@@ -187,3 +187,10 @@ def _with_base(robot, base: str):
         return robot
     stiffness = 1.0 if base == "spring" else None
     return dataclasses.replace(robot, base=base, base_stiffness=stiffness)
+
+
+__all__ = [
+    "PARAMETER_RULES",
+    "Rule",
+    "check_parameters",
+]

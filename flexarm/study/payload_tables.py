@@ -186,3 +186,20 @@ def readme_block(
     ]
     head = "| Payload, hub and shaper robustness (notebook 12) | value |\n|---|---|\n"
     return head + "\n".join(f"| {k} | {v} |" for k, v in rows)
+
+
+__all__ = [
+    "PARAMETER_RULES",
+    "closed_form_gap",
+    "design_summary",
+    "inertia_change",
+    "limits_table",
+    "move_residual_table",
+    "payload_at",
+    "payload_grid",
+    "readme_block",
+    "servo_stiffness_table",
+    "stiffness_table",
+    "tolerance_table",
+    "zv_band",
+]

@@ -68,3 +68,13 @@ def paragraph(text: str, width: int = 96, indent: str = "") -> str:
     import textwrap
 
     return textwrap.fill(" ".join(text.split()), width, subsequent_indent=indent)
+
+
+__all__ = [
+    "BLOCK",
+    "paragraph",
+    "readme_blocks",
+    "sci",
+    "sync_readme",
+    "write_block",
+]

@@ -191,3 +191,15 @@ def shaping_table(runs: dict):
         },
         index=pd.Index(list(runs), name="shaper"),
     )
+
+
+__all__ = [
+    "compare_newmark",
+    "design_sensitivity",
+    "dominant_frequency",
+    "impulse_table",
+    "modal_convergence",
+    "residual_sweep",
+    "shaping_table",
+    "spectrum",
+]

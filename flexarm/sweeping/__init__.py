@@ -407,3 +407,9 @@ def _warn(chain: Chain, error, angles, inverse, still) -> None:
 def _rows(rows: np.ndarray) -> str:
     head = ", ".join(str(r) for r in rows[:5])
     return head + (f", ... ({len(rows)} in all)" if len(rows) > 5 else "")
+
+
+# fmt: off
+__all__ = ["BYTES_PER_ELEMENT", "BYTES_PER_NODE_VECTOR", "BYTES_PER_ROW_ENTRY", "CHUNK_NODES",
+    "FALLBACK_METHODS", "RITZ_NOISE", "RITZ_STRIDE", "WARM_NOISE", "WARM_STRIDE", "guard_memory",
+    "guard_rows", "joint_angles", "omega_squared", "rayleigh_error", "sweep"]

@@ -283,3 +283,12 @@ def block_matvec(D: np.ndarray, U: np.ndarray, X: np.ndarray) -> np.ndarray:
     Y[:, :-1] += U @ X[:, 1:]
     Y[:, 1:] += np.swapaxes(U, -1, -2) @ X[:, :-1]
     return Y
+
+
+__all__ = [
+    "Chain",
+    "Configurations",
+    "block_matvec",
+    "block_quadratic",
+    "joint_rotation",
+]

@@ -51,3 +51,9 @@ def sweep_frames(model, joint_angles_deg, nodes, elements_per_arm, n_modes: int,
     frames = [model] if isinstance(model, Frame | Mesh) else list(model)
     with single_blas_thread():
         return np.array([modal(f, n_modes=n_modes, element=element).omega for f in frames])
+
+
+__all__ = [
+    "is_frames",
+    "sweep_frames",
+]

@@ -174,3 +174,23 @@ def apply_at(chain: Chain, samples, Z: np.ndarray, theta: np.ndarray) -> np.ndar
         return (weights(theta) @ samples).reshape(len(theta), n, n) @ Z
     angles = np.column_stack([np.zeros(len(theta)), np.degrees(theta)])
     return Configurations(chain, angles).apply(Z, np.arange(len(theta)))
+
+
+__all__ = [
+    "BASIS_RTOL",
+    "DENSE_MAX_DOF",
+    "DENSE_SPREAD",
+    "EXACT_RTOL",
+    "N_SAMPLES",
+    "Operator",
+    "Ritz",
+    "SETTLE_MARGIN",
+    "apply_at",
+    "dense_operator",
+    "dense_samples",
+    "operator",
+    "ritz_pairs",
+    "sampled",
+    "settled",
+    "weights",
+]

@@ -120,3 +120,15 @@ def _deflate(Y: np.ndarray, locked: np.ndarray) -> np.ndarray:
     if not locked.shape[-1]:
         return Y
     return Y - locked @ (np.swapaxes(locked, -1, -2) @ Y)
+
+
+__all__ = [
+    "Apply",
+    "FLOOR_ULPS",
+    "LOCK_RATIO",
+    "MAX_ITERATIONS",
+    "RTOL",
+    "block_size",
+    "largest_eigenvalues",
+    "tolerance",
+]

@@ -236,3 +236,13 @@ def formulations(sizes) -> dict:
             row[f"{m}_error"] = abs(row[m] / exact - 1)
         rows.append(row)
     return {"exact_omega1": exact, "rows": rows}
+
+
+__all__ = [
+    "fitted_slope",
+    "formulations",
+    "scaling",
+    "single_solve",
+    "sweep_angles",
+    "sweep_benchmark",
+]

@@ -46,3 +46,11 @@ def eigh_omega(robot: Manipulator, angles, n_modes: int = 3) -> np.ndarray:
 def exact_omega1(robot: Manipulator) -> float:
     """omega1 (rad/s) of the continuous robot (dynamic stiffness, Wittrick-Williams)."""
     return float(exact_frequencies(robot, 1)[0])
+
+
+__all__ = [
+    "eigh_omega",
+    "exact_omega1",
+    "opensees_available",
+    "opensees_omega",
+]

@@ -44,3 +44,10 @@ def sweep_profile(n_configs: int = 3600) -> pd.DataFrame:
     """:func:`profile` of the bench's sweep (omega1..3 over ``n_configs`` theta2 values)."""
     robot, angles = paper_manipulator(), sweep_angles(n_configs)
     return profile(lambda: sweep(robot, angles), 1)
+
+
+__all__ = [
+    "profile",
+    "single_solve_profile",
+    "sweep_profile",
+]

@@ -125,3 +125,13 @@ def _progress(enabled, total):
     except ImportError:  # pragma: no cover - tqdm is in environment.txt
         return None
     return tqdm(total=total, file=sys.stderr, desc="flexarm bench", leave=False)
+
+
+__all__ = [
+    "FULL",
+    "MODES",
+    "QUICK",
+    "TINY",
+    "machine",
+    "run",
+]

@@ -305,3 +305,18 @@ def formulation_roundoff(result: dict) -> pd.DataFrame:
                 row[label] = "-"
         rows.append(row)
     return pd.DataFrame(rows).set_index("elements/arm")
+
+
+__all__ = [
+    "FORMULATIONS",
+    "discretization",
+    "format_error",
+    "format_slope",
+    "format_table",
+    "formulation_accuracy",
+    "formulation_roundoff",
+    "machine_line",
+    "readme_block",
+    "roundoff",
+    "scaling_accuracy",
+]

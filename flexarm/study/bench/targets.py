@@ -88,3 +88,13 @@ def _row(name, target, measured, test, fmt="{:.1f}x") -> dict:
     shown = None if measured is None else fmt.format(measured)
     met = None if measured is None or test is None else bool(test(measured))
     return {"name": name, "target": target, "measured": measured, "shown": shown, "met": met}
+
+
+__all__ = [
+    "COLLECT_S",
+    "SINGLE_SOLVE_RATIO",
+    "SWEEP_EQUALITY",
+    "SWEEP_RATE",
+    "collect_time",
+    "targets",
+]

@@ -53,3 +53,10 @@ def peak_memory(fn: Callable[[], Any]) -> int:
         return int(tracemalloc.get_traced_memory()[1])
     finally:
         tracemalloc.stop()
+
+
+__all__ = [
+    "median_time",
+    "peak_memory",
+    "timed",
+]

@@ -106,3 +106,15 @@ def summary(results: pd.DataFrame, n_modes: int = 3) -> pd.DataFrame:
         row |= {f"omega{k + 1}": omega[k] if k < len(omega) else np.nan for k in range(n_modes)}
         rows.append(row)
     return pd.DataFrame(rows).set_index(["run", "kind"])
+
+
+__all__ = [
+    "PAPER_CACHE",
+    "PAPER_MODES",
+    "PAPER_RUNS",
+    "paper_results",
+    "paper_runs",
+    "run_frequencies",
+    "summary",
+    "write_paper_cache",
+]

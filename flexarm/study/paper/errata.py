@@ -263,3 +263,13 @@ def _stable(value) -> str:
     if value != 0.0 and abs(value) < 1e-12:
         return "< 1e-12"
     return f"{value:.6g}"
+
+
+__all__ = [
+    "CONVENTIONS",
+    "ERRATA",
+    "Erratum",
+    "bending_sign_changes",
+    "check_erratum",
+    "errata_table",
+]

@@ -59,3 +59,10 @@ def figure9_static_summary(
         "at most "
         f"{1e3 * along:.4f} mm along it. Notebooks 10a and 10b add the motion."
     )
+
+
+__all__ = [
+    "figure9_static_summary",
+    "sag_components",
+    "sag_table",
+]

@@ -66,3 +66,10 @@ def _printed_mass_function() -> Callable[..., np.ndarray]:
 def _lambdify(matrix: sp.Matrix, symbols) -> Callable[..., np.ndarray]:
     f = sp.lambdify(symbols, matrix, "numpy")
     return lambda *v: np.array(f(*v), dtype=float)
+
+
+__all__ = [
+    "lumped_mass",
+    "printed_mass",
+    "printed_stiffness",
+]

@@ -79,3 +79,12 @@ def errata_findings(n_errata: int, n_readings: int, finite: pd.Series) -> str:
         "row: "
         f"{finite.median():.0f}), and Table II remains unexplained."
     )
+
+
+__all__ = [
+    "errata_findings",
+    "factor_summary",
+    "misprint_pairs",
+    "nearest_display",
+    "readings_display",
+]

@@ -388,3 +388,26 @@ def _arm_lengths(mesh: Mesh) -> np.ndarray:
     """Length of the whole member (arm) each element belongs to."""
     per_member = np.bincount(mesh.member, weights=mesh.length)
     return per_member[mesh.member]
+
+
+__all__ = [
+    "COMPLEX_RTOL",
+    "ELEMENT_LENGTH_CHOICES",
+    "MASS_CHOICES",
+    "ROUNDOFF_ZERO_RTOL",
+    "Reading",
+    "STIFFNESS_CHOICES",
+    "Spectrum",
+    "TABLE1",
+    "TABLE2_NODES",
+    "TWO_PI",
+    "closest_column",
+    "coincidence_rate",
+    "frequencies",
+    "nearest_values",
+    "pencil",
+    "readings",
+    "solve",
+    "solve_model",
+    "table2_readings",
+]

@@ -121,3 +121,14 @@ def table2_findings(spread9: float, drop9to21: float, factor: float, straight: f
         "notebook 09 tests "
         "every plausible reading of the printed numbers. Nothing in flexarm is tuned toward them."
     )
+
+
+__all__ = [
+    "PAPER_COLUMNS",
+    "PAPER_TABLE2_CSV",
+    "calculix_columns",
+    "flexarm_table2",
+    "read_paper_table2",
+    "table2_errors",
+    "table2_findings",
+]

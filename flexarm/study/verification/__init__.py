@@ -2,3 +2,5 @@
 matrices (``symbolic``), closed forms (``closed_forms``), convergence tables against the exact
 solution (``convergence``), mode-shape comparison by the MAC (``modal_assurance``) and the
 shear and rotary-inertia studies of notebook 08 (``timoshenko_effects``)."""
+
+__all__: list[str] = []

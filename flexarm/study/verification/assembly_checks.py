@@ -72,3 +72,11 @@ def support_table(
             "min eigenvalue of M": np.linalg.eigvalsh(M.toarray()).min(),
         }
     return pd.DataFrame(rows).T
+
+
+__all__ = [
+    "boolean_vs_scatter",
+    "relative_difference",
+    "rigid_body_checks",
+    "support_table",
+]

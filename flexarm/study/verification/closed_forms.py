@@ -120,3 +120,14 @@ def simply_supported_beam(
     else:
         f.support(b, False, True, False)
     return f
+
+
+__all__ = [
+    "bending_omega",
+    "cantilever_omega",
+    "cantilever_roots",
+    "clamped_clamped_roots",
+    "roots",
+    "simply_supported_beam",
+    "simply_supported_timoshenko",
+]

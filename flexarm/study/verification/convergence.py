@@ -227,3 +227,19 @@ def exact_findings(
         "round-off dominates (notebook 08a).",
         indent="  ",
     )
+
+
+__all__ = [
+    "RESOLVED_ERROR",
+    "Refinement",
+    "TWO_DIGITS_ERROR",
+    "axial_variants",
+    "convergence_table",
+    "exact_findings",
+    "exact_table",
+    "local_orders",
+    "observed_order",
+    "refinement",
+    "rounded_table",
+    "variant_orders",
+]

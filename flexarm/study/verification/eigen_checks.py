@@ -36,3 +36,11 @@ def shift_study(robot, nodes: int, n_modes: int, alphas=(1e2, 1e4, 1e6)) -> dict
 def omega_column(result: ModalResult, zero: float = 1e-2) -> list[str]:
     """``result.omega`` to 4 decimals, with ``"≈ 0"`` below ``zero`` rad/s (a rigid mode)."""
     return [("≈ 0" if w < zero else f"{w:.4f}") for w in result.omega]
+
+
+__all__ = [
+    "omega_column",
+    "reduction_residuals",
+    "shift_study",
+    "small_value",
+]

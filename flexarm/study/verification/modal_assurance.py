@@ -50,3 +50,10 @@ def shape_table(mac_values: np.ndarray, difference: np.ndarray) -> pd.DataFrame:
         },
         index=pd.RangeIndex(1, len(difference) + 1, name="mode"),
     )
+
+
+__all__ = [
+    "mac",
+    "max_nodal_difference",
+    "shape_table",
+]

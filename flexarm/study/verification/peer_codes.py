@@ -86,3 +86,12 @@ def codes_findings(eb_exact, timo, slender_arm: float, ccx_fine, out_of_plane) -
         f"{' / '.join(f'{w:.1f}' for w in out_of_plane[:3])} rad/s.",
     ]
     return "\n".join(paragraph(t, indent="  ") for t in items)
+
+
+__all__ = [
+    "agreement",
+    "calculix_table",
+    "codes_findings",
+    "peer_display",
+    "peer_table",
+]

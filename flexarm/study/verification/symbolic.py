@@ -204,3 +204,21 @@ def max_relative_difference(numeric, symbolic: sp.Matrix, values: dict) -> float
     """
     exact = np.array(symbolic.subs(values).evalf(), dtype=float)
     return float(np.abs(np.asarray(numeric) - exact).max() / np.abs(exact).max())
+
+
+__all__ = [
+    "derived_mass",
+    "derived_rotation",
+    "derived_stiffness",
+    "derived_timoshenko",
+    "euler_bernoulli_functions",
+    "in_paper_notation",
+    "max_relative_difference",
+    "misprint_table",
+    "misprints",
+    "printed_mass",
+    "printed_rotation",
+    "printed_stiffness",
+    "shape_functions",
+    "timoshenko_functions",
+]

@@ -121,3 +121,13 @@ def slenderness_table(robot: Manipulator, slenderness, n_modes: int = 6) -> pd.D
         {"omega1_T / omega1_EB": ratio, "1 - ratio": 1 - ratio},
         index=pd.Index(slenderness, name="L/r"),
     )
+
+
+__all__ = [
+    "RIGID_SHEAR",
+    "simply_supported_errors",
+    "slenderness_ratios",
+    "slenderness_table",
+    "timoshenko_table",
+    "with_arms",
+]
