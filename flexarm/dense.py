@@ -10,7 +10,7 @@ all DOF (what :attr:`flexarm.ModalResult.K` gives) are built only when asked for
 
 The numbers are those of :func:`flexarm.assembly.global_matrices` followed by
 :func:`~flexarm.assembly.apply_boundary_conditions`, summed in the same element order
-(``tests/test_lean.py``).
+(``tests/test_eigen.py``).
 """
 
 from __future__ import annotations

@@ -1,5 +1,6 @@
-"""The lean path of small models (flexarm.dense, one dsygvx call, one BLAS thread) gives the
-reference path's numbers: the sparse assembly, and the Cholesky reduction in separate steps."""
+"""The eigen layer on small models: the lean path (flexarm.dense, one dsygvx call, one BLAS
+thread) gives the reference path's numbers: the sparse assembly, and the Cholesky reduction
+in separate steps."""
 
 import numpy as np
 import pytest
