@@ -44,3 +44,16 @@ def run_cli(capsys, *argv):
     code = bench_main(argv[1:]) if argv[:1] == ["bench"] else main(argv)
     out, err = capsys.readouterr()
     return code, out, err
+
+
+def grid_roots(f, n: int, lo: float = 0.05, hi: float = 12.0, points: int = 4000):
+    """The first ``n`` roots of a continuous scalar ``f`` on ``[lo, hi]``: every sign change on
+    a grid of ``points``, refined by Brent's method (to 1e-14). For characteristic equations
+    whose roots are not near known spacings (else
+    :func:`flexarm.study.verification.closed_forms.roots`)."""
+    from scipy.optimize import brentq
+
+    grid = np.linspace(lo, hi, points)
+    values = np.array([f(x) for x in grid])
+    changes = np.flatnonzero(values[:-1] * values[1:] < 0)
+    return np.array([brentq(f, grid[i], grid[i + 1], xtol=1e-14) for i in changes[:n]])

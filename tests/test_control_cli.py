@@ -4,19 +4,13 @@ numbers of the API, bad gains refused in one line with exit status 2."""
 import json
 
 import pytest
+from shared import run_cli
 
 import flexarm as fa
-from flexarm.cli import main
-
-
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_modal_with_gains_adds_the_damping_ratio(capsys):
-    code, out, _ = run(
+    code, out, _ = run_cli(
         capsys, "modal", "--kp", "1e4", "--kd", "50", "--hub-inertia", "0.1", "--modes", "3",
         "--json",
     )  # fmt: skip
@@ -30,10 +24,10 @@ def test_modal_with_gains_adds_the_damping_ratio(capsys):
 
 
 def test_modal_without_gain_has_a_rigid_pole_whose_damping_is_null(capsys):
-    code, out, _ = run(capsys, "modal", "--kp", "0", "--modes", "2", "--json")
+    code, out, _ = run_cli(capsys, "modal", "--kp", "0", "--modes", "2", "--json")
     data = json.loads(out)
     assert code == 0 and data["omega_rad_s"][0] == 0.0 and data["damping_ratio"][0] is None
-    code, out, _ = run(capsys, "modal", "--kp", "0", "--modes", "2")
+    code, out, _ = run_cli(capsys, "modal", "--kp", "0", "--modes", "2")
     assert code == 0 and out.splitlines()[-2].split()[-1] == "rigid"
 
 
@@ -53,7 +47,7 @@ def test_modal_without_gain_has_a_rigid_pole_whose_damping_is_null(capsys):
     ],
 )
 def test_modal_refuses_bad_gains_in_one_line(capsys, argv, needle):
-    code, out, err = run(capsys, "modal", *argv)
+    code, out, err = run_cli(capsys, "modal", *argv)
     assert code == 2 and out == "", err
     assert err.startswith("flexarm: error: ") and err.count("\n") == 1, err
     assert needle in err, err

@@ -22,7 +22,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
-from shared import ARM, RHO, E, I, S, rel
+from shared import ARM, RHO, E, I, S, grid_roots, rel
 
 import flexarm as fa
 from flexarm._numerics import shear_modulus
@@ -176,9 +176,7 @@ def test_tip_mass_cantilever_matches_the_closed_form(mass_ratio, inertia_ratio):
             + x**4 * a * b * (1 - c * ch)
         )
 
-    grid = np.linspace(0.05, 12.0, 4000)
-    g = bending(grid)
-    lam = [brentq(bending, grid[i], grid[i + 1]) for i in np.flatnonzero(g[:-1] * g[1:] < 0)]
+    lam = grid_roots(bending, 4)
     mu = brentq(lambda x: x * np.tan(x) - 1 / a, 1e-9, np.pi / 2 - 1e-12)
     expected = np.sort(np.concatenate([omega_of(np.array(lam[:4]), L), [mu * C_BAR / L]]))
     expected = expected[expected < omega_of(lam[3], L) * 1.0001]

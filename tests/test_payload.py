@@ -6,8 +6,7 @@ one-mode closed form."""
 import numpy as np
 import pandas as pd
 import pytest
-import scipy.optimize as so
-from shared import ARM, RHO, E, I, S, rel
+from shared import ARM, RHO, E, I, S, grid_roots, rel
 
 import flexarm as fa
 from flexarm import motion as dyn
@@ -33,14 +32,7 @@ def tip_mass_roots(mu, j=0.0, n=3):
         ]
         return np.linalg.det(rows) / np.cosh(lam)
 
-    grid = np.linspace(0.05, 12.0, 4000)
-    values = [det(x) for x in grid]
-    roots = [
-        so.brentq(det, a, b, xtol=1e-14)
-        for a, b, fa_, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:], strict=True)
-        if fa_ * fb < 0
-    ]
-    return np.array(roots[:n])
+    return grid_roots(det, n)
 
 
 def test_tip_mass_frequency_equation_reduces_to_the_textbook_cantilever():

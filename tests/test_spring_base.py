@@ -8,8 +8,7 @@ import json
 
 import numpy as np
 import pytest
-import scipy.optimize as so
-from shared import ARM, EPS_SLACK, RHO, E, I, S, rel, run_cli
+from shared import ARM, EPS_SLACK, RHO, E, I, S, grid_roots, rel, run_cli
 
 import flexarm as fa
 from flexarm.assembly import global_matrices
@@ -88,14 +87,7 @@ def spring_cantilever_roots(kappa, n=3):
             [[1, 0, 1, 0], [lam, -kappa, -lam, -kappa], [ch, sh, -c, -s], [sh, ch, s, -c]]
         ) / np.cosh(lam)
 
-    grid = np.linspace(0.05, 12.0, 2400)
-    values = [det(x) for x in grid]
-    roots = [
-        so.brentq(det, a, b, xtol=1e-14)
-        for a, b, fa_, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:], strict=True)
-        if fa_ * fb < 0
-    ]
-    return np.array(roots[:n])
+    return grid_roots(det, n, points=2400)
 
 
 @pytest.mark.parametrize("kappa", [0.3, 3.0, 30.0])
