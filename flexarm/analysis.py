@@ -281,3 +281,17 @@ def _cached_mesh(model, elements_per_arm, nodes) -> Mesh:
         if len(_MESHES) > MESH_CACHE_SIZE:
             _MESHES.popitem(last=False)
     return mesh
+
+
+__all__ = [
+    "CALCULIX_RTOL",
+    "EXACT_BOUND_RTOL",
+    "MESH_CACHE_SIZE",
+    "METHODS",
+    "METHOD_REGISTRY",
+    "PRESTRESS_METHODS",
+    "ExactSolver",
+    "clear_caches",
+    "fem_omega",
+    "modal",
+]

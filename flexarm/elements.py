@@ -253,3 +253,16 @@ def to_global(local, beta, t=None):
 
 def _zeros(shape):
     return np.zeros((*shape, 6, 6))
+
+
+__all__ = [
+    "consistent_mass",
+    "geometric_stiffness",
+    "geometric_stiffness_profile",
+    "rotation",
+    "shear_parameter",
+    "stiffness",
+    "timoshenko_mass",
+    "timoshenko_stiffness",
+    "to_global",
+]

@@ -127,3 +127,12 @@ def run_pd(args: argparse.Namespace, robot: Manipulator, n: int, out, rename) ->
         file=out,
     )
     return 0
+
+
+__all__ = [
+    "CONTROLS",
+    "PD_KEYS",
+    "add_options",
+    "check_no_motor",
+    "run_pd",
+]

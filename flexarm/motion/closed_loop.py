@@ -132,3 +132,10 @@ class ClosedLoopResponse(ServoMetrics):
             "n_modes": self.servo.k,
             "physics": self.servo.physics,
         }
+
+
+__all__ = [
+    "SETTLE_TOLERANCE",
+    "ClosedLoopResponse",
+    "ServoMetrics",
+]

@@ -112,3 +112,9 @@ def simulate_pd_exudyn(
     tip_final, theta_final = exudyn_servo_static(arms, final, gains, g, n)
     move_index = int(np.argmin(np.abs(history.t - command.end_time)))
     return ExudynClosedLoop(history, command, move_index, tip_final, theta_final)
+
+
+__all__ = [
+    "ExudynClosedLoop",
+    "simulate_pd_exudyn",
+]

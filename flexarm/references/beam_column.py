@@ -222,3 +222,17 @@ def clamped_bound(E, rho, area, inertia, length, tension) -> tuple[np.ndarray, n
     bend = (1.0 - c) * ei * (CC_LAMBDA / length) ** 4 / (rho * area)
     bar = (E * area + n_min) * (np.pi / length) ** 2 / (rho * area)
     return np.minimum(bend, bar), n_abs * length**2 / ei
+
+
+__all__ = [
+    "CC_LAMBDA",
+    "MAX_TERMS",
+    "NU_MAX",
+    "TAIL",
+    "axial_transfer",
+    "bending_transfer",
+    "clamped_bound",
+    "piece_motion",
+    "prestressed_member_stiffness",
+    "scaled_coefficients",
+]

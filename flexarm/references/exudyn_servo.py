@@ -150,3 +150,11 @@ def exudyn_servo_static(
     tip = np.asarray(mbs.GetNodeOutput(model.tip_node, out.Position), dtype=float)[:2]
     hub = np.asarray(mbs.GetNodeOutput(model.hub_node, out.Coordinates), dtype=float)
     return tip, model.theta0 + float(hub[2])
+
+
+__all__ = [
+    "ServoGains",
+    "ServoHistory",
+    "exudyn_servo_response",
+    "exudyn_servo_static",
+]

@@ -101,3 +101,11 @@ def exact_prestressed(mesh: Mesh, gravity: float, base_rate: float, element: str
     name = "the Wittrick-Williams count and the prestressed FEM upper bound"
     check = AccuracyCheck(name, estimate, 0.0, exact_advice)
     return solve, check
+
+
+__all__ = [
+    "BOUND_RTOL",
+    "FIT_RTOL",
+    "exact_prestressed",
+    "member_tension",
+]

@@ -168,3 +168,14 @@ def prestressed_count_check(frame_at, omega) -> np.ndarray:
         f = frame_at(hi)
         bad[k] = float(not (f.count(lo) <= k < f.count(hi)))
     return bad
+
+
+__all__ = [
+    "PIECE_RATIO",
+    "PrestressedFrame",
+    "piece_tension",
+    "prestressed_count_check",
+    "prestressed_frame",
+    "prestressed_frequencies",
+    "prestressed_pieces",
+]
