@@ -34,6 +34,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from . import _validate as check
+from . import spec
 from .assembly import (
     apply_boundary_conditions,
     axial_force_profile,
@@ -222,7 +223,7 @@ def check_buckling(lam: float, gravity: float, base_rate: float, loaded: bool = 
 
 def prestress_inputs(gravity, base_rate) -> tuple[float, float]:
     """``gravity`` (m/s^2) and ``base_rate`` (rad/s) checked finite, as floats."""
-    return check.finite("gravity", gravity, "m/s^2"), check.finite("base_rate", base_rate, "rad/s")
+    return spec.check("gravity", gravity), spec.check("base_rate", base_rate)
 
 
 def prestressed_rayleigh(P) -> AccuracyCheck:

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validate as check
+from .. import spec
 from .shapers import Shaper
 
 MOVES = ("turn", "rest-to-rest")
@@ -33,7 +34,7 @@ class Cycloidal:
 
     def __post_init__(self):
         object.__setattr__(self, "angle", check.finite("angle", self.angle, "rad"))
-        object.__setattr__(self, "duration", check.positive("move_time", self.duration, "s"))
+        object.__setattr__(self, "duration", spec.check("move_time", self.duration))
         object.__setattr__(self, "start", check.finite("start", self.start, "rad"))
         square = self.duration**2  # 0 for a subnormal duration
         if not (square > 0 and math.isfinite(2 * math.pi * abs(self.angle) / square)):
@@ -133,4 +134,4 @@ def command_for(
         angle_deg = 90.0
     angle = np.radians(angle_deg)
     start = np.radians(check.angle("start_deg", start_deg))
-    return Cycloidal(angle, check.positive("move_time", move_time, "s"), start)
+    return Cycloidal(angle, spec.check("move_time", move_time), start)

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate as check
+from .. import spec
 from ..model import Manipulator
 from ..references import exudyn as fx
 from ..references.exudyn import (
@@ -158,12 +159,14 @@ def simulate_exudyn(
             f"{list(manipulator.joint_masses)}"
         )
     design_omega = check_design(shaper, design_omega)
-    dt = EXUDYN_DT if dt is None else check.positive("dt", dt, "s")
+    dt = EXUDYN_DT if dt is None else spec.check("dt", dt)
     g = check.non_negative("g", g, "m/s^2")
     n = ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm
     n = check.positive_int("elements_per_arm", n)
     base = command_for(move, move_time, angle_deg, start_deg)
     linear = RotatingArm(manipulator, g=g)
+    if design_omega is not None:
+        spec.check_design_omega(design_omega, linear.omega1)
     w = linear.design_omega(base) if design_omega is None else design_omega
     command = shape(base, make_shaper(shaper, w, 0.0))
     if dt > linear.max_dt():

@@ -32,6 +32,7 @@ The model, stated once (notebook ``10a_end_of_arm_dynamics`` repeats it with num
 from __future__ import annotations
 
 import dataclasses
+import math
 import warnings
 from functools import cached_property
 
@@ -39,6 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validate as check
+from .. import spec
 from .._memory import MESH_BYTES_PER_ELEMENT, guard_memory
 from ..analysis import modal
 from ..assembly import apply_boundary_conditions
@@ -311,6 +313,13 @@ class RotatingArm:
         n_total = n_move + int(np.ceil(settle / dt - 1e-9))
         if n_total + 1 > MAX_SAMPLES:
             raise self._samples_error(n_total + 1, command.end_time, settle, dt)
+        spec.guard_run(
+            n_total + 1,
+            self.n_modes,
+            physics == "coupled",
+            f"give dt >= {self._budget_dt(command.end_time + settle, physics):.3g} s, fewer "
+            "n_modes or a coarser mesh",
+        )
         self.check_buckling(command)
         t = dt * np.arange(n_total + 1)
         final = None
@@ -337,6 +346,11 @@ class RotatingArm:
                 stacklevel=2,
             )
         return response
+
+    def _budget_dt(self, span: float, physics: str) -> float:
+        """The least time step that keeps a run of ``span`` s within the spec's budget."""
+        steps = spec.MAX_RUN_SECONDS / spec.step_seconds(self.n_modes, physics == "coupled")
+        return span / max(steps - 2, 1.0)
 
     def _check_samples(self, end_time: float, settle: float, dt: float) -> None:
         """Refuse, before any integer conversion, a run of more than MAX_SAMPLES samples."""
@@ -400,14 +414,35 @@ def simulate(
     """
     design_omega = check_design(shaper, design_omega)
     if dt is not None:
-        dt = check.positive("dt", dt, "s")
+        dt = spec.check("dt", dt)
     if settle is not None:
         settle = check.non_negative("settle", settle, "s")
     check.choice("method", method, EIGEN_METHODS)
     check.choice("physics", physics, PHYSICS)
     command = command_for(move, move_time, angle_deg, start_deg)
+    _guard_mesh(manipulator, elements_per_arm, nodes, n_modes, command, dt, physics)
     arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g, method=method)
     arm.check_buckling(command)
+    if design_omega is not None:
+        spec.check_design_omega(design_omega, arm.omega1)
     w = arm.design_omega(command, physics) if design_omega is None else design_omega
     shaped = shape(command, make_shaper(shaper, w, arm.zeta))
     return arm.simulate(shaped, dt, settle, physics=physics)
+
+
+def _guard_mesh(manipulator, elements_per_arm, nodes, n_modes, command, dt, physics) -> None:
+    """Refuse, before the modal solve, a mesh whose shortest run already exceeds the spec's
+    budget: at least 200 steps a move with the default dt (:meth:`RotatingArm.default_dt`),
+    ``move_time / dt`` with a given one; k = 3 free DOF an element (clamped base)."""
+    if not isinstance(manipulator, Manipulator):
+        return  # RotatingArm refuses it in one line
+    n = manipulator.elements_per_arm(elements_per_arm, nodes)
+    n_free = 3 * element_count(manipulator, n)
+    k = n_free if n_modes is None else min(check.n_modes(n_modes, n_free), n_free)
+    steps = 200 if dt is None else max(math.ceil(min(command.end_time / dt, 1e18)), 1)
+    spec.guard_run(
+        steps,
+        k,
+        physics == "coupled",
+        "give a larger dt, fewer n_modes or a coarser mesh (elements_per_arm, nodes)",
+    )
