@@ -13,6 +13,7 @@ import scipy.sparse as sp
 from . import elements as el
 from ._numerics import shear_modulus
 from .mesh import Mesh, boolean_matrix
+from .spec import STANDARD_GRAVITY
 
 
 def element_matrices(mesh: Mesh, element: str = "euler-bernoulli"):
@@ -91,7 +92,7 @@ def rigid_translation(mesh: Mesh, direction) -> np.ndarray:
     return r.ravel()
 
 
-def gravity_load(mesh: Mesh, M, g: float = 9.81) -> np.ndarray:
+def gravity_load(mesh: Mesh, M, g: float = STANDARD_GRAVITY) -> np.ndarray:
     """Consistent nodal load of the structure's own weight, gravity along -Y.
 
     Rigid translation is exact in the element's shape functions, so the consistent load of a

@@ -33,7 +33,6 @@ import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from . import _validate as check
 from . import spec
 from .assembly import (
     apply_boundary_conditions,
@@ -47,6 +46,7 @@ from .assembly import (
 from .dense import DENSE_DOF
 from .mesh import Mesh
 from .results import AccuracyCheck, ModalResult, energy_omega_squared
+from .spec import STANDARD_GRAVITY
 from .statics import static_deflection
 
 #: Within this load factor of buckling (lambda_cr below it) a prestressed solve warns.
@@ -58,7 +58,9 @@ class BucklingWarning(UserWarning):
     right for the model but very sensitive to the load."""
 
 
-def prestress_field(mesh: Mesh, gravity: float = 9.81, base_rate: float = 0.0) -> np.ndarray:
+def prestress_field(
+    mesh: Mesh, gravity: float = STANDARD_GRAVITY, base_rate: float = 0.0
+) -> np.ndarray:
     """The acceleration field (nodal values, all DOF) whose load ``M @ field`` is the
     prestress's: the weight ``(0, -g)`` and the centrifugal ``Omega^2 (x, y)`` about the base.
     Both are linear along each element (exact in its shape functions)."""
@@ -71,7 +73,10 @@ def prestress_field(mesh: Mesh, gravity: float = 9.81, base_rate: float = 0.0) -
 
 
 def prestress_axial_profile(
-    mesh: Mesh, gravity: float = 9.81, base_rate: float = 0.0, element: str = "euler-bernoulli"
+    mesh: Mesh,
+    gravity: float = STANDARD_GRAVITY,
+    base_rate: float = 0.0,
+    element: str = "euler-bernoulli",
 ) -> np.ndarray:
     """Static axial force (N, tension positive) at ``xi = 0, 1/2, 1`` of each element,
     (n_elements, 3), under the weight and the centrifugal load of a steady ``base_rate``
@@ -81,7 +86,10 @@ def prestress_axial_profile(
 
 
 def prestress_axial_forces(
-    mesh: Mesh, gravity: float = 9.81, base_rate: float = 0.0, element: str = "euler-bernoulli"
+    mesh: Mesh,
+    gravity: float = STANDARD_GRAVITY,
+    base_rate: float = 0.0,
+    element: str = "euler-bernoulli",
 ) -> np.ndarray:
     """Mean static axial force of each element (N, tension positive) under the weight (gravity
     along -Y) and the centrifugal load of a steady ``base_rate`` (rad/s) about the base.
@@ -96,7 +104,10 @@ def prestress_axial_forces(
 
 
 def prestress_matrix(
-    mesh: Mesh, gravity: float = 9.81, base_rate: float = 0.0, element: str = "euler-bernoulli"
+    mesh: Mesh,
+    gravity: float = STANDARD_GRAVITY,
+    base_rate: float = 0.0,
+    element: str = "euler-bernoulli",
 ) -> sp.csr_matrix:
     """What the prestress adds to K (global, all DOF): ``K_G(N(x)) - base_rate^2 M_t``."""
     P = geometric_stiffness_matrix(

@@ -123,8 +123,9 @@ def check_design_omega(design_omega: float, omega1: float, label: str = "design_
     low, high = omega1 / DESIGN_OMEGA_SPAN, omega1 * DESIGN_OMEGA_SPAN
     if not low <= design_omega <= high:
         raise ValueError(
-            f"{label} must be within [{low:.4g}, {high:.4g}] rad/s (omega1 / {DESIGN_OMEGA_SPAN:g} "
-            f"to omega1 x {DESIGN_OMEGA_SPAN:g}, omega1 = {omega1:.4g} rad/s), "
+            f"{label} must be within [{low:.4g}, {high:.4g}] rad/s "
+            f"(omega1 / {DESIGN_OMEGA_SPAN:g} to omega1 x {DESIGN_OMEGA_SPAN:g}, "
+            f"omega1 = {omega1:.4g} rad/s), "
             f"got {v.shown(design_omega)}"
         )
 

@@ -17,10 +17,15 @@ from .eigen import SingularStiffnessError
 from .mesh import Mesh, free_motion_summary, mesh_model, rigid_body_count
 from .model import Manipulator
 from .shapes import end_of_arm_flexible
+from .spec import STANDARD_GRAVITY
 
 
 def gravity_deflection(
-    model, elements_per_arm=None, nodes=None, g: float = 9.81, element: str = "euler-bernoulli"
+    model,
+    elements_per_arm=None,
+    nodes=None,
+    g: float = STANDARD_GRAVITY,
+    element: str = "euler-bernoulli",
 ):
     """Solve ``K q = f`` for the structure's own weight (and payload), gravity along -Y, and
     a Frame's nodal loads.
@@ -38,7 +43,10 @@ def gravity_deflection(
 
 
 def static_deflection(
-    mesh: Mesh, g: float = 9.81, base_rate: float = 0.0, element: str = "euler-bernoulli"
+    mesh: Mesh,
+    g: float = STANDARD_GRAVITY,
+    base_rate: float = 0.0,
+    element: str = "euler-bernoulli",
 ) -> np.ndarray:
     """Solve ``K q = f`` on a mesh for its weight (gravity ``g`` along -Y), its static nodal
     loads (:meth:`~flexarm.structure.Frame.add_load`) and, if ``base_rate`` is not 0, the
@@ -66,7 +74,11 @@ def static_deflection(
 
 
 def end_of_arm_under_gravity(
-    manipulator: Manipulator, theta1_deg, elements_per_arm=None, nodes=None, g: float = 9.81
+    manipulator: Manipulator,
+    theta1_deg,
+    elements_per_arm=None,
+    nodes=None,
+    g: float = STANDARD_GRAVITY,
 ):
     """Rigid and flexible (statically sagging) end-of-arm positions as theta1 goes round.
 

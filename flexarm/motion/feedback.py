@@ -42,6 +42,7 @@ import numpy as np
 from .. import _validate as check
 from .._numerics import rotate
 from ..model import Manipulator
+from ..spec import STANDARD_GRAVITY
 from .commands import Command, command_for, shape
 from .coupled import DEFAULT_PHYSICS, PHYSICS, Coupling
 from .rotating import MAX_SAMPLES, RotatingArm
@@ -346,7 +347,7 @@ def simulate_pd(
     elements_per_arm: int | None = None,
     nodes: int | None = None,
     start_deg: float = 0.0,
-    g: float = 9.81,
+    g: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     physics: str = DEFAULT_PHYSICS,

@@ -10,6 +10,7 @@ from numpy.typing import ArrayLike
 
 from ..assembly import rigid_translation
 from ..mesh import Mesh
+from ..spec import STANDARD_GRAVITY
 from .commands import Command
 
 __all__ = ["load_coefficients", "load_fields"]
@@ -34,7 +35,7 @@ def load_fields(mesh: Mesh) -> np.ndarray:
     )
 
 
-def load_coefficients(command: Command, t: ArrayLike, g: float = 9.81) -> np.ndarray:
+def load_coefficients(command: Command, t: ArrayLike, g: float = STANDARD_GRAVITY) -> np.ndarray:
     """Time functions multiplying ``M @ load_fields``: (n_t, 4) =
     ``(-g sin theta, -g cos theta, -alpha, Omega^2)`` (weight in the body frame, tangential and
     centripetal inertia of the rigid motion)."""

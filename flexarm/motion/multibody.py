@@ -24,6 +24,7 @@ from ..references.exudyn import (
     exudyn_first_frequency,
     exudyn_response,
 )
+from ..spec import STANDARD_GRAVITY
 from .commands import Command, command_for, shape
 from .rotating import MAX_SAMPLES, SETTLE_PERIODS, RotatingArm
 from .shapers import check_design, make_shaper
@@ -116,7 +117,7 @@ def simulate_exudyn(
     shaper: str = "none",
     design_omega: float | None = None,
     start_deg: float = 0.0,
-    g: float = 9.81,
+    g: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     elements_per_arm: int | None = None,

@@ -48,6 +48,7 @@ from ..mesh import element_count, mesh_model
 from ..model import Manipulator
 from ..prestress import ROUND_OFF_MU, factor_text
 from ..shapes import tip_node
+from ..spec import STANDARD_GRAVITY
 from .commands import Command, Cycloidal, ShapedCommand, command_for, shape
 from .coupled import DEFAULT_PHYSICS, PHYSICS, CoupledModel, Coupling, integrate_coupled
 from .integrators import damping_ratio, integrate_modal
@@ -105,7 +106,7 @@ class RotatingArm:
         nodes: int | None = None,
         n_modes: int | None = None,
         damping: float = 0.0,
-        g: float = 9.81,
+        g: float = STANDARD_GRAVITY,
         element: str = "euler-bernoulli",
         method: str = "eigh",
     ) -> None:
@@ -391,7 +392,7 @@ def simulate(
     nodes: int | None = None,
     start_deg: float = 0.0,
     design_omega: float | None = None,
-    g: float = 9.81,
+    g: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     method: str = "eigh",

@@ -29,6 +29,7 @@ import numpy as np
 from .. import _validate as check
 from .._numerics import rotate
 from ..model import Manipulator
+from ..spec import STANDARD_GRAVITY
 from .errors import ReferenceSolverError, one_line
 
 #: The version pinned in environment.txt, named in the install hint.
@@ -242,7 +243,7 @@ def exudyn_first_frequency(
 def exudyn_static_tip(
     robot: Manipulator,
     theta1_deg: float | None = None,
-    gravity: float = 9.81,
+    gravity: float = STANDARD_GRAVITY,
     elements_per_arm: int = ELEMENTS_PER_ARM,
 ) -> np.ndarray:
     """The tip (x, y) in metres, fixed frame, of the robot sagging under its weight at the hub

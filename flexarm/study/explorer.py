@@ -36,6 +36,7 @@ from flexarm.model import BASES, Manipulator, paper_manipulator
 from flexarm.plotting import DEFORMED, UNDEFORMED, mode_figure, polyline
 from flexarm.results import ModalResult
 from flexarm.shapes import deformed_shape, element_points, mode_scale
+from flexarm.spec import STANDARD_GRAVITY
 from flexarm.sweeping import sweep
 
 #: The meshes offered: the paper's 9 and 21 nodes, and two finer ones.
@@ -43,7 +44,7 @@ MESHES = (9, 21, 41, 81)
 #: The bases offered (the spring base once the model has it).
 BASE_CHOICES = tuple(b for b in ("clamped", "pinned", "spring") if b in BASES)
 #: Weight's acceleration of the gravity prestress (m/s^2, along -Y).
-GRAVITY = 9.81
+GRAVITY = STANDARD_GRAVITY
 #: Modes in the table, frames of one period of the animation, theta_1 grid of the Fig. 9 panel.
 N_MODES, FRAMES = 6, 16
 TURN_DEG = np.linspace(0.0, 360.0, 25)

@@ -18,6 +18,7 @@ from flexarm.motion.coupled import DEFAULT_PHYSICS
 from flexarm.motion.integrators import newmark
 from flexarm.motion.rotating import RotatingArm
 from flexarm.motion.shapers import SHAPERS, make_shaper
+from flexarm.spec import STANDARD_GRAVITY
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -74,7 +75,7 @@ def modal_convergence(
     elements_per_arm: int | None = None,
     nodes: int | None = None,
     damping: float = 0.0,
-    g: float = 9.81,
+    g: float = STANDARD_GRAVITY,
     physics: str = DEFAULT_PHYSICS,
 ) -> pd.DataFrame:
     """Modal truncation: the response to ``command`` with the k lowest modes, for each k of
