@@ -44,6 +44,17 @@ class Input:
         unit = f" {self.unit}" if self.unit else ""
         return f"{left}{self.low:g}, {self.high:g}]{unit}"
 
+    def rule(self) -> str:
+        """What is allowed, in the words of :mod:`flexarm._validate` where the range is one of
+        its rules: ``a positive finite number (s), at most 1e+06``, else ``in [a, b] unit``."""
+        unit = f" ({self.unit})" if self.unit else ""
+        cap = "" if math.isinf(self.high) else f", at most {self.high:g}"
+        if self.low == 0 and self.low_open:
+            return f"a positive finite number{unit}{cap}"
+        if self.low == 0:
+            return f"a non-negative finite number{unit}{cap}"
+        return f"in {self.allowed()}"
+
     def contains(self, value: float) -> bool:
         """Whether ``value`` is inside the declared range."""
         above = value > self.low if self.low_open else value >= self.low
@@ -96,7 +107,7 @@ def check(name: str, value, label: str | None = None) -> float:
     >>> check("move_time", 1e308)
     Traceback (most recent call last):
     ...
-    ValueError: move_time must be in (0, 1e+06] s, got 1e+308
+    ValueError: move_time must be a positive finite number (s), at most 1e+06, got 1e+308
     """
     spec = INPUTS[name]
     label = label or name
@@ -107,7 +118,7 @@ def check(name: str, value, label: str | None = None) -> float:
         return n
     x = v.as_float(value)
     if x is None or not spec.contains(x):
-        raise ValueError(f"{label} must be in {spec.allowed()}, got {v.shown(value)}")
+        raise ValueError(f"{label} must be {spec.rule()}, got {v.shown(value)}")
     return x
 
 

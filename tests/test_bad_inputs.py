@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import json
 import os
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -177,6 +179,22 @@ CLI = [
         "buckles under its own weight at theta1 = 90",
     ),
 ]
+#: The adversarial probes of issue 19: each ran 60-90 s, hung, or ended in "internal error:
+#: OverflowError"; each is refused by a range or budget of flexarm.spec, naming what is allowed.
+PROBES = [
+    (["simulate", "--time", "1e-3"], "budget of 60 s"),
+    (["simulate", "--time", "1", "--dt", "1e-5"], "give --dt >= "),
+    (["simulate", "--time", "1", "--elements-per-arm", "400"], "a coarser mesh"),
+    (
+        ["simulate", "--time", "1", "--method", "exudyn", "--shaper", "zv", "--design-omega"]
+        + ["1e-2"],
+        "--design-omega must be within [1.299, 1169] rad/s",
+    ),
+    (["modal", "--base-rate", "1e200"], "base_rate must be in [-10000, 10000] rad/s"),
+    (["simulate", "--time", "1e308"], "--time must be a positive finite number (s), at most 1e+06, got 1e+308"),
+    (["simulate", "--time", "1", "--design-omega", "1e5", "--shaper", "zv"], "--design-omega"),
+]
+CLI += PROBES
 
 #: Robot files (their text or bytes) and the words of the refusal, for modal and simulate.
 CONFIG_FILES = [
@@ -612,3 +630,22 @@ def test_an_estimate_above_one_is_an_error(capsys, tmp_path):
 def test_the_table_holds_at_least_100_bad_inputs():
     n_cli = len(CLI) + 2 * len(CONFIG_FILES) + 2  # robot files and the FIFO in both commands
     assert n_cli >= 100 and len(API) >= 100
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [["-m", "flexarm", *argv] for argv, _ in PROBES] + [["tools/reproduce.py", "README.md"]],
+    ids=lambda argv: " ".join(argv)[:60],
+)
+def test_each_probe_of_issue_19_ends_in_one_line_within_10_s(argv):
+    """A fresh interpreter (imports included) answers each probe in one line, exit 2, < 10 s."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    start = time.perf_counter()
+    done = subprocess.run(
+        [sys.executable, *argv], cwd=root, capture_output=True, text=True, timeout=30
+    )
+    elapsed = time.perf_counter() - start
+    assert done.returncode == 2, done.stderr
+    assert done.stdout == ""
+    assert done.stderr.count("\n") == 1 and "error: " in done.stderr, done.stderr
+    assert elapsed < 10.0, elapsed

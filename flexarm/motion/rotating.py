@@ -421,7 +421,7 @@ def simulate(
     check.choice("method", method, EIGEN_METHODS)
     check.choice("physics", physics, PHYSICS)
     command = command_for(move, move_time, angle_deg, start_deg)
-    _guard_mesh(manipulator, elements_per_arm, nodes, n_modes, command, dt, physics)
+    _guard_mesh(manipulator, elements_per_arm, nodes, n_modes, physics)
     arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g, method=method)
     arm.check_buckling(command)
     if design_omega is not None:
@@ -431,19 +431,19 @@ def simulate(
     return arm.simulate(shaped, dt, settle, physics=physics)
 
 
-def _guard_mesh(manipulator, elements_per_arm, nodes, n_modes, command, dt, physics) -> None:
-    """Refuse, before the modal solve, a mesh whose shortest run already exceeds the spec's
-    budget: at least 200 steps a move with the default dt (:meth:`RotatingArm.default_dt`),
-    ``move_time / dt`` with a given one; k = 3 free DOF an element (clamped base)."""
+def _guard_mesh(manipulator, elements_per_arm, nodes, n_modes, physics) -> None:
+    """Refuse, before the modal solve, a mesh on which even the shortest run exceeds the spec's
+    budget: :data:`SETTLE_PERIODS` periods at the largest step T1 * :data:`MAX_DT_PERIODS`,
+    with k = 3 free DOF an element (the clamped base) unless ``n_modes`` is given."""
     if not isinstance(manipulator, Manipulator):
         return  # RotatingArm refuses it in one line
     n = manipulator.elements_per_arm(elements_per_arm, nodes)
     n_free = 3 * element_count(manipulator, n)
-    k = n_free if n_modes is None else min(check.n_modes(n_modes, n_free), n_free)
-    steps = 200 if dt is None else max(math.ceil(min(command.end_time / dt, 1e18)), 1)
+    k = n_free if n_modes is None else check.n_modes(n_modes, n_free)
+    steps = math.ceil(SETTLE_PERIODS / MAX_DT_PERIODS) + 1
     spec.guard_run(
         steps,
         k,
         physics == "coupled",
-        "give a larger dt, fewer n_modes or a coarser mesh (elements_per_arm, nodes)",
+        "give fewer n_modes or a coarser mesh (elements_per_arm, nodes)",
     )
