@@ -166,8 +166,12 @@ def run_seconds(n_samples: float, n_modes: int, coupled: bool) -> float:
     return float(n_samples) * step_seconds(n_modes, coupled)
 
 
-def guard_run(n_samples: float, n_modes: int, coupled: bool, advice: str) -> None:
-    """Refuse a run estimated longer than :data:`MAX_RUN_SECONDS`, saying what is allowed."""
+def guard_run(n_samples: float, n_modes: int, coupled: bool, span: float | None = None) -> None:
+    """Refuse a run estimated longer than :data:`MAX_RUN_SECONDS`, saying what is allowed: the
+    least dt for a run of ``span`` s, fewer modes or a coarser mesh."""
+    advice = "give fewer n_modes or a coarser mesh"
+    if span is not None:
+        advice = f"give dt >= {budget_dt(span, n_modes, coupled):.3g} s, " + advice[5:]
     need = run_seconds(n_samples, n_modes, coupled)
     if need > MAX_RUN_SECONDS:
         physics = "coupled" if coupled else "linear"
@@ -177,3 +181,9 @@ def guard_run(n_samples: float, n_modes: int, coupled: bool, advice: str) -> Non
             f"(at most {math.floor(MAX_RUN_SECONDS / step_seconds(n_modes, coupled)):d} steps of "
             f"{n_modes} modes): {advice}".replace("at most 0 steps", "not one step")
         )
+
+
+def budget_dt(span: float, n_modes: int, coupled: bool) -> float:
+    """The least time step (s) that keeps a run of ``span`` s within :data:`MAX_RUN_SECONDS`."""
+    steps = MAX_RUN_SECONDS / step_seconds(n_modes, coupled)
+    return span / max(steps - 2, 1.0)

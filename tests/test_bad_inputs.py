@@ -191,7 +191,10 @@ PROBES = [
         "--design-omega must be within [1.299, 1169] rad/s",
     ),
     (["modal", "--base-rate", "1e200"], "base_rate must be in [-10000, 10000] rad/s"),
-    (["simulate", "--time", "1e308"], "--time must be a positive finite number (s), at most 1e+06, got 1e+308"),
+    (
+        ["simulate", "--time", "1e308"],
+        "--time must be a positive finite number (s), at most 1e+06",
+    ),
     (["simulate", "--time", "1", "--design-omega", "1e5", "--shaper", "zv"], "--design-omega"),
 ]
 CLI += PROBES

@@ -35,9 +35,9 @@ def test_a_value_beyond_the_range_is_refused_in_one_line_naming_it(name):
 
 def test_the_run_budget_refuses_what_exceeds_it_and_names_what_fits():
     steps = spec.MAX_RUN_SECONDS / spec.step_seconds(60, coupled=True)
-    spec.guard_run(0.9 * steps, 60, True, "advice")  # inside the budget: no error
+    spec.guard_run(0.9 * steps, 60, True, span=1.0)  # inside the budget: no error
     with pytest.raises(ValueError, match=r"budget of 60 s \(at most \d+ steps of 60 modes\)"):
-        spec.guard_run(1.1 * steps, 60, True, "advice")
+        spec.guard_run(1.1 * steps, 60, True, span=1.0)
 
 
 def test_the_design_frequency_span_is_about_omega1():

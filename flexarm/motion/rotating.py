@@ -32,7 +32,6 @@ The model, stated once (notebook ``10a_end_of_arm_dynamics`` repeats it with num
 from __future__ import annotations
 
 import dataclasses
-import math
 import warnings
 from functools import cached_property
 
@@ -129,6 +128,7 @@ class RotatingArm:
         guard_memory("meshing", MESH_BYTES_PER_ELEMENT * n_elements, n_elements)  # as modal()
         n_free = len(mesh_model(self.body, n).free_dofs)
         k = n_free if n_modes is None else check.n_modes(n_modes, n_free)
+        spec.guard_run(SETTLE_PERIODS / MAX_DT_PERIODS + 1, k, False)  # the shortest run fits
         result = modal(self.body, elements_per_arm=n, n_modes=k, method=method, element=element)
         self.modal = result
         self.mesh = result.mesh
@@ -314,13 +314,7 @@ class RotatingArm:
         n_total = n_move + int(np.ceil(settle / dt - 1e-9))
         if n_total + 1 > MAX_SAMPLES:
             raise self._samples_error(n_total + 1, command.end_time, settle, dt)
-        spec.guard_run(
-            n_total + 1,
-            self.n_modes,
-            physics == "coupled",
-            f"give dt >= {self._budget_dt(command.end_time + settle, physics):.3g} s, fewer "
-            "n_modes or a coarser mesh",
-        )
+        spec.guard_run(n_total + 1, self.n_modes, physics == "coupled", command.end_time + settle)
         self.check_buckling(command)
         t = dt * np.arange(n_total + 1)
         final = None
@@ -347,11 +341,6 @@ class RotatingArm:
                 stacklevel=2,
             )
         return response
-
-    def _budget_dt(self, span: float, physics: str) -> float:
-        """The least time step that keeps a run of ``span`` s within the spec's budget."""
-        steps = spec.MAX_RUN_SECONDS / spec.step_seconds(self.n_modes, physics == "coupled")
-        return span / max(steps - 2, 1.0)
 
     def _check_samples(self, end_time: float, settle: float, dt: float) -> None:
         """Refuse, before any integer conversion, a run of more than MAX_SAMPLES samples."""
@@ -421,7 +410,6 @@ def simulate(
     check.choice("method", method, EIGEN_METHODS)
     check.choice("physics", physics, PHYSICS)
     command = command_for(move, move_time, angle_deg, start_deg)
-    _guard_mesh(manipulator, elements_per_arm, nodes, n_modes, physics)
     arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g, method=method)
     arm.check_buckling(command)
     if design_omega is not None:
@@ -429,21 +417,3 @@ def simulate(
     w = arm.design_omega(command, physics) if design_omega is None else design_omega
     shaped = shape(command, make_shaper(shaper, w, arm.zeta))
     return arm.simulate(shaped, dt, settle, physics=physics)
-
-
-def _guard_mesh(manipulator, elements_per_arm, nodes, n_modes, physics) -> None:
-    """Refuse, before the modal solve, a mesh on which even the shortest run exceeds the spec's
-    budget: :data:`SETTLE_PERIODS` periods at the largest step T1 * :data:`MAX_DT_PERIODS`,
-    with k = 3 free DOF an element (the clamped base) unless ``n_modes`` is given."""
-    if not isinstance(manipulator, Manipulator):
-        return  # RotatingArm refuses it in one line
-    n = manipulator.elements_per_arm(elements_per_arm, nodes)
-    n_free = 3 * element_count(manipulator, n)
-    k = n_free if n_modes is None else check.n_modes(n_modes, n_free)
-    steps = math.ceil(SETTLE_PERIODS / MAX_DT_PERIODS) + 1
-    spec.guard_run(
-        steps,
-        k,
-        physics == "coupled",
-        "give fewer n_modes or a coarser mesh (elements_per_arm, nodes)",
-    )
