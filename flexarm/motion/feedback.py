@@ -52,6 +52,7 @@ import numpy as np
 from .. import _validate as check
 from .._threads import single_blas_thread
 from ..model import Manipulator
+from ..spec import STANDARD_GRAVITY
 from .closed_loop import ClosedLoopResponse
 from .commands import Command, command_for, shape
 from .coupled import DEFAULT_PHYSICS, PHYSICS, Coupling
@@ -328,7 +329,7 @@ def simulate_pd(
     elements_per_arm: int | None = None,
     nodes: int | None = None,
     start_deg: float = 0.0,
-    g: float = 9.81,
+    g: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     physics: str = DEFAULT_PHYSICS,

@@ -20,6 +20,7 @@ from ..references.exudyn_servo import (
     exudyn_servo_response,
     exudyn_servo_static,
 )
+from ..spec import STANDARD_GRAVITY
 from .closed_loop import ServoMetrics
 from .commands import Command, command_for, shape
 from .feedback import FEEDBACK_SETTLE_PERIODS, Motor, check_hub_inertia
@@ -68,7 +69,7 @@ def simulate_pd_exudyn(
     hub_inertia: float | None = None,
     torque_limit: float | None = None,
     start_deg: float = 0.0,
-    g: float = 9.81,
+    g: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     elements_per_arm: int | None = None,

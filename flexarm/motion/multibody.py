@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate as check
+from .. import spec
 from ..model import Manipulator
 from ..references import exudyn as fx
 from ..references.exudyn import (
@@ -23,6 +24,7 @@ from ..references.exudyn import (
     exudyn_first_frequency,
     exudyn_response,
 )
+from ..spec import STANDARD_GRAVITY
 from .commands import Command, command_for, shape
 from .rotating import MAX_SAMPLES, SETTLE_PERIODS, RotatingArm
 from .shapers import check_design, make_shaper
@@ -115,7 +117,7 @@ def simulate_exudyn(
     shaper: str = "none",
     design_omega: float | None = None,
     start_deg: float = 0.0,
-    g: float = 9.81,
+    g: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     elements_per_arm: int | None = None,
@@ -158,12 +160,14 @@ def simulate_exudyn(
             f"{list(manipulator.joint_masses)}"
         )
     design_omega = check_design(shaper, design_omega)
-    dt = EXUDYN_DT if dt is None else check.positive("dt", dt, "s")
+    dt = EXUDYN_DT if dt is None else spec.check("dt", dt)
     g = check.non_negative("g", g, "m/s^2")
     n = ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm
     n = check.positive_int("elements_per_arm", n)
     base = command_for(move, move_time, angle_deg, start_deg)
     linear = RotatingArm(manipulator, g=g)
+    if design_omega is not None:
+        spec.check_design_omega(design_omega, linear.omega1)
     w = linear.design_omega(base) if design_omega is None else design_omega
     command = shape(base, make_shaper(shaper, w, 0.0))
     if dt > linear.max_dt():

@@ -39,6 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validate as check
+from .. import spec
 from .._memory import MESH_BYTES_PER_ELEMENT, guard_memory
 from ..analysis import modal
 from ..assembly import apply_boundary_conditions
@@ -46,6 +47,7 @@ from ..mesh import element_count, mesh_model
 from ..model import Manipulator
 from ..prestress import ROUND_OFF_MU, factor_text
 from ..shapes import tip_node
+from ..spec import STANDARD_GRAVITY
 from .commands import Command, Cycloidal, ShapedCommand, command_for, shape
 from .coupled import DEFAULT_PHYSICS, PHYSICS, CoupledModel, Coupling, integrate_coupled
 from .integrators import damping_ratio, integrate_modal
@@ -103,7 +105,7 @@ class RotatingArm:
         nodes: int | None = None,
         n_modes: int | None = None,
         damping: float = 0.0,
-        g: float = 9.81,
+        g: float = STANDARD_GRAVITY,
         element: str = "euler-bernoulli",
         method: str = "eigh",
     ) -> None:
@@ -126,6 +128,7 @@ class RotatingArm:
         guard_memory("meshing", MESH_BYTES_PER_ELEMENT * n_elements, n_elements)  # as modal()
         n_free = len(mesh_model(self.body, n).free_dofs)
         k = n_free if n_modes is None else check.n_modes(n_modes, n_free)
+        spec.guard_run(SETTLE_PERIODS / MAX_DT_PERIODS + 1, k, False)  # the shortest run fits
         result = modal(self.body, elements_per_arm=n, n_modes=k, method=method, element=element)
         self.modal = result
         self.mesh = result.mesh
@@ -311,6 +314,7 @@ class RotatingArm:
         n_total = n_move + int(np.ceil(settle / dt - 1e-9))
         if n_total + 1 > MAX_SAMPLES:
             raise self._samples_error(n_total + 1, command.end_time, settle, dt)
+        spec.guard_run(n_total + 1, self.n_modes, physics == "coupled", command.end_time + settle)
         self.check_buckling(command)
         t = dt * np.arange(n_total + 1)
         final = None
@@ -377,7 +381,7 @@ def simulate(
     nodes: int | None = None,
     start_deg: float = 0.0,
     design_omega: float | None = None,
-    g: float = 9.81,
+    g: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     method: str = "eigh",
@@ -400,7 +404,7 @@ def simulate(
     """
     design_omega = check_design(shaper, design_omega)
     if dt is not None:
-        dt = check.positive("dt", dt, "s")
+        dt = spec.check("dt", dt)
     if settle is not None:
         settle = check.non_negative("settle", settle, "s")
     check.choice("method", method, EIGEN_METHODS)
@@ -408,6 +412,8 @@ def simulate(
     command = command_for(move, move_time, angle_deg, start_deg)
     arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g, method=method)
     arm.check_buckling(command)
+    if design_omega is not None:
+        spec.check_design_omega(design_omega, arm.omega1)
     w = arm.design_omega(command, physics) if design_omega is None else design_omega
     shaped = shape(command, make_shaper(shaper, w, arm.zeta))
     return arm.simulate(shaped, dt, settle, physics=physics)

@@ -22,6 +22,7 @@ import numpy as np
 
 from .. import _validate as check
 from ..model import Manipulator
+from ..spec import STANDARD_GRAVITY
 from .errors import ReferenceSolverError, one_line
 from .exudyn import ELEMENTS_PER_ARM, _settings, _solve_static, build_robot
 
@@ -83,7 +84,7 @@ def exudyn_servo_response(
     gains: ServoGains,
     t_end: float,
     dt: float,
-    gravity: float = 9.81,
+    gravity: float = STANDARD_GRAVITY,
     elements_per_arm: int = ELEMENTS_PER_ARM,
 ) -> ServoHistory:
     """The robot on the PD motor tracking ``theta_ref(t)`` (rad), from rest in its static
@@ -137,7 +138,7 @@ def exudyn_servo_static(
     robot: Manipulator,
     theta_ref: float,
     gains: ServoGains,
-    gravity: float = 9.81,
+    gravity: float = STANDARD_GRAVITY,
     elements_per_arm: int = ELEMENTS_PER_ARM,
 ) -> tuple[np.ndarray, float]:
     """The tip (x, y) and the hub angle (rad) of the robot held by the motor at ``theta_ref``

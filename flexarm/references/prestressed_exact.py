@@ -21,6 +21,7 @@ from ..diagnosis import exact_advice
 from ..mesh import Mesh
 from ..prestress import prestress_axial_profile, prestress_source
 from ..results import AccuracyCheck, RawEigen
+from ..spec import STANDARD_GRAVITY
 from .errors import ReferenceSolverError
 from .exact_modes import mode_shapes
 from .prestressed_frame import prestressed_count_check, prestressed_frequencies
@@ -34,7 +35,10 @@ BOUND_RTOL = 1e-7
 
 
 def member_tension(
-    mesh: Mesh, gravity: float = 9.81, base_rate: float = 0.0, element: str = "euler-bernoulli"
+    mesh: Mesh,
+    gravity: float = STANDARD_GRAVITY,
+    base_rate: float = 0.0,
+    element: str = "euler-bernoulli",
 ) -> np.ndarray:
     """Static axial force along each frame member (tension positive, N): ``(n_members, 3)``
     coefficients of ``N = c0 + c1 t + c2 t^2``, t = s / L from the member's first node.
