@@ -21,12 +21,9 @@ The model, stated once (notebook ``10a_end_of_arm_dynamics`` repeats it with num
   translations and rotations are exact in the element's shape functions, so each load is M times
   a rigid field (:func:`load_fields`).
 * The robot starts at rest in static equilibrium under its weight at ``theta1(0)``.
-* Modal superposition of the lowest k modes, each modal oscillator integrated *exactly* for a
-  load that is linear between samples (:func:`~flexarm.motion.integrators.integrate_modal`);
-  :func:`~flexarm.motion.integrators.newmark` integrates the full M, K system directly as an
-  independent check.
-* End of the arm (Eq. 7-8): rigid ``r(t) = R(theta1) r_tip``, flexible ``r(t) + R(theta1) u_tip``;
-  the error is their difference.
+* Modal superposition of the lowest k modes, each integrated exactly for a load linear between
+  samples (:func:`~flexarm.motion.integrators.integrate_modal`; ``newmark`` checks it).
+* End of the arm (Eq. 7-8): rigid ``R(theta1) r_tip``, flexible plus ``R(theta1) u_tip``.
 """
 
 from __future__ import annotations
@@ -420,5 +417,4 @@ def simulate(
 
 
 # fmt: off
-__all__ = ["BUCKLING_SAMPLES", "EIGEN_METHODS", "MAX_DT_PERIODS", "MAX_SAMPLES", "RotatingArm",
-    "SAMPLES_PER_PERIOD", "SETTLE_PERIODS", "simulate"]
+__all__ = ["BUCKLING_SAMPLES", "EIGEN_METHODS", "MAX_DT_PERIODS", "MAX_SAMPLES", "RotatingArm", "SAMPLES_PER_PERIOD", "SETTLE_PERIODS", "simulate"]  # noqa: E501
