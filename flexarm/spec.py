@@ -53,6 +53,8 @@ class Input:
             return f"a positive finite number{unit}{cap}"
         if self.low == 0:
             return f"a non-negative finite number{unit}{cap}"
+        if self.low == -self.high:
+            return f"a finite number{unit} within +-{self.high:g}"
         return f"in {self.allowed()}"
 
     def contains(self, value: float) -> bool:
