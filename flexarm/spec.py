@@ -54,7 +54,7 @@ class Input:
         if self.low == 0:
             return f"a non-negative finite number{unit}{cap}"
         if self.low == -self.high:
-            return f"a finite number{unit} within +-{self.high:g}"
+            return f"a finite number{unit} within +-{self.high:.0e}"
         return f"in {self.allowed()}"
 
     def contains(self, value: float) -> bool:

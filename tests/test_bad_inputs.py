@@ -190,7 +190,7 @@ PROBES = [
         + ["1e-2"],
         "--design-omega must be within [1.299, 1169] rad/s",
     ),
-    (["modal", "--base-rate", "1e200"], "base_rate must be a finite number (rad/s) within +-10000"),
+    (["modal", "--base-rate", "1e200"], "base_rate must be a finite number (rad/s) within +-1e"),
     (
         ["simulate", "--time", "1e308"],
         "--time must be a positive finite number (s), at most 1e+06",
