@@ -189,3 +189,24 @@ def budget_dt(span: float, n_modes: int, coupled: bool) -> float:
     """The least time step (s) that keeps a run of ``span`` s within :data:`MAX_RUN_SECONDS`."""
     steps = MAX_RUN_SECONDS / step_seconds(n_modes, coupled)
     return span / max(steps - 2, 1.0)
+
+
+__all__ = [
+    "DESIGN_OMEGA_SPAN",
+    "INPUTS",
+    "MAX_BASE_RATE",
+    "MAX_ELEMENTS_PER_ARM",
+    "MAX_GRAVITY",
+    "MAX_MOVE_TIME",
+    "MAX_RUN_SECONDS",
+    "STANDARD_GRAVITY",
+    "STEP_SECONDS_COUPLED",
+    "STEP_SECONDS_LINEAR",
+    "Input",
+    "budget_dt",
+    "check",
+    "check_design_omega",
+    "guard_run",
+    "run_seconds",
+    "step_seconds",
+]

@@ -2,8 +2,7 @@
 mode of the Table I robot at any joint angles, payload, base, mesh and gravity prestress, with
 its frequency table, an animation of the mode and omega_1 against theta_1 (the paper's Fig. 9).
 
-:class:`App` is the live page (ipywidgets); :func:`mode_view` and :func:`show` draw the same
-default view without widgets, for headless runs (papermill, nbval).
+:class:`App` is the live page (ipywidgets); :func:`mode_view` and :func:`show` draw it headless.
 
 >>> import matplotlib.pyplot as plt
 >>> from flexarm.study import explorer
