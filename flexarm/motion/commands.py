@@ -137,7 +137,33 @@ def command_for(
     return Cycloidal(angle, spec.check("move_time", move_time), start)
 
 
+#: Most samples (move and free vibration) one run may take: memory for its histories.
+MAX_SAMPLES = 400_000
+
+
+def run_samples(end_time: float, dt: float, settle: float) -> tuple[float, int, int]:
+    """The time grid of a run: the step that divides the move into whole steps (at most
+    ``dt``), the move's step count and the whole run's (move, then ``settle`` seconds of free
+    vibration); a run of more than :data:`MAX_SAMPLES` samples is refused in one line.
+
+    >>> run_samples(1.0, 0.3, 0.5)
+    (0.25, 4, 6)
+    """
+    n_move = max(int(np.ceil(end_time / dt - 1e-9)), 1)
+    dt = end_time / n_move
+    n_total = n_move + int(np.ceil(settle / dt - 1e-9))
+    if n_total + 1 > MAX_SAMPLES:
+        raise ValueError(
+            f"the run needs {n_total + 1} samples at dt = {dt:.3g} s (move and shaper "
+            f"{end_time:.4g} s, then {settle:.4g} s of free vibration), more than "
+            f"MAX_SAMPLES = {MAX_SAMPLES}: give a larger dt or a shorter move_time or settle"
+        )
+    return dt, n_move, n_total
+
+
 __all__ = [
+    "MAX_SAMPLES",
+    "run_samples",
     "Command",
     "Cycloidal",
     "MOVES",

@@ -54,9 +54,9 @@ from .._threads import single_blas_thread
 from ..model import Manipulator
 from ..spec import STANDARD_GRAVITY
 from .closed_loop import ClosedLoopResponse
-from .commands import Command, command_for, shape
+from .commands import Command, command_for, run_samples, shape
 from .coupled import DEFAULT_PHYSICS, PHYSICS, Coupling
-from .rotating import MAX_SAMPLES, RotatingArm
+from .rotating import RotatingArm
 from .shapers import check_design, make_shaper
 
 #: Default observation time after the move, in periods of the clamped robot's first mode.
@@ -369,14 +369,7 @@ def simulate_pd(
         if settle is None
         else check.non_negative("settle", settle, "s")
     )
-    n_move = max(int(np.ceil(command.end_time / dt - 1e-9)), 1)
-    dt = command.end_time / n_move
-    n_total = n_move + int(np.ceil(settle / dt - 1e-9))
-    if n_total + 1 > MAX_SAMPLES:
-        raise ValueError(
-            f"the run needs {n_total + 1} samples, more than MAX_SAMPLES = {MAX_SAMPLES}: give "
-            "a larger dt or a shorter settle"
-        )
+    dt, n_move, n_total = run_samples(command.end_time, dt, settle)
     servo = ServoArm(arm, motor, physics, Coupling())
     t = dt * np.arange(n_total + 1)
     y, torque = integrate_servo(servo, command, t)

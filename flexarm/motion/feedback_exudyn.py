@@ -22,10 +22,10 @@ from ..references.exudyn_servo import (
 )
 from ..spec import STANDARD_GRAVITY
 from .closed_loop import ServoMetrics
-from .commands import Command, command_for, shape
+from .commands import Command, command_for, run_samples, shape
 from .feedback import FEEDBACK_SETTLE_PERIODS, Motor, check_hub_inertia
 from .multibody import EXUDYN_DT
-from .rotating import MAX_SAMPLES, RotatingArm
+from .rotating import RotatingArm
 from .shapers import check_design, make_shaper
 
 
@@ -94,14 +94,7 @@ def simulate_pd_exudyn(
         if settle is None
         else check.non_negative("settle", settle, "s")
     )
-    n_move = max(int(np.ceil(command.end_time / dt - 1e-9)), 1)
-    dt = command.end_time / n_move
-    n_total = n_move + int(np.ceil(settle / dt - 1e-9))
-    if n_total + 1 > MAX_SAMPLES:
-        raise ValueError(
-            f"the run needs {n_total + 1} samples, more than MAX_SAMPLES = {MAX_SAMPLES}: give "
-            "a larger dt or a shorter settle"
-        )
+    dt, n_move, n_total = run_samples(command.end_time, dt, settle)
     gains = ServoGains(motor.kp, motor.kd, j, motor.torque_limit)
     n = ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm
     # the robot without its hub inertia: Exudyn's hub body carries it (build_robot)

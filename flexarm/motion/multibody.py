@@ -25,8 +25,8 @@ from ..references.exudyn import (
     exudyn_response,
 )
 from ..spec import STANDARD_GRAVITY
-from .commands import Command, command_for, shape
-from .rotating import MAX_SAMPLES, SETTLE_PERIODS, RotatingArm
+from .commands import Command, command_for, run_samples, shape
+from .rotating import SETTLE_PERIODS, RotatingArm
 from .shapers import check_design, make_shaper
 
 #: Default time step of the Exudyn integration (s), ~T1/160 for the paper's robot. Measured (90 deg
@@ -180,15 +180,7 @@ def simulate_exudyn(
         if settle is None
         else check.non_negative("settle", settle, "s")
     )
-    n_move = max(int(np.ceil(command.end_time / dt - 1e-9)), 1)
-    dt = command.end_time / n_move
-    n_total = n_move + int(np.ceil(settle / dt - 1e-9))
-    if n_total + 1 > MAX_SAMPLES:
-        raise ValueError(
-            f"the run needs {n_total + 1} samples at dt = {dt:.3g} s (move and shaper "
-            f"{command.end_time:.4g} s, then {settle:.4g} s of free vibration), more than "
-            f"MAX_SAMPLES = {MAX_SAMPLES}: give a larger dt or a shorter move_time"
-        )
+    dt, n_move, n_total = run_samples(command.end_time, dt, settle)
     history = exudyn_response(
         manipulator, lambda t: float(command.theta(t)), n_total * dt, dt, g, n
     )

@@ -45,7 +45,7 @@ from ..model import Manipulator
 from ..prestress import ROUND_OFF_MU, factor_text
 from ..shapes import tip_node
 from ..spec import STANDARD_GRAVITY
-from .commands import Command, Cycloidal, ShapedCommand, command_for, shape
+from .commands import MAX_SAMPLES, Command, Cycloidal, ShapedCommand, command_for, shape
 from .coupled import DEFAULT_PHYSICS, PHYSICS, CoupledModel, Coupling, integrate_coupled
 from .integrators import damping_ratio, integrate_modal
 from .loads import load_coefficients, load_fields
@@ -56,8 +56,6 @@ from .shapers import check_design, cycloidal_residual, make_shaper
 SAMPLES_PER_PERIOD = 64
 #: Default observation time after the move, in periods of the first mode.
 SETTLE_PERIODS = 4.0
-#: Largest number of time samples of one simulation (memory: 16 bytes per sample and mode).
-MAX_SAMPLES = 400_000
 #: Largest time step, as a fraction of the first period T1 = 2 pi / omega1. The integration is
 #: exact for a load linear between samples, but the load is sampled (a 1 s cycloidal move at
 #: dt = 0.5 s has zero acceleration at every sample) and so is the output whose peak is read
