@@ -328,6 +328,23 @@ def exudyn_response(
             outputVariableType=exu.OutputVariableType.Position,
         )
     )
+    wall = integrate(exu, mbs, model, steps, dt, rho, gravity)
+    data = np.asarray(mbs.GetSensorStoredData(sensor), dtype=float)
+    t, tip = data[:, 0], data[:, 1:3]
+    theta = np.array([float(theta1_of_t(s)) for s in t])
+    return ExudynResponse(t, theta, tip, _rigid_tip(robot, theta), wall)
+
+
+def _rigid_tip(robot: Manipulator, theta: np.ndarray) -> np.ndarray:
+    """The rigid robot's tip (n_t, 2) for hub angles ``theta`` (rad)."""
+    body = robot.with_angles((0.0, *robot.joint_angles_deg[1:])).joints[-1]
+    return rotate(theta, np.broadcast_to(body, (len(theta), 2)))
+
+
+def integrate(exu, mbs, model, steps: int, dt: float, rho: float, gravity: float) -> float:
+    """Assemble ``mbs`` and integrate ``steps`` steps of ``dt`` (generalized-alpha with
+    spectral radius ``rho``), from the static equilibrium under the weight if ``gravity``;
+    returns the wall time (s). A failed integration is a one-line ReferenceSolverError."""
     mbs.Assemble()
     settings = _settings(exu)
     settings.timeIntegration.numberOfSteps = steps
@@ -344,20 +361,11 @@ def exudyn_response(
         raise ReferenceSolverError(
             f"Exudyn's time integration failed: {one_line(str(exc), 100)}; use a smaller dt"
         ) from exc
-    wall = time.perf_counter() - start
-    data = np.asarray(mbs.GetSensorStoredData(sensor), dtype=float)
-    t, tip = data[:, 0], data[:, 1:3]
-    theta = np.array([float(theta1_of_t(s)) for s in t])
-    return ExudynResponse(t, theta, tip, _rigid_tip(robot, theta), wall)
-
-
-def _rigid_tip(robot: Manipulator, theta: np.ndarray) -> np.ndarray:
-    """The rigid robot's tip (n_t, 2) for hub angles ``theta`` (rad)."""
-    body = robot.with_angles((0.0, *robot.joint_angles_deg[1:])).joints[-1]
-    return rotate(theta, np.broadcast_to(body, (len(theta), 2)))
+    return time.perf_counter() - start
 
 
 __all__ = [
+    "integrate",
     "ELEMENTS_PER_ARM",
     "EXUDYN_VERSION",
     "ExudynResponse",

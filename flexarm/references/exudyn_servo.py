@@ -14,7 +14,6 @@ follow the installed ``exudyn`` 1.13.6 (``itemInterface.py``: the user function'
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -23,8 +22,7 @@ import numpy as np
 from .. import _validate as check
 from ..model import Manipulator
 from ..spec import STANDARD_GRAVITY
-from .errors import ReferenceSolverError, one_line
-from .exudyn import ELEMENTS_PER_ARM, _settings, _solve_static, build_robot
+from .exudyn import ELEMENTS_PER_ARM, _settings, _solve_static, build_robot, integrate
 
 
 @dataclass(frozen=True)
@@ -109,23 +107,7 @@ def exudyn_servo_response(
             (model.hub_node, exu.OutputVariableType.Coordinates_t),
         )
     ]
-    mbs.Assemble()
-    settings = _settings(exu)
-    settings.timeIntegration.numberOfSteps = steps
-    settings.timeIntegration.endTime = steps * dt
-    settings.timeIntegration.generalizedAlpha.spectralRadius = 1.0
-    settings.solution.sensors.writePeriod = dt
-    start = time.perf_counter()
-    if gravity:
-        _solve_static(model, settings)
-    model.static = False
-    try:
-        mbs.SolveDynamic(settings)
-    except Exception as exc:  # exudyn.SolverError
-        raise ReferenceSolverError(
-            f"Exudyn's time integration failed: {one_line(str(exc), 100)}; use a smaller dt"
-        ) from exc
-    wall = time.perf_counter() - start
+    wall = integrate(exu, mbs, model, steps, dt, 1.0, gravity)
     tip, hub, hub_t = (np.asarray(mbs.GetSensorStoredData(s), dtype=float) for s in sensors)
     t = tip[:, 0]
     theta, rate = model.theta0 + hub[:, 3], hub_t[:, 3]
