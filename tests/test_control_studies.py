@@ -27,3 +27,13 @@ def test_root_locus_soft_servo_is_the_rigid_oscillator():
 def test_rises_within_estimates():
     assert cs.rises_within_estimates([1.0, 2.0, 2.0 - 1e-13], [1e-13, 1e-13, 1e-13])
     assert not cs.rises_within_estimates([1.0, 2.0, 1.9], [1e-13, 1e-13, 1e-13])
+
+
+def test_prestressed_order_is_four_on_the_standing_column():
+    """Issue 20: with the axial force varying along each element the standing column's
+    prestressed omega1 converges at h^4 against the exact prestressed solution."""
+    from flexarm.study.verification import prestress_orders as po
+
+    cases = {"column": po.prestress_cases()["standing column"]}
+    order = po.observed_orders(po.prestressed_convergence(cases, meshes=(10, 20))).iloc[0]
+    assert abs(order.order - 4) <= 0.05 + order.spread
