@@ -70,7 +70,7 @@ def omega1_with_motor(robot, theta1, joint_mass: tuple[float, float], nodes: int
     import dataclasses
 
     motor = dataclasses.replace(robot, joint_masses=(tuple(joint_mass),))
-    out = {}
+    out: dict[str, object] = {}
     for label, model in (("paper", robot), ("motor", motor)):
         out[label] = np.array(
             [
