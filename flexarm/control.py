@@ -34,6 +34,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from . import _validate as check
+from ._threads import SINGLE_THREAD_DOF, single_blas_thread
 from .analysis import modal
 from .assembly import apply_boundary_conditions
 from .mesh import Mesh, mesh_model
@@ -175,34 +176,36 @@ def closed_loop_modes(
     mesh = mesh_model(robot, elements_per_arm, nodes)
     free = mesh.free_dofs
     n_modes = check.n_modes(n_modes, len(free))
-    pinned = modal(mesh, n_modes=len(free))
-    assert pinned.modes is not None  # the default solver returns the vectors
-    Phi = pinned.modes[free]
-    hub = int(np.flatnonzero(free == 2)[0])  # the base node's rotation among the free DOF
-    kappa = root_curvature(mesh)[free]
-    poles, eta, estimate = _solve(Phi, pinned.omega, Phi[hub], kappa @ Phi, kp, kd, ks)
-    if pinned.error_estimate is not None:  # the modal basis's own error, at its largest
-        estimate = estimate + float(np.max(pinned.error_estimate))
-    n_rigid = 0 if kp > 0 else (2 if kd == 0 else 1)
-    _check_rigid(poles, n_rigid, kp, kd)
-    keep = _modes(poles, n_rigid)[:n_modes]
-    poles, vectors, estimate = poles[keep].copy(), Phi @ eta[:, keep], estimate[keep]
-    vectors = vectors / np.linalg.norm(vectors, axis=0)
-    n_rigid_modes = min(1 if n_rigid else 0, n_modes)  # a double pole at 0 is one mode
-    poles[:n_rigid_modes] = 0.0
-    estimate[:n_rigid_modes] = 0.0
-    K, M = (np.asarray(a.toarray()) for a in apply_boundary_conditions(pinned.K, pinned.M, mesh))
-    e = np.zeros(len(free))
-    e[hub] = 1.0
-    C = kd * np.outer(e, e) + ks * np.outer(e, kappa)
-    backward = _fe_backward_error(K + kp * np.outer(e, e), C, M, poles, vectors)
-    _check_accuracy(poles, estimate, backward, n_rigid_modes)
-    spin = rigid_rotation(mesh)
-    total_inertia = float(spin @ (pinned.M @ spin))
-    return ClosedLoopModes(
-        poles, vectors, n_rigid_modes, backward, estimate, kp, kd, ks,
-        robot.hub_inertia, total_inertia, mesh,
-    )  # fmt: skip
+    with single_blas_thread(len(free) <= SINGLE_THREAD_DOF):  # 2n x 2n eig: 1 thread wins
+        pinned = modal(mesh, n_modes=len(free))
+        assert pinned.modes is not None  # the default solver returns the vectors
+        Phi = pinned.modes[free]
+        hub = int(np.flatnonzero(free == 2)[0])  # the base node's rotation among the free DOF
+        kappa = root_curvature(mesh)[free]
+        poles, eta, estimate = _solve(Phi, pinned.omega, Phi[hub], kappa @ Phi, kp, kd, ks)
+        if pinned.error_estimate is not None:  # the modal basis's own error, at its largest
+            estimate = estimate + float(np.max(pinned.error_estimate))
+        n_rigid = 0 if kp > 0 else (2 if kd == 0 else 1)
+        _check_rigid(poles, n_rigid, kp, kd)
+        keep = _modes(poles, n_rigid)[:n_modes]
+        poles, vectors, estimate = poles[keep].copy(), Phi @ eta[:, keep], estimate[keep]
+        vectors = vectors / np.linalg.norm(vectors, axis=0)
+        n_rigid_modes = min(1 if n_rigid else 0, n_modes)  # a double pole at 0 is one mode
+        poles[:n_rigid_modes] = 0.0
+        estimate[:n_rigid_modes] = 0.0
+        reduced = apply_boundary_conditions(pinned.K, pinned.M, mesh)
+        K, M = (np.asarray(a.toarray()) for a in reduced)
+        e = np.zeros(len(free))
+        e[hub] = 1.0
+        C = kd * np.outer(e, e) + ks * np.outer(e, kappa)
+        backward = _fe_backward_error(K + kp * np.outer(e, e), C, M, poles, vectors)
+        _check_accuracy(poles, estimate, backward, n_rigid_modes)
+        spin = rigid_rotation(mesh)
+        total_inertia = float(spin @ (pinned.M @ spin))
+        return ClosedLoopModes(
+            poles, vectors, n_rigid_modes, backward, estimate, kp, kd, ks,
+            robot.hub_inertia, total_inertia, mesh,
+        )  # fmt: skip
 
 
 def _solve(modes, w, h, kappa, kp, kd, ks):
