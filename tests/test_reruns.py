@@ -36,6 +36,7 @@ RERUNS = {
     "10b_input_shaping.ipynb": [("move_time", "0.8")],
     "11_performance.ipynb": [("saved_run", "'bench_quick.json'")],
     "12_payload_and_hub.ipynb": [("theta2", "0.0")],
+    "13_closing_the_loop.ipynb": [("hub_inertia", "0.2")],
 }
 
 
