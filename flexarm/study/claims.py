@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import json
 import os
+import re
 
 from flexarm import _validate as check
+from flexarm.study.outputs import stable_number
 
 
 class ClaimError(AssertionError):
@@ -18,19 +20,71 @@ def changed_parameters() -> dict[str, str]:
     return dict(json.loads(os.environ.get("FLEXARM_CHANGED") or "{}"))
 
 
-def claim(condition, statement: str, about: str | None = None) -> None:
-    """Assert a notebook's prose: raise :class:`ClaimError` quoting ``statement`` when false.
+#: A measured value below this magnitude is a difference of nearly equal floats (round-off,
+#: which differs between BLAS kernels): its line shows the bound it was held to, not the value.
+ROUND_OFF = 1e-11
+#: Significant digits of the measured value and the bound on a claim's line: the digits every
+#: machine prints alike.
+SHOWN_DIGITS = 2
 
-    ``statement`` is the sentence as the reader sees it (with the numbers that decide it), so a
-    failed ``make reproduce`` says which claim broke. ``about="paper"`` marks a sentence about
-    the paper's configuration (Table I, Table II): a run with other parameters prints that it
-    skipped it instead of checking it.
+
+def _shown(number: float, digits: int = SHOWN_DIGITS) -> str:
+    """``number`` at ``digits`` significant digits, its exponent without padding (1e-6)."""
+    return re.sub(
+        r"e([+-])0*(\d)",
+        lambda m: "e" + m[1].replace("+", "") + m[2],
+        stable_number(number, digits=digits),
+    )
+
+
+def measured(value: float | None, bound: float | tuple[float, float] | None) -> str:
+    """The ``(value < bound)`` part of a claim's line: ``value`` and ``bound`` (a number or a
+    ``(low, high)`` interval) at :data:`SHOWN_DIGITS` digits; only ``< bound`` when ``value``
+    is round-off (below :data:`ROUND_OFF`); empty without a bound.
+
+    >>> measured(1.23e-9, 1e-6), measured(3e-16, 1e-14), measured(88.3, (87.5, 88.5))
+    (' (1.2e-9 < 1e-6)', ' (< 1e-14)', ' (88 in [87.5, 88.5])')
+    >>> measured(4.2, 2.5), measured(None, 0.01)
+    (' (4.2 > 2.5)', ' (< 0.01)')
+    """
+    if bound is None:
+        return ""
+    if isinstance(bound, tuple):
+        low, high = (_shown(b, 3) for b in bound)
+        shown = "" if value is None else f"{_shown(value)} "
+        return f" ({shown}in [{low}, {high}])"
+    limit = _shown(bound)
+    if value is None or abs(value) < ROUND_OFF:
+        return f" (< {limit})"
+    relation = "<" if value < bound else ">" if value > bound else "="
+    return f" ({_shown(value)} {relation} {limit})"
+
+
+def claim(
+    condition,
+    statement: str,
+    about: str | None = None,
+    value: float | None = None,
+    bound: float | tuple[float, float] | None = None,
+) -> None:
+    """Assert a notebook's prose: print ``✓ statement`` when it holds, raise
+    :class:`ClaimError` quoting ``statement`` when it does not.
+
+    ``statement`` is the sentence as the reader sees it, so a failed ``make reproduce`` says
+    which claim broke. ``value`` and ``bound``: the key number as measured and the bound (or
+    ``(low, high)`` interval) it was held to, shown on the line at stable digits
+    (:func:`measured`). ``about="paper"`` marks a sentence about the paper's configuration
+    (Table I, Table II): a run with other parameters prints that it skipped it instead.
 
     >>> claim(1 < 2, "one is below two")
-    >>> claim(2 < 1, "two is below one (2 vs 1)")
+    ✓ one is below two
+    >>> err = 1.2e-9
+    >>> claim(err < 1e-6, "omega1 agrees with the exact value", value=err, bound=1e-6)
+    ✓ omega1 agrees with the exact value (1.2e-9 < 1e-6)
+    >>> claim(2 < 1, "two is below one", value=2, bound=1)
     Traceback (most recent call last):
     ...
-    flexarm.study.claims.ClaimError: claim does not hold: two is below one (2 vs 1)
+    flexarm.study.claims.ClaimError: claim does not hold: two is below one (2 > 1)
     """
     check.choice("about", about, (None, "paper"))
     changed = changed_parameters()
@@ -38,12 +92,17 @@ def claim(condition, statement: str, about: str | None = None) -> None:
         shown = ", ".join(f"{k}={v}" for k, v in changed.items())
         print(f"skipped, a claim about the paper's configuration (this run: {shown}): {statement}")
         return
+    line = statement + measured(value, bound)
     if not bool(condition):
-        raise ClaimError(f"claim does not hold: {statement}")
+        raise ClaimError(f"claim does not hold: {line}")
+    print(f"\u2713 {line}")
 
 
 __all__ = [
+    "ROUND_OFF",
+    "SHOWN_DIGITS",
     "ClaimError",
     "changed_parameters",
     "claim",
+    "measured",
 ]
