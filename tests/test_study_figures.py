@@ -111,8 +111,8 @@ def test_table2_errors_are_the_relative_errors_to_the_exact_column():
     assert err["opensees"] == 0.0
     assert err["printed"] == pytest.approx(2 / 3)
     assert "calculix" not in err
-    text = table2.table2_findings(0.0012, 5.3e-8, 2.5, 39.0)
-    assert "0.12%" in text and "5e-8" in text and "2.5 times" in text
+    text = table2.table2_findings(0.0012, 5.3e-8, 2.5, 39.0, (2.53, 96.7))
+    assert "0.12%" in text and "5e-8" in text and "2.5 times" in text and "2.5 to 97 times" in text
 
 
 def test_table2_errors_leave_a_rigid_mode_out_and_report_it():

@@ -100,25 +100,24 @@ def table2_errors(table2: pd.DataFrame, printed_columns) -> dict[str, float]:
     return errors
 
 
-def table2_findings(spread9: float, drop9to21: float, factor: float, straight: float) -> str:
+def table2_findings(
+    spread9: float, drop9to21: float, factor: float, straight: float, below: tuple[float, float]
+) -> str:
     """The README's summary of notebook 04: the computed columns agree; the printed ones do not
-    follow from the model (9-node ``spread9``, consistent-mass drop ``drop9to21`` from 9 to 21
-    nodes, ``factor`` below the straight 2 m cantilever's ``straight`` rad/s)."""
+    follow from the model (they lie ``below`` = (least, most) times below the exact frequencies;
+    9-node ``spread9``; our omega2 changes by ``drop9to21`` from 9 to 21 nodes; ``factor``
+    below the straight 2 m cantilever's ``straight`` rad/s)."""
     return paragraph(
         "Every column computed from the stated model — both meshes, a converged mesh, the exact "
-        "solution, "
-        "OpenSeesPy on the same mesh and CalculiX's 3-D model — agrees with the others to the "
-        "accuracy of its "
-        "discretization. **The paper's printed values do not follow from its model**: its modes "
-        "are not in "
-        f"ascending order, its 9-node column has three values within {spread9:.2%} of each other, "
-        "refinement "
-        "from 9 to 21 nodes halves its second frequency (consistent-mass frequencies decrease "
-        "monotonically, by "
-        f"{sci(drop9to21)} here), and its magnitude is {factor:.1f} times below a "
-        "closed-form bound "
-        f"(a straight 2 m cantilever: {straight:.2f} rad/s). Notebook 04 shows the evidence; "
-        "notebook 09 tests "
+        "solution, OpenSeesPy on the same mesh and CalculiX's 3-D model — agrees with the others "
+        "to the accuracy of its discretization. **The paper's printed values do not follow from "
+        f"its model**: every one lies {below[0]:.1f} to {below[1]:.0f} times *below* the exact "
+        "frequency, where a consistent-mass finite-element frequency is an upper bound of it (a "
+        "Rayleigh–Ritz bound, on any mesh). Its modes are not in ascending order either, its "
+        f"9-node column has three values within {spread9:.2%} of each other, refinement from 9 "
+        f"to 21 nodes halves its second frequency (ours changes by {sci(drop9to21)}), and its "
+        f"magnitude is {factor:.1f} times below a closed-form lower bound (a straight 2 m "
+        f"cantilever: {straight:.2f} rad/s). Notebook 04 shows the evidence; notebook 09 tests "
         "every plausible reading of the printed numbers. Nothing in flexarm is tuned toward them."
     )
 
