@@ -157,7 +157,9 @@ def readme_block(
 ) -> str:
     """The README's ``payload`` block (a Markdown table) from the notebook's tables: payload
     frequencies, spring-base sweep (J = 0), servo stiffness for 95 %, tolerated payloads and
-    the worst residuals of ZV at 0 kg and ZVD at ``m_mid`` (first and last of ``worst``)."""
+    the worst residuals of ZV at 0 kg and ZVD at ``m_mid`` (first and last of ``worst``).
+    Each row names its robot: the frequencies are the Table I robot's (theta2 = -15 deg), the
+    shaper rows the straight robot's of Section VI (theta2 = 0)."""
     w = by_mass.omega1_rad_s
     half = by_mass.set_index("tip_mass_kg").loc[0.5]
     soft, stiff = sweep.iloc[0], sweep.iloc[-1]
@@ -166,21 +168,24 @@ def readme_block(
     ks = (soft.base_stiffness_Nm_rad, stiff.base_stiffness_Nm_rad)
     rows = [
         (
-            f"omega1 with 0 / 0.5 / {max_payload:g} kg at the tip (rad/s)",
+            f"Table I robot: omega1 with 0 / 0.5 / {max_payload:g} kg at the tip (rad/s)",
             f"{w.iloc[0]:.2f} / {half.omega1_rad_s:.2f} / {w.iloc[-1]:.2f}",
         ),
-        ("omega1 change with 0.5 kg", f"{100 * half.omega1_change:.1f} %"),
+        ("Table I robot: omega1 change with 0.5 kg", f"{100 * half.omega1_change:.1f} %"),
         (
-            f"spring base, omega1 at k = {ks[0]:g} / {ks[1]:.0e} N m/rad (rad/s)",
+            f"Table I robot, spring base: omega1 at k = {ks[0]:g} / {ks[1]:.0e} N m/rad (rad/s)",
             f"{soft.omega1_rad_s:.3f} / {stiff.omega1_rad_s:.2f}",
         ),
-        ("servo stiffness for 95 % of the clamped omega1", f"{k95:.3g} N m/rad ({ei95:.0f} EI/L)"),
         (
-            "payload tolerated at V <= 5 %, ZV / ZVD designed at 0 kg",
+            "Table I robot: servo stiffness for 95 % of the clamped omega1",
+            f"{k95:.3g} N m/rad ({ei95:.0f} EI/L)",
+        ),
+        (
+            "straight robot (theta2 = 0): payload tolerated at V <= 5 %, ZV / ZVD designed at 0 kg",
             f"{tol['zv']:.2f} / {tol['zvd']:.2f} kg",
         ),
         (
-            f"worst V over 0-{max_payload:g} kg, ZV at 0 kg / ZVD at {m_mid:.2f} kg",
+            f"straight robot: worst V over 0-{max_payload:g} kg, ZV at 0 kg / ZVD at {m_mid:.2f} kg",
             f"{100 * worst.iloc[0]:.0f} % / {100 * worst.iloc[-1]:.1f} %",
         ),
     ]
