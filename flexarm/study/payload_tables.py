@@ -181,11 +181,13 @@ def readme_block(
             f"{k95:.3g} N m/rad ({ei95:.0f} EI/L)",
         ),
         (
-            "straight robot (theta2 = 0): payload tolerated at V <= 5 %, ZV / ZVD designed at 0 kg",
+            "straight robot (theta2 = 0): payload tolerated at V <= 5 %, ZV / ZVD designed at "
+            "0 kg",
             f"{tol['zv']:.2f} / {tol['zvd']:.2f} kg",
         ),
         (
-            f"straight robot: worst V over 0-{max_payload:g} kg, ZV at 0 kg / ZVD at {m_mid:.2f} kg",
+            f"straight robot: worst V over 0-{max_payload:g} kg, ZV at 0 kg / ZVD at "
+            f"{m_mid:.2f} kg",
             f"{100 * worst.iloc[0]:.0f} % / {100 * worst.iloc[-1]:.1f} %",
         ),
     ]
