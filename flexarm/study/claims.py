@@ -37,27 +37,43 @@ def _shown(number: float, digits: int = SHOWN_DIGITS) -> str:
     )
 
 
-def measured(value: float | None, bound: float | tuple[float, float] | None) -> str:
-    """The ``(value < bound)`` part of a claim's line: ``value`` and ``bound`` (a number or a
-    ``(low, high)`` interval) at :data:`SHOWN_DIGITS` digits; only ``< bound`` when ``value``
-    is round-off (below :data:`ROUND_OFF`); empty without a bound.
+def _distinct(value, shown: str, written: list[str]) -> str:
+    """``shown`` with more digits (at most four) while it reads as one of the bounds."""
+    digits = len(re.sub(r"e.*|[-.]|^0+\.?0*", "", shown)) if shown else 0
+    while shown and digits < 4 and any(float(shown) == float(w) for w in written):
+        digits += 1
+        shown = _shown(value, digits)
+    return shown
 
-    >>> measured(1.23e-9, 1e-6), measured(3e-16, 1e-14), measured(88.3, (87.5, 88.5))
-    (' (1.2e-9 < 1e-6)', ' (< 1e-14)', ' (88 in [87.5, 88.5])')
-    >>> measured(4.2, 2.5), measured(None, 0.01)
-    (' (4.2 > 2.5)', ' (< 0.01)')
+
+def measured(value: float | None, bound: float | tuple[float, float] | None) -> str:
+    """The ``(value < bound)`` part of a claim's line: ``bound`` (a number or a ``(low, high)``
+    interval, an input: shown as written) and ``value`` at :data:`SHOWN_DIGITS` digits, or
+    more (at most four) where fewer would not tell it from the bound (or, in an interval,
+    at the digits of its ends); only ``< bound`` when
+    ``value`` is round-off (below :data:`ROUND_OFF`); empty without a bound.
+
+    >>> measured(1.23e-9, 1e-6), measured(3e-16, 1e-14), measured(1.553, (1.545, 1.555))
+    (' (1.2e-9 < 1e-6)', ' (< 1e-14)', ' (1.553 in [1.545, 1.555])')
+    >>> measured(4.2, 2.5), measured(None, 0.01), measured(12.54, 13)
+    (' (4.2 > 2.5)', ' (< 0.01)', ' (12.5 < 13)')
     """
     if bound is None:
         return ""
+    limits = bound if isinstance(bound, tuple) else (bound,)
+    written = [_shown(b, 6) for b in limits]
+    shown = "" if value is None or abs(value) < ROUND_OFF else _shown(value)
+    shown = _distinct(value, shown, written)
     if isinstance(bound, tuple):
-        low, high = (_shown(b, 3) for b in bound)
-        shown = "" if value is None else f"{_shown(value)} "
-        return f" ({shown}in [{low}, {high}])"
-    limit = _shown(bound)
-    if value is None or abs(value) < ROUND_OFF:
-        return f" (< {limit})"
+        # an interval: the value at the digits of its most precise end (2 to 4)
+        ends = max(len(re.sub(r"e.*|[-.]|^0+\.?0*", "", w)) for w in written)
+        shown = _shown(value, min(4, max(SHOWN_DIGITS, ends))) if shown else ""
+        shown = _distinct(value, shown, written)
+        return f" ({shown + ' ' if shown else ''}in [{written[0]}, {written[1]}])"
+    if not shown:
+        return f" (< {written[0]})"
     relation = "<" if value < bound else ">" if value > bound else "="
-    return f" ({_shown(value)} {relation} {limit})"
+    return f" ({shown} {relation} {written[0]})"
 
 
 def claim(
