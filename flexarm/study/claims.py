@@ -37,7 +37,7 @@ def _shown(number: float, digits: int = SHOWN_DIGITS) -> str:
     )
 
 
-def _distinct(value, shown: str, written: list[str]) -> str:
+def _distinct(value: float, shown: str, written: list[str]) -> str:
     """``shown`` with more digits (at most four) while it reads as one of the bounds."""
     digits = len(re.sub(r"e.*|[-.]|^0+\.?0*", "", shown)) if shown else 0
     while shown and digits < 4 and any(float(shown) == float(w) for w in written):
@@ -62,17 +62,18 @@ def measured(value: float | None, bound: float | tuple[float, float] | None) -> 
         return ""
     limits = bound if isinstance(bound, tuple) else (bound,)
     written = [_shown(b, 6) for b in limits]
-    shown = "" if value is None or abs(value) < ROUND_OFF else _shown(value)
-    shown = _distinct(value, shown, written)
+    number = 0.0 if value is None else float(value)
+    shown = "" if value is None or abs(number) < ROUND_OFF else _shown(number)
+    shown = _distinct(number, shown, written)
     if isinstance(bound, tuple):
         # an interval: the value at the digits of its most precise end (2 to 4)
         ends = max(len(re.sub(r"e.*|[-.]|^0+\.?0*", "", w)) for w in written)
-        shown = _shown(value, min(4, max(SHOWN_DIGITS, ends))) if shown else ""
-        shown = _distinct(value, shown, written)
+        shown = _shown(number, min(4, max(SHOWN_DIGITS, ends))) if shown else ""
+        shown = _distinct(number, shown, written)
         return f" ({shown + ' ' if shown else ''}in [{written[0]}, {written[1]}])"
     if not shown:
         return f" (< {written[0]})"
-    relation = "<" if value < bound else ">" if value > bound else "="
+    relation = "<" if number < bound else ">" if number > bound else "="
     return f" ({shown} {relation} {written[0]})"
 
 
