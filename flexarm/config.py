@@ -22,6 +22,7 @@ and bools are not numbers).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import stat
@@ -30,15 +31,20 @@ from typing import Any
 from . import _validate as check
 from .model import Arm, Manipulator
 
-ARM_FIELDS = ("length", "E", "rho", "area", "inertia")
-ARM_OPTIONAL = ("poisson", "shear_coefficient")
+
+def _required(field: dataclasses.Field) -> bool:
+    return field.default is dataclasses.MISSING and field.default_factory is dataclasses.MISSING
+
+
+#: The fields of an arm object: :class:`~flexarm.structure.Arm`'s, required (no default) or
+#: optional; the fields of the top level after ``arms`` and ``joint_angles_deg``: the optional
+#: ones of :class:`~flexarm.model.Manipulator`, and the mesh. Every number among them is an
+#: input of :data:`flexarm.spec.INPUTS` (tests/test_spec.py checks it).
+ARM_FIELDS = tuple(f.name for f in dataclasses.fields(Arm) if _required(f))
+ARM_OPTIONAL = tuple(f.name for f in dataclasses.fields(Arm) if not _required(f))
+ROBOT_REQUIRED = tuple(f.name for f in dataclasses.fields(Manipulator) if _required(f))
 ROBOT_OPTIONAL = (
-    "base",
-    "base_stiffness",
-    "tip_mass",
-    "tip_inertia",
-    "hub_inertia",
-    "joint_masses",
+    *(f.name for f in dataclasses.fields(Manipulator) if not _required(f)),
     "elements_per_arm",
 )
 #: Largest robot file read (bytes): a robot description is a few hundred bytes.
@@ -155,8 +161,8 @@ def manipulator_from_dict(data: Any) -> tuple[Manipulator, int | None]:
     """Build a Manipulator from a parsed robot description (see the module docstring)."""
     if not isinstance(data, dict):
         raise ValueError("the top level must be a JSON object with 'arms' and 'joint_angles_deg'")
-    _no_unknown(data, ("arms", "joint_angles_deg", *ROBOT_OPTIONAL), "top level")
-    for key in ("arms", "joint_angles_deg"):
+    _no_unknown(data, (*ROBOT_REQUIRED, *ROBOT_OPTIONAL), "top level")
+    for key in ROBOT_REQUIRED:
         if key not in data:
             raise ValueError(f"missing field '{key}'")
     if not isinstance(data["arms"], list) or not data["arms"]:
@@ -257,6 +263,7 @@ __all__ = [
     "MAX_CONFIG_BYTES",
     "MAX_DEPTH",
     "ROBOT_OPTIONAL",
+    "ROBOT_REQUIRED",
     "SHOWN_FIELDS",
     "SHOWN_PATH_CHARS",
     "load_config",

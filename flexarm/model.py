@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as check
+from . import spec
 from .structure import NODE_DOFS, Arm, Frame, Member  # noqa: F401  (re-exported)
 
 BASES = ("clamped", "pinned", "free", "spring")
@@ -89,12 +90,8 @@ class Manipulator:
         object.__setattr__(self, "joint_angles_deg", angles)
         check.choice("Manipulator.base", self.base, BASES)
         object.__setattr__(self, "joint_masses", _joint_masses(self.joint_masses, len(arms)))
-        for name, unit in (
-            ("tip_mass", "kg"),
-            ("tip_inertia", "kg m^2"),
-            ("hub_inertia", "kg m^2"),
-        ):
-            value = check.non_negative(f"Manipulator.{name}", getattr(self, name), unit)
+        for name in ("tip_mass", "tip_inertia", "hub_inertia"):  # declared in flexarm.spec
+            value = spec.check(name, getattr(self, name), f"Manipulator.{name}")
             object.__setattr__(self, name, value)
         if self.base == "spring":
             if self.base_stiffness is None:
@@ -102,7 +99,7 @@ class Manipulator:
                     "Manipulator.base_stiffness is required with base='spring': give the "
                     "rotational stiffness of the base in N m/rad (a positive finite number)"
                 )
-            k = check.positive("Manipulator.base_stiffness", self.base_stiffness, "N m/rad")
+            k = spec.check("base_stiffness", self.base_stiffness, "Manipulator.base_stiffness")
             object.__setattr__(self, "base_stiffness", k)
         elif self.base_stiffness is not None:
             raise ValueError(
@@ -161,14 +158,20 @@ class Manipulator:
                     f"(e.g. {self.n_arms * 4 + 1} or {self.n_arms * 10 + 1}) for "
                     f"{self.n_arms} arm(s), got {check.shown(nodes)}"
                 )
+            most = self.n_arms * spec.MAX_ELEMENTS_PER_ARM + 1
+            if n > most:
+                raise ValueError(
+                    f"nodes must be an integer in [{self.n_arms + 1}, {most}] "
+                    f"({spec.MAX_ELEMENTS_PER_ARM} elements per arm at most), got {check.shown(n)}"
+                )
             return (n - 1) // self.n_arms
         if elements_per_arm is None:
             return 10
-        return check.positive_int("elements_per_arm", elements_per_arm)
+        return int(spec.check("elements_per_arm", elements_per_arm))
 
     def to_frame(self, elements_per_arm: int = 10) -> Frame:
         """The manipulator as a :class:`Frame` with ``elements_per_arm`` elements per arm."""
-        n = check.positive_int("elements_per_arm", elements_per_arm)
+        n = int(spec.check("elements_per_arm", elements_per_arm))
         frame = Frame()
         ids = [frame.add_node(x, y) for x, y in self.joints]
         for k, arm in enumerate(self.arms):

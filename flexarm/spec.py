@@ -26,8 +26,8 @@ STANDARD_GRAVITY = 9.81
 
 @dataclass(frozen=True)
 class Input:
-    """One physical input: ``name`` (the keyword), ``unit``, the closed range
-    [``low``, ``high``] (``low_open``: ``low`` itself excluded), ``default`` and ``doc``."""
+    """One physical input: ``name`` (the keyword), ``unit``, the range [``low``, ``high``]
+    (``low_open`` / ``high_open``: that end excluded), ``default`` and ``doc``."""
 
     name: str
     unit: str
@@ -37,12 +37,14 @@ class Input:
     doc: str
     integer: bool = False
     low_open: bool = False
+    high_open: bool = False
 
     def allowed(self) -> str:
         """The range as text, e.g. ``(0, 1e+06] s``."""
         left = "(" if self.low_open else "["
         unit = f" {self.unit}" if self.unit else ""
-        return f"{left}{self.low:g}, {self.high:g}]{unit}"
+        right = ")" if self.high_open else "]"
+        return f"{left}{self.low:g}, {self.high:g}{right}{unit}"
 
     def rule(self) -> str:
         """What is allowed, in the words of :mod:`flexarm._validate` where the range is one of
@@ -57,10 +59,45 @@ class Input:
             return f"a finite number{unit} within +-{self.high:.0e}"
         return f"in {self.allowed()}"
 
+    def bounds(self) -> str:
+        """The range in a few characters, for a help text: ``> 0``, ``>= 0``, ``within +-1e+04``,
+        else :meth:`allowed` without the unit."""
+        if math.isinf(self.high):
+            return f"{'>' if self.low_open else '>='} {self.low:g}"
+        if self.low == -self.high:
+            return f"within +-{self.high:g}"
+        return self.allowed().removesuffix(f" {self.unit}")
+
+    def help(self, text: str | None = None, default: str | None = None, note: str = "") -> str:
+        """A help text: ``text`` (default :attr:`doc`), the unit, the range, the default
+        (``default`` words it, e.g. ``"all"``; ``""`` shows none) and a ``note``, e.g.
+        ``payload mass at the tip (kg, >= 0; default 0)``."""
+        unit = f"{self.unit}, " if self.unit else ""
+        shown = f"{self.default:g}" if default is None and self.default is not None else default
+        tail = f"; default {shown}" if shown else ""
+        return f"{text or self.doc} ({unit}{self.bounds()}{tail}{'; ' + note if note else ''})"
+
+    def check(self, value, label: str | None = None) -> float:
+        """``value`` as a float (an int for an integer input) if it is inside the range, else a
+        one-line ValueError naming ``label`` (default :attr:`name`); see :func:`check`."""
+        label = label or self.name
+        if self.integer:
+            n = v.positive_int(label, value)
+            if not self.contains(n):
+                raise ValueError(
+                    f"{label} must be an integer in {self.allowed()}, got {v.shown(n)}"
+                )
+            return n
+        x = v.as_float(value)
+        if x is None or not self.contains(x):
+            raise ValueError(f"{label} must be {self.rule()}, got {v.shown(value)}")
+        return x
+
     def contains(self, value: float) -> bool:
         """Whether ``value`` is inside the declared range."""
         above = value > self.low if self.low_open else value >= self.low
-        return above and value <= self.high
+        below = value < self.high if self.high_open else value <= self.high
+        return above and below
 
 
 def _inputs(*rows: Input) -> dict[str, Input]:
@@ -86,17 +123,48 @@ INPUTS: dict[str, Input] = _inputs(
     Input("inertia", "m^4", 0.0, math.inf, 9e-8, "second moment of area I", low_open=True),
     Input("E", "Pa", 0.0, math.inf, 71e9, "Young's modulus", low_open=True),
     Input("rho", "kg/m^3", 0.0, math.inf, 2710.0, "density", low_open=True),
-    Input("poisson", "", -1.0, 0.5, 0.33, "Poisson's ratio (Timoshenko shear)", low_open=True),
+    Input(
+        "poisson",
+        "",
+        -1.0,
+        0.5,
+        0.33,
+        "Poisson's ratio (Timoshenko shear)",
+        low_open=True,
+        high_open=True,
+    ),
     Input("shear_coefficient", "", 0.0, math.inf, 5 / 6, "Timoshenko kappa", low_open=True),
-    Input("base_stiffness", "N m/rad", 0.0, math.inf, None, "spring base", low_open=True),
+    Input(
+        "base_stiffness",
+        "N m/rad",
+        0.0,
+        math.inf,
+        None,
+        "rotational stiffness of a spring base",
+        low_open=True,
+    ),
     Input("tip_mass", "kg", 0.0, math.inf, 0.0, "payload mass at the tip"),
     Input("tip_inertia", "kg m^2", 0.0, math.inf, 0.0, "payload rotary inertia at the tip"),
-    Input("hub_inertia", "kg m^2", 0.0, math.inf, 0.0, "rotary inertia of the hub"),
-    Input("gravity", "m/s^2", -MAX_GRAVITY, MAX_GRAVITY, 0.0, "prestress by the weight (modal)"),
-    Input("base_rate", "rad/s", -MAX_BASE_RATE, MAX_BASE_RATE, 0.0, "steady base rate"),
+    Input("hub_inertia", "kg m^2", 0.0, math.inf, 0.0, "rotary inertia of the hub at the base"),
+    Input(
+        "gravity",
+        "m/s^2",
+        -MAX_GRAVITY,
+        MAX_GRAVITY,
+        0.0,
+        "prestress by the weight, gravity along -Y",
+    ),
+    Input(
+        "base_rate",
+        "rad/s",
+        -MAX_BASE_RATE,
+        MAX_BASE_RATE,
+        0.0,
+        "prestress by a steady base rate about the base",
+    ),
     Input("move_time", "s", 0.0, MAX_MOVE_TIME, 1.0, "move time T", low_open=True),
     Input("dt", "s", 0.0, MAX_MOVE_TIME, None, "time step", low_open=True),
-    Input("design_omega", "rad/s", 0.0, math.inf, None, "shaper frequency", low_open=True),
+    Input("design_omega", "rad/s", 0.0, math.inf, None, "shaper design frequency", low_open=True),
     Input("elements_per_arm", "", 1, MAX_ELEMENTS_PER_ARM, 10, "elements per arm", integer=True),
     Input("n_modes", "", 1, math.inf, 6, "modes computed or kept", integer=True),
 )
@@ -111,17 +179,7 @@ def check(name: str, value, label: str | None = None) -> float:
     ...
     ValueError: move_time must be a positive finite number (s), at most 1e+06, got 1e+308
     """
-    spec = INPUTS[name]
-    label = label or name
-    if spec.integer:
-        n = v.positive_int(label, value)
-        if not spec.contains(n):
-            raise ValueError(f"{label} must be an integer in {spec.allowed()}, got {v.shown(n)}")
-        return n
-    x = v.as_float(value)
-    if x is None or not spec.contains(x):
-        raise ValueError(f"{label} must be {spec.rule()}, got {v.shown(value)}")
-    return x
+    return INPUTS[name].check(value, label)
 
 
 #: A shaper's design frequency is accepted within omega1 / SPAN .. omega1 * SPAN: a shaper

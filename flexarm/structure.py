@@ -5,12 +5,14 @@ every model is meshed from (:class:`~flexarm.model.Manipulator` builds one).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import _validate as check
+from . import spec
 
 #: The degrees of freedom of a node, in order, as :meth:`Frame.add_spring` names them.
 NODE_DOFS = ("u", "v", "theta")
@@ -50,21 +52,9 @@ class Arm:
     shear_coefficient: float = 5.0 / 6.0
 
     def __post_init__(self):
-        for name, unit in (
-            ("length", "m"),
-            ("E", "Pa"),
-            ("rho", "kg/m^3"),
-            ("area", "m^2"),
-            ("inertia", "m^4"),
-            ("shear_coefficient", ""),
-        ):
-            object.__setattr__(
-                self, name, check.positive(f"Arm.{name}", getattr(self, name), unit)
-            )
-        nu = check.finite("Arm.poisson", self.poisson)
-        if not -1.0 < nu < 0.5:
-            raise ValueError(f"Arm.poisson must lie in (-1, 0.5), got {check.shown(self.poisson)}")
-        object.__setattr__(self, "poisson", nu)
+        for field in dataclasses.fields(self):  # each a declared input (flexarm.spec)
+            value = spec.check(field.name, getattr(self, field.name), f"Arm.{field.name}")
+            object.__setattr__(self, field.name, value)
 
     @property
     def mass(self) -> float:

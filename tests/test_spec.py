@@ -4,6 +4,8 @@ and an out-of-range value is refused in one line naming the input, the value and
 from __future__ import annotations
 
 import math
+import re
+from dataclasses import MISSING, fields
 
 import pytest
 
@@ -44,3 +46,138 @@ def test_the_design_frequency_span_is_about_omega1():
     spec.check_design_omega(40.0, 38.96)
     with pytest.raises(ValueError, match=r"within \[1\.299, 1169\] rad/s"):
         spec.check_design_omega(1e-2, 38.96)
+
+
+# --- one declaration feeds the CLI, robot.json and the notebooks' rules ----------------------
+
+#: Numeric CLI options that are not declared inputs: angles (checked by
+#: flexarm._validate.angle), the mesh as a node count (checked against the robot), the damping
+#: ratio and the motor's gains (checked by their own models). Adding a numeric option means
+#: declaring it in flexarm.spec.INPUTS or naming it here.
+UNDECLARED_OPTIONS = {
+    "theta1",
+    "theta2",
+    "angle",
+    "start",
+    "nodes",
+    "joint_mass",
+    "damping",
+    "kp",
+    "kd",
+    "torque_limit",
+    "strain_rate_gain",
+}
+#: Non-numeric robot.json fields (a choice, the arms, the angles, pairs of masses).
+NON_NUMERIC_FIELDS = {"arms", "joint_angles_deg", "base", "joint_masses"}
+
+
+def _numeric_options():
+    """{(subcommand, dest): action} of every option of type int or float."""
+    from flexarm.cli import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.choices and isinstance(a.choices, dict))
+    return {
+        (name, action.dest): action
+        for name, command in sub.choices.items()
+        for action in command._actions
+        if action.type in (int, float)
+    }
+
+
+def _input_of(dest: str) -> str:
+    from flexarm.cli.simulate import OPTION_NAMES
+
+    by_option = {option[2:].replace("-", "_"): name for name, option in OPTION_NAMES.items()}
+    return by_option.get(dest, dest)
+
+
+def test_every_numeric_cli_option_is_a_declared_input_whose_help_shows_its_range():
+    options = _numeric_options()
+    assert options
+    for (command, dest), action in options.items():
+        if dest in UNDECLARED_OPTIONS:
+            continue
+        name = _input_of(dest)
+        assert name in spec.INPUTS, f"{command} --{dest} is not declared in flexarm.spec.INPUTS"
+        item = spec.INPUTS[name]
+        assert item.bounds() in action.help and (item.unit or "") in action.help, action.help
+        assert (action.type is int) == item.integer, (command, dest)
+    assert {d for _, d in options} >= UNDECLARED_OPTIONS, "a stale name in UNDECLARED_OPTIONS"
+
+
+def _robot_fields():
+    from flexarm import config
+
+    return (
+        *config.ARM_FIELDS,
+        *config.ARM_OPTIONAL,
+        *config.ROBOT_REQUIRED,
+        *config.ROBOT_OPTIONAL,
+    )
+
+
+def test_the_robot_file_fields_are_the_dataclass_fields_and_each_number_is_declared():
+    from flexarm import config
+    from flexarm.model import Arm, Manipulator
+
+    assert set(config.ARM_FIELDS + config.ARM_OPTIONAL) == {f.name for f in fields(Arm)}
+    assert set(config.ROBOT_REQUIRED + config.ROBOT_OPTIONAL) == {
+        f.name for f in fields(Manipulator)
+    } | {"elements_per_arm"}
+    numeric = set(_robot_fields()) - NON_NUMERIC_FIELDS
+    assert numeric - set(spec.INPUTS) == set()
+    defaults = {f.name: f.default for f in (*fields(Arm), *fields(Manipulator))}
+    for name in numeric & set(defaults):
+        if defaults[name] is not MISSING:
+            assert defaults[name] == spec.INPUTS[name].default, name
+
+
+def test_every_declared_input_is_a_cli_option_or_a_robot_file_field():
+    options = {_input_of(d) for _, d in _numeric_options()}
+    assert set(spec.INPUTS) - options - set(_robot_fields()) == set()
+
+
+def _robot_json(name, value):
+    arm = {"length": 1.0, "E": 71e9, "rho": 2710.0, "area": 0.0012, "inertia": 9e-8}
+    data = {"arms": [dict(arm), dict(arm)], "joint_angles_deg": [45, -15]}
+    if name in arm or name in ("poisson", "shear_coefficient"):
+        data["arms"][0][name] = value
+    else:
+        data[name] = value
+        if name == "base_stiffness":
+            data["base"] = "spring"
+    return data
+
+
+@pytest.mark.parametrize(
+    "name", sorted(set(spec.INPUTS) & (set(_robot_fields()) - NON_NUMERIC_FIELDS))
+)
+def test_a_robot_file_accepts_and_refuses_at_the_declared_ends(name):
+    from flexarm.config import manipulator_from_dict
+
+    item = spec.INPUTS[name]
+    step = 1 if item.integer else max(abs(item.low), 1.0) * 1e-6
+    inside = [item.low + step if item.low_open else item.low]
+    outside = [item.low if item.low_open else item.low - step]
+    if math.isfinite(item.high):
+        inside.append(item.high - step if item.high_open else item.high)
+        outside.append(item.high if item.high_open else item.high + step)
+    for value in inside:
+        if item.integer and value > 1000:
+            continue  # a mesh this fine is refused by the memory guard, not by the spec
+        manipulator_from_dict(_robot_json(name, value))
+    for value in outside:
+        with pytest.raises(ValueError, match=name):
+            manipulator_from_dict(_robot_json(name, value))
+
+
+def test_the_notebook_rules_of_physical_parameters_are_the_declared_ranges():
+    from flexarm.study.parameters import check_parameters
+
+    for parameter, name in (("S", "area"), ("arm_length", "length"), ("turn_time", "move_time")):
+        item = spec.INPUTS[name]
+        with pytest.raises(ValueError, match=f"^{parameter} must be {re.escape(item.rule())}"):
+            check_parameters(**{parameter: item.low})
+    with pytest.raises(ValueError, match=r"at most 1e\+06"):
+        check_parameters(move_time=2 * spec.MAX_MOVE_TIME)

@@ -19,6 +19,7 @@ from ..analysis import METHODS, modal
 from ..control import closed_loop_modes
 from ..element_types import ELEMENTS
 from ..results import ModalResult
+from ..spec import INPUTS
 from .options import CLIError, add_model_options, add_prestress_options, robot_from_args
 from .output import check_finite, to_json
 
@@ -28,7 +29,7 @@ def add_parser(sub) -> None:
     p = sub.add_parser("modal", help="frequencies of a manipulator (Table I by default)")
     add_model_options(p)
     add_prestress_options(p)
-    p.add_argument("--modes", type=int, default=6, help="number of modes (default 6)")
+    p.add_argument("--modes", type=int, default=6, help=INPUTS["n_modes"].help("number of modes"))
     p.add_argument("--method", default="cholesky", help=f"solver: {', '.join(METHODS)}")
     p.add_argument("--element", default="euler-bernoulli", help=f"element: {', '.join(ELEMENTS)}")
     p.add_argument("--kp", type=float, help="PD motor at the base joint: kp (N m/rad)")

@@ -15,23 +15,25 @@ from collections.abc import Callable
 
 from ..config import load_config, shown_path
 from ..model import BASES, Manipulator, paper_manipulator
+from ..spec import INPUTS
 
 
 class CLIError(Exception):
     """A bad command line: reported as one line, exit status 2."""
 
 
-#: The help text of each shared option (a subcommand may word its own).
+#: The help text of each shared option (a subcommand may word its own); an option that is a
+#: declared input (:data:`flexarm.spec.INPUTS`) shows that input's unit, range and default.
 MODEL_HELP = {
     "config": "robot.json describing the arms (default: Table I)",
     "nodes": "total nodes, n_arms * n + 1 (9, 21, ...)",
-    "elements_per_arm": "elements per arm",
+    "elements_per_arm": INPUTS["elements_per_arm"].help(),
     "theta1": "joint angle theta1 (deg)",
     "theta2": "joint angle theta2 (deg)",
     "base": f"base support: {', '.join(BASES)}",
-    "tip_mass": "payload mass at the tip (kg)",
-    "base_stiffness": "rotational stiffness of a spring base (N m/rad; with --base spring)",
-    "hub_inertia": "rotary inertia of the hub at the base (kg m^2)",
+    "tip_mass": INPUTS["tip_mass"].help(),
+    "base_stiffness": INPUTS["base_stiffness"].help(note="with --base spring"),
+    "hub_inertia": INPUTS["hub_inertia"].help(),
     "joint_mass": "mass (kg) and rotary inertia (kg m^2) at a joint between arms; once per "
     "joint, from the base outwards",
 }
@@ -97,18 +99,9 @@ def add_model_options(p: argparse.ArgumentParser, **helps: str) -> None:
 def add_prestress_options(p: argparse.ArgumentParser) -> None:
     """Add ``--gravity`` (m/s^2, along -Y) and ``--base-rate`` (rad/s): the prestress of
     ``fa.modal(..., gravity=, base_rate=)`` (:mod:`flexarm.prestress`); both default to 0."""
-    p.add_argument(
-        "--gravity",
-        type=float,
-        default=0.0,
-        help="prestress by the weight, gravity along -Y (m/s^2, e.g. 9.81; default 0)",
-    )
-    p.add_argument(
-        "--base-rate",
-        type=float,
-        default=0.0,
-        help="prestress by a steady base rate about the base (rad/s; default 0)",
-    )
+    for name in ("gravity", "base_rate"):
+        item = INPUTS[name]
+        p.add_argument(f"--{name.replace('_', '-')}", type=float, default=0.0, help=item.help())
 
 
 def robot_from_args(

@@ -31,6 +31,7 @@ from ..model import Manipulator, paper_manipulator
 from ..motion import DEFAULT_PHYSICS, MOVES, PHYSICS, SHAPERS, simulate
 from ..motion.multibody import simulate_exudyn
 from ..motion.rotating import EIGEN_METHODS
+from ..spec import INPUTS
 from . import closed_loop
 from .options import CLIError, add_model_options, robot_from_args
 from .output import check_finite, to_json
@@ -75,19 +76,19 @@ def add_parser(sub) -> None:
     """Register the ``simulate`` subcommand on the CLI's subparsers."""
     p = sub.add_parser("simulate", help="end of the arm, rigid vs flexible, during a base move")
     p.add_argument("--move", default="rest-to-rest", choices=MOVES, help="base move")
-    p.add_argument("--time", type=float, required=True, help="move time T (s)")
+    p.add_argument("--time", type=float, required=True, help=INPUTS["move_time"].help(default=""))
     p.add_argument("--angle", type=float, help="rest-to-rest angle (deg, default 90)")
     p.add_argument("--start", type=float, default=0.0, help="theta1 at the start (deg)")
     p.add_argument("--shaper", default="none", choices=SHAPERS, help="input shaper")
     p.add_argument(
-        "--design-omega", type=float, help="shaper design frequency (rad/s; needs --shaper)"
+        "--design-omega", type=float, help=INPUTS["design_omega"].help(note="needs --shaper")
     )
     p.add_argument("--damping", type=float, default=0.0, help="modal damping ratio zeta")
-    p.add_argument("--modes", type=int, help="modes kept, k (default all)")
+    p.add_argument("--modes", type=int, help=INPUTS["n_modes"].help("modes kept, k", "all"))
     p.add_argument(
         "--dt",
         type=float,
-        help="time step (s; default 1/64 of the first period T1, at most T1/8)",
+        help=INPUTS["dt"].help(default="1/64 of the first period T1, at most T1/8"),
     )
     p.add_argument(
         "--physics",

@@ -7,18 +7,25 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from flexarm import _validate as check
+from flexarm.spec import INPUTS
 
 #: A rule checks one parameter: ``rule(name, value)`` returns the value (as a float, int, ...)
 #: or raises ONE ValueError line naming ``name`` and what is allowed (flexarm._validate).
 Rule = Callable[[str, Any], Any]
 
 
+def declared(input_name: str, positive: bool = False, non_negative: bool = False) -> Rule:
+    """The rule of the declared input ``input_name`` (:data:`flexarm.spec.INPUTS`: its unit and
+    range), for a parameter of any name; ``positive`` / ``non_negative`` narrow its low end to
+    0 (excluded / included)."""
+    item = INPUTS[input_name]
+    if positive or non_negative:
+        item = dataclasses.replace(item, low=0.0, low_open=positive)
+    return lambda name, value: item.check(value, name)
+
+
 def _positive_number(unit: str = "") -> Rule:
     return lambda name, value: check.positive(name, value, unit)
-
-
-def _non_negative_number(unit: str = "") -> Rule:
-    return lambda name, value: check.non_negative(name, value, unit)
 
 
 def _integer_at_least(low: int) -> Rule:
@@ -58,7 +65,9 @@ def _text(name, value):
     return value
 
 
-#: The rules of the parameter names used by the notebooks (pass ``rules=`` for others).
+#: The rules of the parameter names used by the notebooks (pass ``rules=`` for others): a
+#: physical input's rule is its declaration in :data:`flexarm.spec.INPUTS` (:func:`declared`;
+#: the notebooks' weight points down, so ``gravity`` >= 0; ``g`` is its former name).
 #: ``nodes``, ``n_modes``, ``n_modes_kept``, ``mode`` and ``base`` are checked against the
 #: robot by :func:`check_parameters` itself.
 PARAMETER_RULES: dict[str, Rule] = {
@@ -66,23 +75,23 @@ PARAMETER_RULES: dict[str, Rule] = {
         name: check.angle
         for name in ("theta1", "theta2", "theta1_elbow", "theta2_turn", "beta_deg", "angle_deg")
     },
-    "E": _positive_number("Pa"),
-    "rho": _positive_number("kg/m^3"),
-    "S": _positive_number("m^2"),
-    "I": _positive_number("m^4"),
-    "arm_length": _positive_number("m"),
-    "g": _non_negative_number("m/s^2"),
+    "E": declared("E"),
+    "rho": declared("rho"),
+    "S": declared("area"),
+    "I": declared("inertia"),
+    "arm_length": declared("length"),
+    "gravity": declared("gravity", non_negative=True),
+    "g": declared("gravity", non_negative=True),
     "magnification": _positive_number(),
     "zeta": _damping_ratio,
-    "turn_time": _positive_number("s"),
-    "move_time": _positive_number("s"),
-    "tip_mass": _non_negative_number("kg"),
-    "tip_inertia": _non_negative_number("kg m^2"),
-    "hub_inertia": _non_negative_number("kg m^2"),
-    "base_stiffness": _positive_number("N m/rad"),
-    "elements_per_arm": check.positive_int,
-    "reference_elements": check.positive_int,
-    "fine_elements": check.positive_int,
+    "turn_time": declared("move_time"),
+    "move_time": declared("move_time"),
+    **{name: declared(name) for name in ("tip_mass", "tip_inertia", "hub_inertia")},
+    "base_stiffness": declared("base_stiffness"),
+    **{
+        name: declared("elements_per_arm")
+        for name in ("elements_per_arm", "reference_elements", "fine_elements")
+    },
     "n_angles": _integer_at_least(2),
     "meshes": _sequence_of(check.positive_int, increasing=True),
     "fit_range": _sequence_of(check.positive_int, increasing=True),
@@ -193,4 +202,5 @@ __all__ = [
     "PARAMETER_RULES",
     "Rule",
     "check_parameters",
+    "declared",
 ]

@@ -13,21 +13,15 @@ from flexarm.motion.coupled import PHYSICS
 from flexarm.motion.payload import LEVEL, stiffness_for, tolerated_payload, worst_residual
 from flexarm.motion.shapers import SHAPERS, make_shaper, shaper_residual, tolerance_band, zv_shaper
 
+from .parameters import declared
 
-def _kg(name: str, value) -> float:
-    return check.positive(name, value, "kg")
-
-
-def _seconds(name: str, value) -> float:
-    return check.positive(name, value, "s")
-
-
-#: The rules of notebook 12's own parameters (``rules=`` of ``report.check_parameters``).
+#: The rules of notebook 12's own parameters (``rules=`` of ``study.check_parameters``): the
+#: payloads are tip masses (:data:`flexarm.spec.INPUTS`, here > 0), the quick move a move time.
 PARAMETER_RULES: dict = {
     "physics": PHYSICS,
-    "max_payload": _kg,
-    "payload_step": _kg,
-    "quick_move_time": _seconds,
+    "max_payload": declared("tip_mass", positive=True),
+    "payload_step": declared("tip_mass", positive=True),
+    "quick_move_time": declared("move_time"),
     "quick_angle_deg": check.angle,
 }
 
