@@ -1,9 +1,13 @@
-"""How much memory this process may still use: the guard of :func:`flexarm.modal` against
-problems that would end in a MemoryError or the out-of-memory killer."""
+"""How much memory this process may still use, and the one guard (:func:`guard_memory`) of
+``fa.modal``, ``fa.sweep`` and ``fa.motion.simulate`` against problems that would end in a
+MemoryError or the out-of-memory killer: each caller estimates its need (:func:`dense_bytes`,
+:func:`sparse_bytes`, :data:`MESH_BYTES_PER_ELEMENT`, the sweep's own model) and words its
+advice."""
 
 from __future__ import annotations
 
 import resource
+from collections.abc import Callable
 from pathlib import Path
 
 from ._validate import shown
@@ -91,19 +95,36 @@ def sparse_bytes(n_free: int, n_modes: int) -> float:
 ALWAYS_FITS = 16 * 2**20
 
 
-def guard_memory(what: str, need: float, n_elements: int, n_free: int | None = None) -> None:
-    """Refuse, before allocating, a solve that needs more than :data:`MEMORY_FRACTION` of the
-    memory still available, naming what would fit."""
+def guard_memory(what: str, need: float, advice: str | Callable[[float], str]) -> None:
+    """Refuse, before allocating, a computation that needs more than :data:`MEMORY_FRACTION`
+    of the memory still available: ``"{what} needs about {need}, more than 50 % of the {have}
+    available: {advice}"`` (``advice`` may be a function of the bytes available)."""
     if need <= ALWAYS_FITS:
         return
     have = available_bytes()
     if need <= MEMORY_FRACTION * have:
         return
-    size = f"{shown(n_elements)} elements" + (f", {n_free} free DOF" if n_free else "")
-    hint = "a coarser mesh"
-    if n_free is not None and sparse_bytes(n_free, 6) <= MEMORY_FRACTION * have:
-        hint = f"method 'sparse' (about {human(sparse_bytes(n_free, 6))}), fa.sweep, or {hint}"
+    told = advice(have) if callable(advice) else advice
     raise MemoryError(
-        f"{what} on this mesh ({size}) needs about {human(need)}, more than "
-        f"{MEMORY_FRACTION:.0%} of the {human(have)} available: use {hint}"
+        f"{what} needs about {human(need)}, more than {MEMORY_FRACTION:.0%} of the "
+        f"{human(have)} available: {told}"
     )
+
+
+def mesh_advice(n_free: int | None = None) -> Callable[[float], str]:
+    """The advice of a solve that does not fit: a coarser mesh, or (if it fits) the sparse
+    method or ``fa.sweep``."""
+
+    def advice(have: float) -> str:
+        hint = "a coarser mesh"
+        if n_free is not None and sparse_bytes(n_free, 6) <= MEMORY_FRACTION * have:
+            hint = f"method 'sparse' (about {human(sparse_bytes(n_free, 6))}), fa.sweep, or {hint}"
+        return f"use {hint}"
+
+    return advice
+
+
+def mesh_size(n_elements: int, n_free: int | None = None) -> str:
+    """``"on this mesh (800 elements, 2397 free DOF)"``: where a solve's need comes from."""
+    free = f", {n_free} free DOF" if n_free else ""
+    return f"on this mesh ({shown(n_elements)} elements{free})"

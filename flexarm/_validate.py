@@ -34,9 +34,15 @@ def shown(value) -> str:
     return f"{text[: SHOWN_CHARS - 5]}... ({len(text)} characters)"
 
 
+def is_real(value) -> bool:
+    """Whether ``value`` is a real number in this module's sense: a Python or numpy int or
+    float, never a bool (its float may still overflow: see :func:`as_float`)."""
+    return isinstance(value, Real) and not isinstance(value, bool)
+
+
 def as_float(value) -> float | None:
     """``float(value)`` for a real number (not a bool) whose float is finite, else None."""
-    if isinstance(value, bool) or not isinstance(value, Real):
+    if not is_real(value):
         return None
     try:
         x = float(value)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as check
-from ._memory import MESH_BYTES_PER_ELEMENT, dense_bytes, guard_memory
+from ._memory import MESH_BYTES_PER_ELEMENT, dense_bytes, guard_memory, mesh_advice, mesh_size
 from ._threads import SINGLE_THREAD_DOF, single_blas_thread
 from .dense import clear_topologies, topology
 from .diagnosis import calculix_advice, exact_advice
@@ -221,7 +221,8 @@ def modal(
             "support them, give them a point mass, or remove them"
         )
     need = solver.memory(len(mesh.free_dofs), n_modes)
-    guard_memory(f"method {method!r}", need, n_elements, len(mesh.free_dofs))
+    n_free = len(mesh.free_dofs)
+    guard_memory(f"method {method!r} {mesh_size(n_elements, n_free)}", need, mesh_advice(n_free))
     prestressed = bool(gravity or base_rate or mesh.loaded)
     source = prestress_source(gravity, base_rate, mesh.loaded)
     if prestressed and not solver.takes_prestress:
@@ -273,7 +274,9 @@ def _cached_mesh(model, elements_per_arm, nodes) -> Mesh:
             return mesh
     n_elements = element_count(model, elements_per_arm, nodes)
     guard_memory(
-        "meshing (nodes, elements_per_arm)", MESH_BYTES_PER_ELEMENT * n_elements, n_elements
+        f"meshing (nodes, elements_per_arm) {mesh_size(n_elements)}",
+        MESH_BYTES_PER_ELEMENT * n_elements,
+        mesh_advice(),
     )
     mesh = mesh_model(model, elements_per_arm, nodes)
     if key is not None:

@@ -526,9 +526,9 @@ RESULT = fa.modal(R, nodes=9)  # 6 modes
 
 def _quiet_sweep_guard(monkeypatch):
     """fa.sweep on a machine with 1 GiB available (np.zeros is not touched: no memory used)."""
-    from flexarm import sweeping
+    from flexarm import _memory
 
-    monkeypatch.setattr(sweeping, "available_bytes", lambda: float(2**30))
+    monkeypatch.setattr(_memory, "available_bytes", lambda: float(2**30))
     return lambda: fa.sweep(R, np.zeros((10**8, 2)))
 
 

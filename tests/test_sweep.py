@@ -280,9 +280,18 @@ def test_the_benchmark_sweep_equals_modal_to_1e_9():
     np.testing.assert_allclose(got[rows], want, rtol=1e-9, atol=0)
 
 
-@pytest.mark.parametrize("mesh", [{"nodes": 2_000_000_001}, {"elements_per_arm": 10**400}])
-def test_a_mesh_beyond_memory_is_refused_before_allocating(mesh):
+@pytest.mark.parametrize("mesh", [{"nodes": 200_001}, {"elements_per_arm": 100_000}])
+def test_a_mesh_beyond_memory_is_refused_before_allocating(monkeypatch, mesh):
+    from flexarm import _memory
+
+    monkeypatch.setattr(_memory, "available_bytes", lambda: float(2**30))  # a 1 GiB machine
     with pytest.raises(MemoryError, match=r"fa.sweep on this mesh \(.* elements, n_modes 3\)"):
+        sweep(fa.paper_manipulator(), [[45.0, -15.0]], **mesh)
+
+
+@pytest.mark.parametrize("mesh", [{"nodes": 2_000_000_001}, {"elements_per_arm": 10**400}])
+def test_a_mesh_beyond_the_declared_size_is_refused_in_one_line(mesh):
+    with pytest.raises(ValueError, match=r"(nodes|elements_per_arm) must be an integer"):
         sweep(fa.paper_manipulator(), [[45.0, -15.0]], **mesh)
 
 

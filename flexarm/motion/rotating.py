@@ -37,7 +37,7 @@ from numpy.typing import ArrayLike
 
 from .. import _validate as check
 from .. import spec
-from .._memory import MESH_BYTES_PER_ELEMENT, guard_memory
+from .._memory import MESH_BYTES_PER_ELEMENT, guard_memory, mesh_advice, mesh_size
 from ..analysis import modal
 from ..assembly import apply_boundary_conditions
 from ..mesh import element_count, mesh_model
@@ -122,7 +122,8 @@ class RotatingArm:
         self.zeta = damping_ratio(damping)
         self.g = check.finite("g", g, "m/s^2")
         n_elements = element_count(self.body, n)
-        guard_memory("meshing", MESH_BYTES_PER_ELEMENT * n_elements, n_elements)  # as modal()
+        need = MESH_BYTES_PER_ELEMENT * n_elements  # as modal()
+        guard_memory(f"meshing {mesh_size(n_elements)}", need, mesh_advice())
         n_free = len(mesh_model(self.body, n).free_dofs)
         k = n_free if n_modes is None else check.n_modes(n_modes, n_free)
         spec.guard_run(SETTLE_PERIODS / MAX_DT_PERIODS + 1, k, False)  # the shortest run fits

@@ -40,12 +40,11 @@ from __future__ import annotations
 
 import warnings
 from functools import partial
-from numbers import Real
 
 import numpy as np
 
 from .. import _validate as check
-from .._memory import ALWAYS_FITS, MEMORY_FRACTION, available_bytes, human
+from .._memory import MEMORY_FRACTION, guard_memory
 from .._threads import single_blas_thread
 from ..analysis import modal
 from ..element_types import ELEMENTS
@@ -131,7 +130,13 @@ def sweep(
     relative, inverse = np.unique(angles[:, 1:], axis=0, return_inverse=True)
     unique = np.column_stack([np.zeros(len(relative)), relative])
     n_nodes = manipulator.n_arms * n + 1
-    guard_memory(manipulator.n_arms * n, n_nodes, len(unique), min(n_modes, 3 * n_nodes))
+    n_elements, modes = manipulator.n_arms * n, min(n_modes, 3 * n_nodes)
+    guard_memory(
+        f"fa.sweep on this mesh ({check.shown(n_elements)} elements, n_modes "
+        f"{check.shown(n_modes)})",
+        _sweep_bytes(n_elements, n_nodes, len(unique), modes),
+        "use a smaller elements_per_arm (or nodes), or n_modes",
+    )
     chain = Chain(manipulator, n, element)
     n_modes = check.n_modes(n_modes, chain.n_free)
     w2 = np.empty((len(unique), n_modes))
@@ -151,7 +156,7 @@ def joint_angles(joint_angles_deg, n_arms: int, n_modes: int = 3) -> np.ndarray:
     Bools, strings, None and other non-numbers are refused, as are NaN, infinities and integers
     too large for a float; the message names the first bad entry, never echoes a long list.
     So many rows that their copies and the ``n_modes`` frequencies of each would not fit in
-    memory are refused before any is made (:func:`guard_rows`).
+    memory are refused before any is made (:func:`_guard_rows`).
     """
     name = "joint_angles_deg"
     allowed = (
@@ -166,9 +171,9 @@ def joint_angles(joint_angles_deg, n_arms: int, n_modes: int = 3) -> np.ndarray:
         rows = values.ndim == 1 and any(isinstance(v, list | tuple | np.ndarray) for v in values)
         got = "rows of unequal length" if rows else _described(joint_angles_deg, values)
         raise ValueError(f"{name} must be {allowed}, got {got}")
-    guard_rows(values.shape[0], n_arms, n_modes)
-    if not numeric and not {type(v) for v in values.flat} <= _REAL_TYPES:
-        _refuse_first(name, values, lambda v: isinstance(v, bool) or not isinstance(v, Real))
+    _guard_rows(values.shape[0], n_arms, n_modes)
+    if not numeric:
+        _refuse_first(name, values, lambda v: not check.is_real(v))
     try:
         angles = values.astype(float)
     except (OverflowError, TypeError, ValueError):
@@ -180,11 +185,6 @@ def joint_angles(joint_angles_deg, n_arms: int, n_modes: int = 3) -> np.ndarray:
         _refuse_first(name, values, lambda v: True, first)
         check.angle(f"{name}[{first // n_arms}, {first % n_arms}]", float(angles.flat[first]))
     return angles
-
-
-#: Types of the entries a list of angles may hold (numpy's scalars included, not bool).
-_REAL_TYPES = {float, int, np.float64, np.float32, np.float16, np.int64, np.int32, np.int16}
-_REAL_TYPES |= {np.int8, np.uint64, np.uint32, np.uint16, np.uint8, np.longdouble}
 
 
 def _refuse_first(name: str, values: np.ndarray, is_bad, first: int | None = None) -> None:
@@ -206,9 +206,9 @@ def _described(value, values: np.ndarray) -> str:
     return f"{' '.join(check.shown(value).split())} ({shape})"  # one line
 
 
-def guard_memory(n_elements: int, n_nodes: int, n_configs: int, n_modes: int) -> None:
-    """Refuse, before meshing, a sweep that would need more than :data:`MEMORY_FRACTION` of
-    the memory still available (never a MemoryError half-way)."""
+def _sweep_bytes(n_elements: int, n_nodes: int, n_configs: int, n_modes: int) -> float:
+    """Bytes a sweep plans: the mesh and chain, the chunk's iteration vectors and the result
+    (:data:`BYTES_PER_ELEMENT`, :data:`BYTES_PER_NODE_VECTOR`), and a dense H if it is one."""
     big = 10**18  # sizes beyond any memory: no float overflow on 400-digit ones
     el, nodes, modes = (float(min(x, big)) for x in (n_elements, n_nodes, n_modes))
     chunk = min(max(nodes, CHUNK_NODES), n_configs * nodes)
@@ -219,14 +219,7 @@ def guard_memory(n_elements: int, n_nodes: int, n_configs: int, n_modes: int) ->
     )
     if 3.0 * (nodes - 1) <= DENSE_MAX_DOF:  # dense H of a chunk, and a copy (one_angle)
         need += 2 * 8.0 * chunk / nodes * (3.0 * nodes) ** 2
-    have = available_bytes()
-    if need > MEMORY_FRACTION * have:
-        raise MemoryError(
-            f"fa.sweep on this mesh ({check.shown(n_elements)} elements, n_modes "
-            f"{check.shown(n_modes)}) needs about {human(need)}, more than "
-            f"{MEMORY_FRACTION:.0%} of the {human(have)} available: use a smaller "
-            "elements_per_arm (or nodes), or n_modes"
-        )
+    return need
 
 
 #: Bytes per configuration row and per (angle or frequency) entry of it: the float copy of the
@@ -235,21 +228,19 @@ def guard_memory(n_elements: int, n_nodes: int, n_configs: int, n_modes: int) ->
 BYTES_PER_ROW_ENTRY = 16
 
 
-def guard_rows(n_rows: int, n_arms: int, n_modes: int) -> None:
+def _guard_rows(n_rows: int, n_arms: int, n_modes: int) -> None:
     """Refuse, before copying them, more configurations than the memory still available
     holds with their copies and frequencies (:data:`BYTES_PER_ROW_ENTRY`)."""
     big = 10**18  # sizes beyond any memory: no float overflow on 400-digit ones
     need = BYTES_PER_ROW_ENTRY * float(n_rows) * (n_arms + 1 + min(n_modes, big))
-    if need <= ALWAYS_FITS:
-        return
-    have = available_bytes()
-    if need > MEMORY_FRACTION * have:
-        raise MemoryError(
-            f"fa.sweep: joint_angles_deg has {n_rows} configurations, which with "
-            f"{check.shown(n_modes)} frequencies each need about {human(need)}, more than "
-            f"{MEMORY_FRACTION:.0%} of the {human(have)} available: sweep them in chunks of "
-            f"at most {int(MEMORY_FRACTION * have / (need / n_rows))} rows"
-        )
+    guard_memory(
+        f"fa.sweep: joint_angles_deg has {n_rows} configurations; with "
+        f"{check.shown(n_modes)} frequencies each, the sweep",
+        need,
+        lambda have: (
+            f"sweep them in chunks of at most {int(MEMORY_FRACTION * have / (need / n_rows))} rows"
+        ),
+    )
 
 
 def omega_squared(chain: Chain, angles_deg: np.ndarray, n_modes: int):
@@ -411,5 +402,5 @@ def _rows(rows: np.ndarray) -> str:
 
 # fmt: off
 __all__ = ["BYTES_PER_ELEMENT", "BYTES_PER_NODE_VECTOR", "BYTES_PER_ROW_ENTRY", "CHUNK_NODES",
-    "FALLBACK_METHODS", "RITZ_NOISE", "RITZ_STRIDE", "WARM_NOISE", "WARM_STRIDE", "guard_memory",
-    "guard_rows", "joint_angles", "omega_squared", "rayleigh_error", "sweep"]
+    "FALLBACK_METHODS", "RITZ_NOISE", "RITZ_STRIDE", "WARM_NOISE", "WARM_STRIDE", "joint_angles",
+    "omega_squared", "rayleigh_error", "sweep"]
