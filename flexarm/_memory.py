@@ -124,6 +124,12 @@ def mesh_advice(n_free: int | None = None) -> Callable[[float], str]:
     return advice
 
 
+def guard_mesh(n_elements: int, what: str = "meshing") -> None:
+    """Refuse a mesh whose meshing and assembly (:data:`MESH_BYTES_PER_ELEMENT`) do not fit."""
+    need = MESH_BYTES_PER_ELEMENT * n_elements
+    guard_memory(f"{what} {mesh_size(n_elements)}", need, mesh_advice())
+
+
 def mesh_size(n_elements: int, n_free: int | None = None) -> str:
     """``"on this mesh (800 elements, 2397 free DOF)"``: where a solve's need comes from."""
     free = f", {n_free} free DOF" if n_free else ""

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as check
-from ._memory import MESH_BYTES_PER_ELEMENT, dense_bytes, guard_memory, mesh_advice, mesh_size
+from ._memory import dense_bytes, guard_memory, guard_mesh, mesh_advice, mesh_size
 from ._threads import SINGLE_THREAD_DOF, single_blas_thread
 from .dense import clear_topologies, topology
 from .diagnosis import calculix_advice, exact_advice
@@ -273,11 +273,7 @@ def _cached_mesh(model, elements_per_arm, nodes) -> Mesh:
             _MESHES.move_to_end(key)
             return mesh
     n_elements = element_count(model, elements_per_arm, nodes)
-    guard_memory(
-        f"meshing (nodes, elements_per_arm) {mesh_size(n_elements)}",
-        MESH_BYTES_PER_ELEMENT * n_elements,
-        mesh_advice(),
-    )
+    guard_mesh(n_elements, "meshing (nodes, elements_per_arm)")
     mesh = mesh_model(model, elements_per_arm, nodes)
     if key is not None:
         _MESHES[key] = mesh

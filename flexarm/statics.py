@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from . import _validate as check
+from . import spec
 from .assembly import (
     apply_boundary_conditions,
     centrifugal_load,
@@ -24,7 +24,7 @@ def gravity_deflection(
     model,
     elements_per_arm=None,
     nodes=None,
-    g: float = STANDARD_GRAVITY,
+    gravity: float = STANDARD_GRAVITY,
     element: str = "euler-bernoulli",
 ):
     """Solve ``K q = f`` for the structure's own weight (and payload), gravity along -Y, and
@@ -37,18 +37,18 @@ def gravity_deflection(
     >>> bool(q[-2] < 0)  # the tip sags
     True
     """
-    g = check.finite("g", g, "m/s^2")
+    gravity = spec.check("gravity", gravity)
     mesh = mesh_model(model, elements_per_arm, nodes)
-    return mesh, static_deflection(mesh, g, 0.0, element)
+    return mesh, static_deflection(mesh, gravity, 0.0, element)
 
 
 def static_deflection(
     mesh: Mesh,
-    g: float = STANDARD_GRAVITY,
+    gravity: float = STANDARD_GRAVITY,
     base_rate: float = 0.0,
     element: str = "euler-bernoulli",
 ) -> np.ndarray:
-    """Solve ``K q = f`` on a mesh for its weight (gravity ``g`` along -Y), its static nodal
+    """Solve ``K q = f`` on a mesh for its weight (``gravity`` along -Y), its static nodal
     loads (:meth:`~flexarm.structure.Frame.add_load`) and, if ``base_rate`` is not 0, the
     centrifugal load of a steady turn at that rate (rad/s) about the origin (the base of a
     Manipulator, :func:`~flexarm.assembly.centrifugal_load`).
@@ -63,7 +63,7 @@ def static_deflection(
             f"base='clamped'): {free_motion_summary(mesh)}"
         )
     K, _ = apply_boundary_conditions(K_full, M_full, mesh)
-    f = gravity_load(mesh, M_full, g)
+    f = gravity_load(mesh, M_full, gravity)
     if base_rate:
         f = f + centrifugal_load(mesh, translational_mass_matrix(mesh), base_rate)
     if mesh.loaded:
@@ -78,18 +78,22 @@ def end_of_arm_under_gravity(
     theta1_deg,
     elements_per_arm=None,
     nodes=None,
-    g: float = STANDARD_GRAVITY,
+    gravity: float = STANDARD_GRAVITY,
+    *,
+    g: float | None = None,
 ):
-    """Rigid and flexible (statically sagging) end-of-arm positions as theta1 goes round.
+    """Rigid and flexible (statically sagging) end-of-arm positions as theta1 goes round
+    (``g``: the former name of ``gravity``, still accepted).
 
     Returns two arrays of shape (n_angles, 2): the rigid positions (Eq. 7 with R = 0) and the
     flexible ones ``r + R`` with R the gravity deflection at each angle.
     """
+    gravity = spec.gravity_alias(gravity, g)
     theta1 = np.atleast_1d(np.asarray(theta1_deg, dtype=float))
     rigid, flexible = [], []
     for t in theta1:
         robot = manipulator.with_angles((t, *manipulator.joint_angles_deg[1:]))
-        mesh, q = gravity_deflection(robot, elements_per_arm, nodes, g)
+        mesh, q = gravity_deflection(robot, elements_per_arm, nodes, gravity)
         rigid.append(robot.joints[-1])
         flexible.append(end_of_arm_flexible(robot, mesh, q))
     return np.array(rigid), np.array(flexible)

@@ -482,7 +482,7 @@ API = [
     ("n_modes", lambda: simulate(n_modes=13)),
     ("method", lambda: simulate(method="lu")),
     ("settle", lambda: simulate(settle=-1.0)),
-    ("g", lambda: simulate(g=np.nan)),
+    ("gravity", lambda: simulate(gravity=np.nan)),
     ("command", lambda: fa.RotatingArm(STRAIGHT, nodes=5).simulate("turn")),
     ("method", lambda: fa.RotatingArm(STRAIGHT, nodes=5, method="exact")),
     # config dicts and text
@@ -497,8 +497,14 @@ API = [
     ("nested too deep", lambda: parse_config("[" * 100_000 + "]" * 100_000)),
     ("NaN", lambda: parse_config('{"E": NaN}')),
     # issue 27 item 1: a weight that buckles the robot during the move (0 to 90 deg)
-    ("buckles under its own weight", lambda: fa.simulate(fa.paper_manipulator(), g=1e4, nodes=9)),
-    ("buckles under its own weight", lambda: fa.simulate(fa.paper_manipulator(), g=1e6, nodes=9)),
+    (
+        "buckles under its own weight",
+        lambda: fa.simulate(fa.paper_manipulator(), gravity=1e4, nodes=9),
+    ),
+    (
+        "buckles under its own weight",
+        lambda: fa.simulate(fa.paper_manipulator(), gravity=1e6, nodes=9),
+    ),
     (
         "buckles under its own weight at theta1 = 90",
         lambda: fa.RotatingArm(fa.paper_manipulator(tip_mass=500.0), nodes=9).prestressed_omega1(

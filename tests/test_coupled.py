@@ -106,7 +106,7 @@ def test_direct_full_system_integration_agrees():
     def newmark_tip(steps):
         t = np.linspace(0.0, 0.37, steps + 1)
         dt = t[1]
-        c = load_coefficients(command, t, arm.g)
+        c = load_coefficients(command, t, arm.gravity)
         f, rate = c @ arm.fields[free].T, command.rate(t)
 
         def coupling(n):
@@ -135,7 +135,7 @@ def test_direct_full_system_integration_agrees():
 def test_the_weight_softens_the_upright_arm(arm):
     # compression with the arm up (theta1 = 90 deg): the coupled static sag is larger
     model = CoupledModel(arm)
-    c = load_coefficients(command_for("rest-to-rest", 1.0, 90.0), np.array([1.0]), arm.g)[0]
+    c = load_coefficients(command_for("rest-to-rest", 1.0, 90.0), np.array([1.0]), arm.gravity)[0]
     D, _ = model.matrices(c * [1, 1, 0, 0], 0.0, Coupling())
     p = c @ arm.modal_fields.T
     assert np.linalg.norm(np.linalg.solve(np.diag(arm.omega**2) + D, p)) > np.linalg.norm(

@@ -402,7 +402,9 @@ def test_every_eigen_method_gives_the_same_response(method):
 @pytest.fixture(scope="module")
 def one_mode_no_weight():
     """theta2 = 0, one mode, g = 0: mode 1 is pure bending, driven by the tangential load only."""
-    return dyn.RotatingArm(fa.paper_manipulator(joint_angles_deg=(0, 0)), nodes=9, n_modes=1, g=0)
+    return dyn.RotatingArm(
+        fa.paper_manipulator(joint_angles_deg=(0, 0)), nodes=9, n_modes=1, gravity=0
+    )
 
 
 @pytest.mark.parametrize("periods", [1.5, 2.5, 4.25, 6.1])

@@ -194,7 +194,7 @@ def integrate_coupled(
     model = arm.coupled
     w, k = arm.omega, arm.n_modes
     dt = float(t[1] - t[0])
-    coef = load_coefficients(command, t, arm.g)
+    coef = load_coefficients(command, t, arm.gravity)
     p = coef @ arm.modal_fields.T
     rate = command.rate(t)
     Phi, c0, c1 = oscillator_step(w, arm.zeta, dt)

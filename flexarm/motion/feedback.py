@@ -120,7 +120,7 @@ class ServoArm:
             if cp.coriolis:
                 self._gyro = model.gyro
         self.radial = physics == "coupled"  # the 2 c^T u terms of the hub equation
-        self.g = arm.g
+        self.gravity = arm.gravity
         self._w2, self._d = arm.omega**2, 2 * arm.zeta * arm.omega
         self._on_eta = np.vstack(
             [self._gx, self._gy, self._gc, self._gyro_t, self._geo_t, self.fx, self.fy, self.fc]
@@ -133,7 +133,7 @@ class ServoArm:
         k = self.k
         eta, rate, eta_dot = y[1 : 1 + k], y[1 + k], y[2 + k :]
         s, c = math.sin(y[0]), math.cos(y[0])
-        cx, cy, r2 = -self.g * s, -self.g * c, rate * rate
+        cx, cy, r2 = -self.gravity * s, -self.gravity * c, rate * rate
         # every product with eta, then with eta', in one matrix-vector product each
         e = self._on_eta @ eta
         gx, gy, gc, gyro_t, geo_t = (
@@ -153,7 +153,7 @@ class ServoArm:
             - self._d * eta_dot
             - (2 * rate) * on_rate[:k]
         )
-        q_g = -self.g * (c * (self.S[0] + fx) - s * (self.S[1] + fy))
+        q_g = -self.gravity * (c * (self.S[0] + fx) - s * (self.S[1] + fy))
         inertia, rhs_h = self.J, tau + q_g
         if self.radial:
             inertia += 2 * fc
@@ -195,7 +195,7 @@ class ServoArm:
         kp, kd = (0.0, 0.0) if saturated else (self.motor.kp, self.motor.kd)
         theta, eta, rate, eta_dot = y[0], y[1 : 1 + k], y[1 + k], y[2 + k :]
         s, c = np.sin(theta), np.cos(theta)
-        cx, cy, g = -self.g * s, -self.g * c, self.g
+        cx, cy, g = -self.gravity * s, -self.gravity * c, self.gravity
         n = k + 1
         K, D = np.zeros((n, n)), np.zeros((n, n))
         K[0, 0] = kp - g * (s * (self.S[0] + self.fx @ eta) + c * (self.S[1] + self.fy @ eta))
@@ -222,14 +222,16 @@ class ServoArm:
         for _ in range(200):
             theta, eta = y[0], y[1 : 1 + k]
             s, c = np.sin(theta), np.cos(theta)
-            cx, cy = -self.g * s, -self.g * c
+            cx, cy = -self.gravity * s, -self.gravity * c
             stiff = np.diag(w**2)
             if self.model is not None:
                 stiff = (
                     stiff + self.model.matrices(np.array([cx, cy, 0, 0]), 0.0, self.coupling)[0]
                 )
             eta_new = np.linalg.solve(stiff, cx * self.fx + cy * self.fy)
-            q_g = -self.g * (c * (self.S[0] + self.fx @ eta) - s * (self.S[1] + self.fy @ eta))
+            q_g = -self.gravity * (
+                c * (self.S[0] + self.fx @ eta) - s * (self.S[1] + self.fy @ eta)
+            )
             theta_new = theta_ref + q_g / self.motor.kp
             change = abs(theta_new - theta) + np.abs(eta_new - eta).max()
             y[0], y[1 : 1 + k] = theta_new, eta_new
@@ -329,7 +331,7 @@ def simulate_pd(
     elements_per_arm: int | None = None,
     nodes: int | None = None,
     start_deg: float = 0.0,
-    g: float = STANDARD_GRAVITY,
+    gravity: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     physics: str = DEFAULT_PHYSICS,
@@ -356,7 +358,7 @@ def simulate_pd(
             f"{manipulator.base!r}"
         )
     base = command_for(move, move_time, angle_deg, start_deg)
-    arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g)
+    arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, gravity)
     arm.check_buckling(base)
     w = arm.design_omega(base, physics) if design_omega is None else design_omega
     command = shape(base, make_shaper(shaper, w, arm.zeta))

@@ -69,7 +69,7 @@ def simulate_pd_exudyn(
     hub_inertia: float | None = None,
     torque_limit: float | None = None,
     start_deg: float = 0.0,
-    g: float = STANDARD_GRAVITY,
+    gravity: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     elements_per_arm: int | None = None,
@@ -85,7 +85,7 @@ def simulate_pd_exudyn(
     j = check_hub_inertia(manipulator.hub_inertia if hub_inertia is None else hub_inertia)
     manipulator = dataclasses.replace(manipulator, hub_inertia=j)
     base = command_for(move, move_time, angle_deg, start_deg)
-    linear = RotatingArm(manipulator, g=g)
+    linear = RotatingArm(manipulator, gravity=gravity)
     w = linear.design_omega(base) if design_omega is None else design_omega
     command = shape(base, make_shaper(shaper, w, 0.0))
     dt = EXUDYN_DT if dt is None else check.positive("dt", dt, "s")
@@ -107,10 +107,10 @@ def simulate_pd_exudyn(
     # the robot without its hub inertia: Exudyn's hub body carries it (build_robot)
     arms = dataclasses.replace(manipulator, hub_inertia=0.0)
     history = exudyn_servo_response(
-        arms, lambda t: float(command.theta(t)), gains, n_total * dt, dt, g, n
+        arms, lambda t: float(command.theta(t)), gains, n_total * dt, dt, gravity, n
     )
     final = float(command.theta(command.end_time))
-    tip_final, theta_final = exudyn_servo_static(arms, final, gains, g, n)
+    tip_final, theta_final = exudyn_servo_static(arms, final, gains, gravity, n)
     move_index = int(np.argmin(np.abs(history.t - command.end_time)))
     return ExudynClosedLoop(history, command, move_index, tip_final, theta_final)
 

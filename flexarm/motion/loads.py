@@ -35,9 +35,12 @@ def load_fields(mesh: Mesh) -> np.ndarray:
     )
 
 
-def load_coefficients(command: Command, t: ArrayLike, g: float = STANDARD_GRAVITY) -> np.ndarray:
+def load_coefficients(
+    command: Command, t: ArrayLike, gravity: float = STANDARD_GRAVITY
+) -> np.ndarray:
     """Time functions multiplying ``M @ load_fields``: (n_t, 4) =
     ``(-g sin theta, -g cos theta, -alpha, Omega^2)`` (weight in the body frame, tangential and
     centripetal inertia of the rigid motion)."""
     theta, rate, accel = command.theta(t), command.rate(t), command.accel(t)
+    g = gravity
     return np.column_stack([-g * np.sin(theta), -g * np.cos(theta), -accel, rate**2])

@@ -117,7 +117,7 @@ def simulate_exudyn(
     shaper: str = "none",
     design_omega: float | None = None,
     start_deg: float = 0.0,
-    g: float = STANDARD_GRAVITY,
+    gravity: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     elements_per_arm: int | None = None,
@@ -161,11 +161,11 @@ def simulate_exudyn(
         )
     design_omega = check_design(shaper, design_omega)
     dt = EXUDYN_DT if dt is None else spec.check("dt", dt)
-    g = check.non_negative("g", g, "m/s^2")
+    gravity = check.non_negative("gravity", gravity, "m/s^2")
     n = ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm
     n = check.positive_int("elements_per_arm", n)
     base = command_for(move, move_time, angle_deg, start_deg)
-    linear = RotatingArm(manipulator, g=g)
+    linear = RotatingArm(manipulator, gravity=gravity)
     if design_omega is not None:
         spec.check_design_omega(design_omega, linear.omega1)
     w = linear.design_omega(base) if design_omega is None else design_omega
@@ -190,12 +190,12 @@ def simulate_exudyn(
             f"MAX_SAMPLES = {MAX_SAMPLES}: give a larger dt or a shorter move_time"
         )
     history = exudyn_response(
-        manipulator, lambda t: float(command.theta(t)), n_total * dt, dt, g, n
+        manipulator, lambda t: float(command.theta(t)), n_total * dt, dt, gravity, n
     )
     final = np.degrees(float(command.theta(command.end_time)))
     start = np.degrees(float(command.theta(0.0)))
-    static_final = fx.exudyn_static_tip(manipulator, final, g, n)
-    omega1 = exudyn_first_frequency(manipulator, start, g, n)
+    static_final = fx.exudyn_static_tip(manipulator, final, gravity, n)
+    omega1 = exudyn_first_frequency(manipulator, start, gravity, n)
     # the sample at the move's end (Exudyn's sensor writes every step, n_total + 1 samples)
     move_index = int(np.argmin(np.abs(history.t - command.end_time)))
     reach = sum(a.length for a in manipulator.arms)

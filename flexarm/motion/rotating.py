@@ -37,7 +37,7 @@ from numpy.typing import ArrayLike
 
 from .. import _validate as check
 from .. import spec
-from .._memory import MESH_BYTES_PER_ELEMENT, guard_memory, mesh_advice, mesh_size
+from .._memory import guard_mesh
 from ..analysis import modal
 from ..assembly import apply_boundary_conditions
 from ..mesh import element_count, mesh_model
@@ -50,14 +50,13 @@ from .coupled import DEFAULT_PHYSICS, PHYSICS, CoupledModel, Coupling, integrate
 from .integrators import damping_ratio, integrate_modal
 from .loads import load_coefficients, load_fields
 from .response import SMALL_DEFLECTION, Response, SmallDeflectionWarning
+from .samples import MAX_SAMPLES, check_samples, samples_error
 from .shapers import check_design, cycloidal_residual, make_shaper
 
 #: Samples per period of the first mode for the default time step.
 SAMPLES_PER_PERIOD = 64
 #: Default observation time after the move, in periods of the first mode.
 SETTLE_PERIODS = 4.0
-#: Largest number of time samples of one simulation (memory: 16 bytes per sample and mode).
-MAX_SAMPLES = 400_000
 #: Largest time step, as a fraction of the first period T1 = 2 pi / omega1. The integration is
 #: exact for a load linear between samples, but the load is sampled (a 1 s cycloidal move at
 #: dt = 0.5 s has zero acceleration at every sample) and so is the output whose peak is read
@@ -83,8 +82,9 @@ class RotatingArm:
         Modes kept, k (default all free DOF).
     damping : float
         Modal damping ratio zeta of every mode, in [0, 1).
-    g : float
-        Gravity (m/s^2), along -Y of the fixed frame (the robot moves in a vertical plane).
+    gravity : float
+        Gravity (m/s^2), along -Y of the fixed frame (the robot moves in a vertical plane);
+        ``g`` is its former name (still accepted; the attribute ``g`` reads ``gravity``).
     element : {"euler-bernoulli", "timoshenko"}
     method : {"eigh", "cholesky", "sparse"}
         Eigen solver of :func:`flexarm.modal` for the modes (:data:`EIGEN_METHODS`).
@@ -102,9 +102,11 @@ class RotatingArm:
         nodes: int | None = None,
         n_modes: int | None = None,
         damping: float = 0.0,
-        g: float = STANDARD_GRAVITY,
+        gravity: float = STANDARD_GRAVITY,
         element: str = "euler-bernoulli",
         method: str = "eigh",
+        *,
+        g: float | None = None,
     ) -> None:
         if not isinstance(manipulator, Manipulator):
             raise TypeError(f"manipulator must be a Manipulator, got {type(manipulator).__name__}")
@@ -120,10 +122,8 @@ class RotatingArm:
             self.body = dataclasses.replace(self.body, base="clamped")
         n = self.body.elements_per_arm(elements_per_arm, nodes)
         self.zeta = damping_ratio(damping)
-        self.g = check.finite("g", g, "m/s^2")
-        n_elements = element_count(self.body, n)
-        need = MESH_BYTES_PER_ELEMENT * n_elements  # as modal()
-        guard_memory(f"meshing {mesh_size(n_elements)}", need, mesh_advice())
+        self.gravity = spec.check("gravity", spec.gravity_alias(gravity, g))
+        guard_mesh(element_count(self.body, n))  # as modal()
         n_free = len(mesh_model(self.body, n).free_dofs)
         k = n_free if n_modes is None else check.n_modes(n_modes, n_free)
         spec.guard_run(SETTLE_PERIODS / MAX_DT_PERIODS + 1, k, False)  # the shortest run fits
@@ -142,6 +142,8 @@ class RotatingArm:
         self.tip_dofs = np.array([3 * tip, 3 * tip + 1])
         self.tip_body = self.mesh.coords[tip]
 
+    g = property(lambda self: self.gravity, doc="The former name of gravity (m/s^2), read-only.")
+
     @property
     def n_modes(self) -> int:
         """Modes kept, k."""
@@ -159,7 +161,7 @@ class RotatingArm:
 
     def _weight_stiffness(self, theta: float) -> np.ndarray:
         """``Phi^T K_G(N_weight(theta)) Phi`` on the kept modes at base angle theta (rad)."""
-        weight = np.array([-self.g * np.sin(theta), -self.g * np.cos(theta), 0.0, 0.0])
+        weight = -self.gravity * np.array([np.sin(theta), np.cos(theta), 0.0, 0.0])
         D, _ = self.coupled.matrices(weight, 0.0, Coupling(True, False, False, False))
         return D
 
@@ -183,15 +185,15 @@ class RotatingArm:
         if factors[worst] <= 1.0:
             raise ValueError(
                 f"the robot buckles under its own weight at theta1 = {angles[worst]:.4g} deg "
-                f"of the move: λ_cr = {factor_text(factors[worst])} < 1 (g = "
-                f"{self.g:g} m/s^2, payload {self.body.tip_mass:g} kg): no motion about a "
+                f"of the move: λ_cr = {factor_text(factors[worst])} < 1 (gravity = "
+                f"{self.gravity:g} m/s^2, payload {self.body.tip_mass:g} kg): no motion about a "
                 "buckled equilibrium"
             )
 
     def prestressed_omega1(self, theta1_deg: float) -> float:
         """First frequency (rad/s) at rest at base angle ``theta1_deg``, prestressed by the
         weight: the lowest root of ``diag(w^2) + Phi^T K_G(N_weight(theta1)) Phi`` on the kept
-        modes (Rayleigh-Ritz; with every mode kept it is ``flexarm.modal(..., gravity=g)``).
+        modes (Rayleigh-Ritz; with every mode kept it is ``flexarm.modal(..., gravity=...)``).
         A weight that buckles the robot there is refused (:meth:`buckling_factor`)."""
         theta = np.radians(check.angle("theta1_deg", theta1_deg))
         lam = self.buckling_factor(theta1_deg)
@@ -214,12 +216,12 @@ class RotatingArm:
 
     def physical_load(self, command: Command, t: ArrayLike) -> np.ndarray:
         """Consistent nodal loads on the free DOF at times t, (n_t, n_free)."""
-        return load_coefficients(command, t, self.g) @ self.fields[self.mesh.free_dofs].T
+        return load_coefficients(command, t, self.gravity) @ self.fields[self.mesh.free_dofs].T
 
     def static_coordinates(self, theta: ArrayLike) -> np.ndarray:
         """Modal coordinates of the static sag under the weight at base angle(s) theta (rad)."""
         theta = np.atleast_1d(np.asarray(theta, dtype=float))
-        s = np.column_stack([-self.g * np.sin(theta), -self.g * np.cos(theta)])
+        s = np.column_stack([-self.gravity * np.sin(theta), -self.gravity * np.cos(theta)])
         return s @ self.modal_fields[:, :2].T / self.omega**2
 
     def damping_matrix(self) -> np.ndarray:
@@ -305,13 +307,13 @@ class RotatingArm:
             if settle is None
             else check.non_negative("settle", settle, "s")
         )
-        self._check_samples(command.end_time, settle, dt)
+        check_samples(command.end_time, settle, dt, self.max_dt())
         n_move = max(int(np.ceil(command.end_time / dt - 1e-9)), 1)
         dt = command.end_time / n_move
-        self._check_samples(command.end_time, settle, dt)
+        check_samples(command.end_time, settle, dt, self.max_dt())
         n_total = n_move + int(np.ceil(settle / dt - 1e-9))
         if n_total + 1 > MAX_SAMPLES:
-            raise self._samples_error(n_total + 1, command.end_time, settle, dt)
+            raise samples_error(n_total + 1, command.end_time, settle, dt, self.max_dt())
         spec.guard_run(n_total + 1, self.n_modes, physics == "coupled", command.end_time + settle)
         self.check_buckling(command)
         t = dt * np.arange(n_total + 1)
@@ -320,7 +322,7 @@ class RotatingArm:
             coupling = Coupling() if coupling is None else coupling
             eta, eta_dot, final = integrate_coupled(self, command, t, coupling)
         else:
-            p = load_coefficients(command, t, self.g) @ self.modal_fields.T
+            p = load_coefficients(command, t, self.gravity) @ self.modal_fields.T
             x0 = np.column_stack([p[0] / self.omega**2, np.zeros(self.n_modes)])
             eta, eta_dot = integrate_modal(self.omega, self.zeta, dt, p, x0)
         if not (np.isfinite(eta).all() and np.isfinite(eta_dot).all()):
@@ -340,32 +342,6 @@ class RotatingArm:
             )
         return response
 
-    def _check_samples(self, end_time: float, settle: float, dt: float) -> None:
-        """Refuse, before any integer conversion, a run of more than MAX_SAMPLES samples."""
-        with np.errstate(over="ignore"):
-            n = float(np.float64(end_time) / dt + np.float64(settle) / dt)
-        if not n <= MAX_SAMPLES:  # inf and nan included; the exact count is checked after
-            raise self._samples_error(n, end_time, settle, dt)
-
-    def _samples_error(self, n: float, end_time: float, settle: float, dt: float) -> ValueError:
-        span = end_time + settle
-        need = span / (MAX_SAMPLES - 2)
-        if need <= min(end_time, self.max_dt()):
-            advice = f"give dt >= {need:.3g} s (and dt <= T1/8 = {self.max_dt():.3g} s)"
-        elif need > self.max_dt():
-            advice = (
-                f"give a shorter move_time: at dt = T1/8 = {self.max_dt():.3g} s the run may "
-                f"last {MAX_SAMPLES * self.max_dt():.4g} s"
-            )
-        else:
-            advice = f"give a longer move_time, at least {settle / (MAX_SAMPLES - 2):.3g} s"
-        count = f"{n:.3g}" if np.isfinite(n) else "more than 1e308"
-        return ValueError(
-            f"the run needs {count} samples at a time step of {dt:.3g} s (move and shaper "
-            f"{end_time:.4g} s, then {settle:.4g} s of free vibration), more than "
-            f"MAX_SAMPLES = {MAX_SAMPLES}: {advice}"
-        )
-
 
 def simulate(
     manipulator: Manipulator,
@@ -379,7 +355,7 @@ def simulate(
     nodes: int | None = None,
     start_deg: float = 0.0,
     design_omega: float | None = None,
-    g: float = STANDARD_GRAVITY,
+    gravity: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     method: str = "eigh",
@@ -408,7 +384,9 @@ def simulate(
     check.choice("method", method, EIGEN_METHODS)
     check.choice("physics", physics, PHYSICS)
     command = command_for(move, move_time, angle_deg, start_deg)
-    arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g, method=method)
+    arm = RotatingArm(
+        manipulator, elements_per_arm, nodes, n_modes, damping, gravity, method=method
+    )
     arm.check_buckling(command)
     if design_omega is not None:
         spec.check_design_omega(design_omega, arm.omega1)

@@ -61,7 +61,12 @@ def run_models(
         w = arm.design_omega(base, physics)
         runs[physics] = arm.simulate(shape(base, make_shaper(shaper, w, 0.0)), physics=physics)
     runs["exudyn"] = simulate_exudyn(
-        arm.body, move=move, move_time=move_time, angle_deg=angle_deg, shaper=shaper, g=arm.g
+        arm.body,
+        move=move,
+        move_time=move_time,
+        angle_deg=angle_deg,
+        shaper=shaper,
+        gravity=arm.gravity,
     )
     return runs
 
@@ -133,7 +138,7 @@ def attribution(arm: RotatingArm, move: str, move_time: float, angle_deg: float 
         rows.append((f"linear + {name}", r.residual_amplitude))
     rows.append(("coupled (all terms)", arm.simulate(command).residual_amplitude))
     exudyn = simulate_exudyn(
-        arm.body, move=move, move_time=move_time, angle_deg=angle_deg, g=arm.g
+        arm.body, move=move, move_time=move_time, angle_deg=angle_deg, gravity=arm.gravity
     )
     rows.append(("Exudyn (geometrically exact)", exudyn.residual_amplitude))
     table = pd.DataFrame(rows, columns=["model", "residual_m"]).set_index("model")

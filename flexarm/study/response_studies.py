@@ -75,7 +75,7 @@ def modal_convergence(
     elements_per_arm: int | None = None,
     nodes: int | None = None,
     damping: float = 0.0,
-    g: float = STANDARD_GRAVITY,
+    gravity: float = STANDARD_GRAVITY,
     physics: str = DEFAULT_PHYSICS,
 ) -> pd.DataFrame:
     """Modal truncation: the response to ``command`` with the k lowest modes, for each k of
@@ -87,12 +87,12 @@ def modal_convergence(
     """
     import pandas as pd
 
-    full = RotatingArm(manipulator, elements_per_arm, nodes, damping=damping, g=g)
+    full = RotatingArm(manipulator, elements_per_arm, nodes, damping=damping, gravity=gravity)
     reference = full.simulate(command, physics=physics)
     ks = [check.n_modes(k, full.n_free) for k in modes if k != full.n_modes] + [full.n_modes]
     rows = []
     for k in ks:
-        arm_k = RotatingArm(manipulator, elements_per_arm, nodes, k, damping, g)
+        arm_k = RotatingArm(manipulator, elements_per_arm, nodes, k, damping, gravity)
         r_k = arm_k.simulate(command, physics=physics)
         diff = np.abs(r_k.tip_deflection - reference.tip_deflection).max()
         rows.append((k, full.omega[k - 1], r_k.peak_error, r_k.residual_amplitude, diff))
