@@ -60,7 +60,7 @@ CALCULIX_RTOL = 0.05
 EXACT_BOUND_RTOL = 1e-7
 
 
-def fem_omega(result: ModalResult, element: str | None = None) -> np.ndarray:
+def _fem_omega(result: ModalResult, element: str | None = None) -> np.ndarray:
     """flexarm's FEM frequencies (Cholesky reduction) on the result's own mesh."""
     element = result.element if element is None else element
     with warnings.catch_warnings():  # the FEM is the yardstick here, not the result checked
@@ -89,7 +89,7 @@ def _exact_check(result: ModalResult) -> np.ndarray:
 
 def _calculix_agreement(result: ModalResult) -> np.ndarray:
     """distance to flexarm's Timoshenko FEM on the same mesh"""
-    fem = fem_omega(result, "timoshenko")
+    fem = _fem_omega(result, "timoshenko")
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(fem > 0, np.abs(result.omega / fem - 1.0), 0.0)
 
@@ -291,6 +291,5 @@ __all__ = [
     "PRESTRESS_METHODS",
     "ExactSolver",
     "clear_caches",
-    "fem_omega",
     "modal",
 ]

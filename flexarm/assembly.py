@@ -96,7 +96,7 @@ def axial_forces(mesh: Mesh, q: np.ndarray) -> np.ndarray:
     return mesh.E * mesh.area / mesh.length * (local[:, 3, 0] - local[:, 0, 0])
 
 
-def element_axial_loads(mesh: Mesh, field: np.ndarray) -> np.ndarray:
+def _element_axial_loads(mesh: Mesh, field: np.ndarray) -> np.ndarray:
     """Consistent local axial loads (f1, f2) of each element, (n_elements, 2), of the
     distributed load ``rho S a`` of an acceleration field a given by its nodal values
     (``field``, all DOF, as in a load ``M @ field``) and linear along each element.
@@ -113,7 +113,7 @@ def element_axial_loads(mesh: Mesh, field: np.ndarray) -> np.ndarray:
 def axial_force_profile(mesh: Mesh, q: np.ndarray, field: np.ndarray | None = None) -> np.ndarray:
     """Axial force of each element at ``xi = 0, 1/2, 1`` (N, tension positive), (n_elements,
     3), of the static solution q under the distributed load of ``field`` (the acceleration
-    field of :func:`element_axial_loads`; None: nodal loads only) and any nodal loads.
+    field of :func:`_element_axial_loads`; None: nodal loads only) and any nodal loads.
 
     The element's axial displacements are nodally exact, so its mean force is
     :func:`axial_forces`; along it the force falls by the distributed load,
@@ -123,7 +123,7 @@ def axial_force_profile(mesh: Mesh, q: np.ndarray, field: np.ndarray | None = No
     N = axial_forces(mesh, q)
     profile = np.repeat(N[:, None], 3, axis=1)
     if field is not None:
-        f1, f2 = element_axial_loads(mesh, field).T
+        f1, f2 = _element_axial_loads(mesh, field).T
         profile += np.column_stack([f1, (f2 - f1) / 4.0, -f2])
     return profile
 
@@ -172,7 +172,6 @@ __all__ = [
     "axial_force_profile",
     "axial_forces",
     "centrifugal_load",
-    "element_axial_loads",
     "element_matrices",
     "geometric_stiffness_matrix",
     "global_matrices",

@@ -78,14 +78,14 @@ def load_config(path: str | os.PathLike) -> tuple[Manipulator, int | None]:
     flexarm.config.ConfigError: config path is empty: give the path of a robot JSON file
     """
     name = shown_path(path)
-    data = parse_config(read_config_text(path), name)
+    data = parse_config(_read_config_text(path), name)
     try:
         return manipulator_from_dict(data)
     except ValueError as exc:
         raise ConfigError(f"{name}: {exc}") from None
 
 
-def read_config_text(path: str | os.PathLike) -> str:
+def _read_config_text(path: str | os.PathLike) -> str:
     """The text of the robot file ``path``, refused before reading if it is not a regular file
     of at most :data:`MAX_CONFIG_BYTES` (a FIFO would block, ``/dev/zero`` never ends)."""
     try:
@@ -270,6 +270,5 @@ __all__ = [
     "manipulator_from_dict",
     "nesting_depth",
     "parse_config",
-    "read_config_text",
     "shown_path",
 ]

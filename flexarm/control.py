@@ -101,7 +101,7 @@ class ClosedLoopModes:
         return bool(np.all(self.poles.real[self.n_rigid :] <= margin[self.n_rigid :]))
 
 
-def motor_model(model: Manipulator, hub_inertia: float | None = None) -> Manipulator:
+def _motor_model(model: Manipulator, hub_inertia: float | None = None) -> Manipulator:
     """``model`` on a pinned base with the hub inertia (kg m^2; default the model's own): the
     structure the motor drives."""
     if not isinstance(model, Manipulator):
@@ -116,13 +116,13 @@ def motor_model(model: Manipulator, hub_inertia: float | None = None) -> Manipul
     return dataclasses.replace(model, base="pinned", base_stiffness=None, hub_inertia=j)
 
 
-def rigid_rotation(mesh: Mesh) -> np.ndarray:
+def _rigid_rotation(mesh: Mesh) -> np.ndarray:
     """The DOF vector of a unit rigid rotation about the base, ``(-y, x, 1)`` per node."""
     xy = mesh.coords - mesh.coords[0]
     return np.column_stack([-xy[:, 1], xy[:, 0], np.ones(len(xy))]).ravel()
 
 
-def root_curvature(mesh: Mesh) -> np.ndarray:
+def _root_curvature(mesh: Mesh) -> np.ndarray:
     """Row vector (n_dof,) of the bending curvature at the hub end of the first element,
     ``v''(0) = (-6 v1 - 4 L t1 + 6 v2 - 2 L t2) / L^2`` in its local axes (Hermite cubics)."""
     a, b = mesh.connectivity[0]
@@ -171,7 +171,7 @@ def closed_loop_modes(
     kp = check.non_negative("kp", kp, "N m/rad")
     kd = check.non_negative("kd", kd, "N m s/rad")
     ks = check.finite("strain_rate_gain", strain_rate_gain, "N m^2 s")
-    robot = motor_model(model, hub_inertia)
+    robot = _motor_model(model, hub_inertia)
     mesh = mesh_model(robot, elements_per_arm, nodes)
     free = mesh.free_dofs
     n_modes = check.n_modes(n_modes, len(free))
@@ -179,7 +179,7 @@ def closed_loop_modes(
     assert pinned.modes is not None  # the default solver returns the vectors
     Phi = pinned.modes[free]
     hub = int(np.flatnonzero(free == 2)[0])  # the base node's rotation among the free DOF
-    kappa = root_curvature(mesh)[free]
+    kappa = _root_curvature(mesh)[free]
     poles, eta, estimate = _solve(Phi, pinned.omega, Phi[hub], kappa @ Phi, kp, kd, ks)
     if pinned.error_estimate is not None:  # the modal basis's own error, at its largest
         estimate = estimate + float(np.max(pinned.error_estimate))
@@ -197,7 +197,7 @@ def closed_loop_modes(
     C = kd * np.outer(e, e) + ks * np.outer(e, kappa)
     backward = _fe_backward_error(K + kp * np.outer(e, e), C, M, poles, vectors)
     _check_accuracy(poles, estimate, backward, n_rigid_modes)
-    spin = rigid_rotation(mesh)
+    spin = _rigid_rotation(mesh)
     total_inertia = float(spin @ (pinned.M @ spin))
     return ClosedLoopModes(
         poles, vectors, n_rigid_modes, backward, estimate, kp, kd, ks,
@@ -300,7 +300,4 @@ __all__ = [
     "MOTOR_BASES",
     "ZERO_RTOL",
     "closed_loop_modes",
-    "motor_model",
-    "rigid_rotation",
-    "root_curvature",
 ]

@@ -5,7 +5,7 @@ remedies of each accuracy check (:attr:`flexarm.results.AccuracyCheck.advice`, g
 :func:`flexarm.results.finalize`'s :class:`~flexarm.results.AccuracyWarning` and the
 refusal of a K singular to working precision (:func:`flexarm.modal`) name the cause they find
 here before suggesting a remedy: a grounded spring so soft beside the structure's bending
-stiffness that its slow mode is lost to round-off (:func:`soft_spring`) is not cured by the
+stiffness that its slow mode is lost to round-off (:func:`_soft_spring`) is not cured by the
 mesh advice that fits round-off on a very fine mesh.
 """
 
@@ -18,7 +18,7 @@ import numpy as np
 from .mesh import Mesh
 
 #: A grounded spring below this fraction of the structure's bending stiffness scale
-#: (:func:`bending_scales`) is near zero: the lowest omega^2 it sets is that fraction (or less)
+#: (:func:`_bending_scales`) is near zero: the lowest omega^2 it sets is that fraction (or less)
 #: of the elastic ones' scale, where round-off in K leaves it few digits (at 21 nodes the
 #: Table I robot's check fails below ~5e-5, and finer meshes fail sooner).
 SOFT_SPRING_RATIO = 1e-3
@@ -28,13 +28,13 @@ DENSE_ADVICE_DOF = 4000
 SPRING_DOF = (("u", "N/m"), ("v", "N/m"), ("theta", "N m/rad"))
 
 
-def bending_scales(mesh: Mesh) -> np.ndarray:
+def _bending_scales(mesh: Mesh) -> np.ndarray:
     """The bending stiffness scales of the structure against a grounded spring on (u, v,
     theta): ``E I / L^3`` (N/m) twice and ``E I / L`` (N m/rad), with E I the stiffest
     element's and L the total length of the elements (the robot's length, for a chain).
 
     >>> from flexarm.mesh import mesh_model
-    >>> bending_scales(mesh_model(paper_manipulator(), nodes=9)).round(1).tolist()
+    >>> _bending_scales(mesh_model(paper_manipulator(), nodes=9)).round(1).tolist()
     [798.8, 798.8, 3195.0]
     """
     EI = float(np.max(mesh.E * mesh.inertia))
@@ -42,22 +42,22 @@ def bending_scales(mesh: Mesh) -> np.ndarray:
     return np.array([EI / L**3, EI / L**3, EI / L])
 
 
-def soft_spring(mesh: Mesh) -> str:
+def _soft_spring(mesh: Mesh) -> str:
     """A phrase naming the softest grounded spring if it is below :data:`SOFT_SPRING_RATIO`
-    of its bending scale (:func:`bending_scales`), else ``""``.
+    of its bending scale (:func:`_bending_scales`), else ``""``.
 
     >>> from flexarm.mesh import mesh_model
     >>> robot = paper_manipulator(base="spring", base_stiffness=1e-6)
-    >>> soft_spring(mesh_model(robot, nodes=9))  # doctest: +NORMALIZE_WHITESPACE
+    >>> _soft_spring(mesh_model(robot, nodes=9))  # doctest: +NORMALIZE_WHITESPACE
     'the spring on theta of node 0 (1e-06 N m/rad) is 3.1e-10 of E I / L'
-    >>> soft_spring(mesh_model(paper_manipulator(base="spring", base_stiffness=1e4), nodes=9))
+    >>> _soft_spring(mesh_model(paper_manipulator(base="spring", base_stiffness=1e4), nodes=9))
     ''
     """
     springs = mesh.point_springs
     held = springs > 0.0
     if not held.any():
         return ""
-    scale = bending_scales(mesh)
+    scale = _bending_scales(mesh)
     ratio = np.where(held, springs / scale, np.inf)
     node, dof = np.unravel_index(int(np.argmin(ratio)), ratio.shape)
     if not ratio[node, dof] < SOFT_SPRING_RATIO:
@@ -71,10 +71,10 @@ def soft_spring(mesh: Mesh) -> str:
 
 
 def soft_spring_advice(mesh: Mesh) -> str:
-    """The cause and remedy of a :func:`soft_spring` (its slow mode drowns in round-off beside
+    """The cause and remedy of a :func:`_soft_spring` (its slow mode drowns in round-off beside
     the elastic ones): a stiffer spring, or the support it tends to (k -> 0: a pinned base,
     whose rigid mode is exact), else ``""``."""
-    found = soft_spring(mesh)
+    found = _soft_spring(mesh)
     if not found:
         return ""
     return f"{found}, near zero: use a stiffer spring, or base 'pinned' (k -> 0)"
@@ -122,11 +122,9 @@ __all__ = [
     "DENSE_ADVICE_DOF",
     "SOFT_SPRING_RATIO",
     "SPRING_DOF",
-    "bending_scales",
     "calculix_advice",
     "exact_advice",
     "mesh_advice",
     "prestressed_mesh_advice",
-    "soft_spring",
     "soft_spring_advice",
 ]

@@ -58,7 +58,7 @@ class BucklingWarning(UserWarning):
     right for the model but very sensitive to the load."""
 
 
-def prestress_field(
+def _prestress_field(
     mesh: Mesh, gravity: float = STANDARD_GRAVITY, base_rate: float = 0.0
 ) -> np.ndarray:
     """The acceleration field (nodal values, all DOF) whose load ``M @ field`` is the
@@ -82,7 +82,7 @@ def prestress_axial_profile(
     (n_elements, 3), under the weight and the centrifugal load of a steady ``base_rate``
     (:func:`~flexarm.assembly.axial_force_profile`)."""
     q = static_deflection(mesh, gravity, base_rate, element)
-    return axial_force_profile(mesh, q, prestress_field(mesh, gravity, base_rate))
+    return axial_force_profile(mesh, q, _prestress_field(mesh, gravity, base_rate))
 
 
 def prestress_axial_forces(
@@ -131,7 +131,7 @@ def buckling_factor(mesh: Mesh, P, element: str = "euler-bernoulli") -> float:
     """
     K_full, _ = global_matrices(mesh, element)
     K, Pr = apply_boundary_conditions(K_full, sp.csr_matrix(P), mesh)
-    return reduced_buckling_factor(K, Pr)
+    return _reduced_buckling_factor(K, Pr)
 
 
 #: A top eigenvalue ``mu = 1 / lambda`` below this fraction of the largest ``|P_ii / K_ii|``
@@ -140,7 +140,7 @@ def buckling_factor(mesh: Mesh, P, element: str = "euler-bernoulli") -> float:
 ROUND_OFF_MU = 1e-10
 
 
-def reduced_buckling_factor(K, P) -> float:
+def _reduced_buckling_factor(K, P) -> float:
     """lambda_cr of :func:`buckling_factor` on matrices already reduced to the free DOF (K
     positive definite; dense or sparse): ``1 / mu_max`` of ``-P phi = mu K phi``, inf if
     mu_max is round-off (:data:`ROUND_OFF_MU`). Dense LAPACK up to
@@ -181,7 +181,7 @@ def _sparse_top(K, P) -> float:
         return 0.0
 
 
-def loads_named(gravity: float, base_rate: float, loaded: bool = False) -> str:
+def _loads_named(gravity: float, base_rate: float, loaded: bool = False) -> str:
     """What prestresses the model, in words (for the messages of :func:`check_buckling`)."""
     parts = (["its own weight"] if gravity else []) + (
         ["the centrifugal load of its base rate"] if base_rate else []
@@ -206,7 +206,7 @@ def factor_text(lam: float) -> str:
     return f"{lam:.{digits}g}"
 
 
-def buckling_message(lam: float, loads: str, source: str = "gravity/base_rate") -> str:
+def _buckling_message(lam: float, loads: str, source: str = "gravity/base_rate") -> str:
     """The one line that refuses a load at or past buckling."""
     return (
         f"{source}: the model buckles under {loads}: λ_cr = {factor_text(lam)} "
@@ -217,10 +217,10 @@ def buckling_message(lam: float, loads: str, source: str = "gravity/base_rate") 
 def check_buckling(lam: float, gravity: float, base_rate: float, loaded: bool = False) -> None:
     """Refuse (ValueError) a prestress at or past buckling (``lambda_cr <= 1``); warn
     (:class:`BucklingWarning`) within :data:`NEAR_BUCKLING` of it."""
-    loads = loads_named(gravity, base_rate, loaded)
+    loads = _loads_named(gravity, base_rate, loaded)
     source = prestress_source(gravity, base_rate, loaded)
     if lam <= 1.0:
-        raise ValueError(buckling_message(lam, loads, source))
+        raise ValueError(_buckling_message(lam, loads, source))
     if lam < NEAR_BUCKLING:
         warnings.warn(
             BucklingWarning(
@@ -264,16 +264,12 @@ __all__ = [
     "NEAR_BUCKLING",
     "ROUND_OFF_MU",
     "buckling_factor",
-    "buckling_message",
     "check_buckling",
     "factor_text",
-    "loads_named",
     "prestress_axial_forces",
     "prestress_axial_profile",
-    "prestress_field",
     "prestress_inputs",
     "prestress_matrix",
     "prestress_source",
     "prestressed_rayleigh",
-    "reduced_buckling_factor",
 ]

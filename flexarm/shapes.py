@@ -67,7 +67,7 @@ def tip_node(mesh: Mesh) -> int:
     return int(mesh.connectivity[-1, 1])
 
 
-def end_of_arm_rigid(manipulator) -> np.ndarray:
+def _end_of_arm_rigid(manipulator) -> np.ndarray:
     """Rigid position of the end of the last arm (Eq. 7 with R = 0), shape (2,)."""
     return manipulator.joints[-1]
 
@@ -75,7 +75,7 @@ def end_of_arm_rigid(manipulator) -> np.ndarray:
 def end_of_arm_flexible(manipulator, mesh: Mesh, q: np.ndarray) -> np.ndarray:
     """End-of-arm position ``r + T^T R`` (Eq. 7-8) for a global displacement vector ``q``."""
     k = tip_node(mesh)
-    return end_of_arm_rigid(manipulator) + q[3 * k : 3 * k + 2]
+    return _end_of_arm_rigid(manipulator) + q[3 * k : 3 * k + 2]
 
 
 def tip_displacement(mesh: Mesh, q: np.ndarray) -> np.ndarray:
@@ -96,7 +96,6 @@ __all__ = [
     "element_displacements",
     "element_points",
     "end_of_arm_flexible",
-    "end_of_arm_rigid",
     "hermite",
     "mode_scale",
     "tip_displacement",

@@ -36,7 +36,7 @@ class AxialStrainWarning(UserWarning):
     linear (small-strain, elastic) model does not hold there."""
 
 
-def static_state(mesh: Mesh, gravity: float, base_rate: float, element: str):
+def _static_state(mesh: Mesh, gravity: float, base_rate: float, element: str):
     """The static deflection q (all DOF) under the prestress' loads and each element's axial
     strain ``N / (E S)`` (tension positive)."""
     q = static_deflection(mesh, gravity, base_rate, element)
@@ -57,7 +57,7 @@ def warn_if_outside(mesh: Mesh, gravity: float, base_rate: float, element: str) 
     >>> [type(w.message).__name__ for w in caught]
     ['SmallDeflectionWarning']
     """
-    q, strain = static_state(mesh, gravity, base_rate, element)
+    q, strain = _static_state(mesh, gravity, base_rate, element)
     length = float(mesh.length.sum())
     sag = float(np.hypot(q[0::3], q[1::3]).max())
     load = f"gravity {gravity:g} m/s^2, base rate {base_rate:g} rad/s"
@@ -90,6 +90,5 @@ __all__ = [
     "SMALL_AXIAL_STRAIN",
     "SMALL_DEFLECTION",
     "SmallDeflectionWarning",
-    "static_state",
     "warn_if_outside",
 ]

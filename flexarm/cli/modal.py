@@ -85,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
         file=out,
     )
     if lam is not None:
-        print(f"distance to buckling: {buckling_text(lam)}", file=out)
+        print(f"distance to buckling: {_buckling_text(lam)}", file=out)
     if result.shift:
         print(
             f"K is singular (base {robot.base!r}): solved with the shift of Eq. 24, "
@@ -109,7 +109,7 @@ def result_json(result: ModalResult) -> dict:
     }
 
 
-def buckling_text(lam: float) -> str:
+def _buckling_text(lam: float) -> str:
     """The load factor lambda_cr in words, for the text output of a prestressed run."""
     if not np.isfinite(lam):
         return "no multiple of the load buckles the model (λ_cr = inf)"
@@ -179,7 +179,6 @@ def run_closed_loop(args: argparse.Namespace, robot, n: int, out) -> int:
 
 __all__ = [
     "add_parser",
-    "buckling_text",
     "result_json",
     "run",
     "run_closed_loop",

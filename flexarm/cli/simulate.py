@@ -124,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
         raise CLIError("--base: simulate clamps the base to the turning hub (Section VI)")
     robot, n = robot_from_args(args, default=straight_robot)
     if args.control == "pd":
-        return closed_loop.run_pd(args, robot, n, out, option_names)
+        return closed_loop.run_pd(args, robot, n, out, _option_names)
     closed_loop.check_no_motor(args)
     if args.method == "exudyn":
         return run_exudyn(args, robot, n, out)
@@ -145,7 +145,7 @@ def run(args: argparse.Namespace) -> int:
             physics=args.physics,
         )
     except ValueError as exc:
-        raise CLIError(option_names(str(exc))) from exc
+        raise CLIError(_option_names(str(exc))) from exc
     summary = response.summary()
     keys = (*SUMMARY_KEYS, "physics")
     data = check_finite({k: summary[k] for k in keys})
@@ -188,7 +188,7 @@ def run_exudyn(args: argparse.Namespace, robot: Manipulator, n: int, out) -> int
             elements_per_arm=n if explicit else None,
         )
     except ValueError as exc:
-        raise CLIError(option_names(str(exc))) from exc
+        raise CLIError(_option_names(str(exc))) from exc
     summary = response.summary()
     keys = (*SUMMARY_KEYS, "physics", "method")
     data = check_finite({k: summary[k] for k in keys})
@@ -242,10 +242,10 @@ def _print_design(args: argparse.Namespace, summary: dict, out) -> None:
     print(f"shaper designed on {summary['design_omega_rad_s']:.4f} rad/s ({basis})", file=out)
 
 
-def option_names(message: str) -> str:
+def _option_names(message: str) -> str:
     """``message`` of :func:`flexarm.motion.simulate` with its keywords as options.
 
-    >>> option_names("move_time must be a positive finite number (s), got 0.0")
+    >>> _option_names("move_time must be a positive finite number (s), got 0.0")
     '--time must be a positive finite number (s), got 0.0'
     """
     return _KEYWORD.sub(lambda m: OPTION_NAMES[m.group(1)], message)
@@ -256,7 +256,6 @@ __all__ = [
     "OPTION_NAMES",
     "SUMMARY_KEYS",
     "add_parser",
-    "option_names",
     "run",
     "run_exudyn",
     "straight_robot",

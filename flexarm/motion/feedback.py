@@ -259,7 +259,7 @@ def check_hub_inertia(hub_inertia) -> float:
     return x
 
 
-def integrate_servo(servo: ServoArm, command: Command, t: np.ndarray) -> tuple:
+def _integrate_servo(servo: ServoArm, command: Command, t: np.ndarray) -> tuple:
     """The trapezoidal rule with Newton's iteration (module docstring): states and torques."""
     dt = float(t[1] - t[0])
     y = np.empty((len(t), 2 * servo.k + 2))
@@ -282,7 +282,7 @@ def _newton_matrices(servo: ServoArm, saturated: bool, state, rate, h: float) ->
 
 
 def _steps(servo, t, ref, y, torque, cache, dt):
-    """The steps of :func:`integrate_servo`, each by Newton's iteration with (P, Q) of
+    """The steps of :func:`_integrate_servo`, each by Newton's iteration with (P, Q) of
     :func:`_newton_matrices` kept until an iteration converges slowly."""
     h, n_q = 0.5 * dt, servo.k + 1
     f, torque[0], sat = servo.rate_of(ref[0], y[0])
@@ -381,7 +381,7 @@ def simulate_pd(
         )
     servo = ServoArm(arm, motor, physics, Coupling())
     t = dt * np.arange(n_total + 1)
-    y, torque = integrate_servo(servo, command, t)
+    y, torque = _integrate_servo(servo, command, t)
     final = servo.equilibrium(float(command.theta(command.end_time)))
     return ClosedLoopResponse(servo, command, t, n_move, y, torque, final)
 
@@ -395,6 +395,5 @@ __all__ = [
     "REFRESH",
     "ServoArm",
     "check_hub_inertia",
-    "integrate_servo",
     "simulate_pd",
 ]

@@ -103,7 +103,7 @@ def turn_curve(state: State) -> tuple[np.ndarray, np.ndarray]:
     return turn, np.array([solve(replace(base, theta1=t)).omega[_first(state)] for t in turn])
 
 
-def frequency_table(result: ModalResult) -> pd.DataFrame:
+def _frequency_table(result: ModalResult) -> pd.DataFrame:
     """The frequencies of ``result``, rad/s and Hz, rounded to 4 decimals."""
     return result.table().round(4)
 
@@ -113,10 +113,10 @@ def shape(result: ModalResult, mode: int) -> np.ndarray:
     DOF vector (Eq. 22)."""
     if result.modes is None:
         raise ValueError(f"method {result.method!r} gives no mode shapes")
-    return result.modes[:, mode_index(result, mode)]
+    return result.modes[:, _mode_index(result, mode)]
 
 
-def mode_index(result: ModalResult, mode) -> int:
+def _mode_index(result: ModalResult, mode) -> int:
     """The 0-based column of the 1-based ``mode``; refuses anything but an int from 1 to
     ``result.n_modes`` in one line (0 would silently be the last mode)."""
     if (
@@ -206,7 +206,7 @@ class View:
         return buffer.getvalue()
 
 
-def table_html(result: ModalResult, mode: int) -> str:
+def _table_html(result: ModalResult, mode: int) -> str:
     """The frequency table as HTML, the drawn mode in bold."""
     bold = " style='font-weight:bold'"
     rows = "".join(
@@ -351,7 +351,7 @@ class App:
             self.table.value = ""
             return
         s = self.state
-        self.table.value = table_html(result, s.mode)
+        self.table.value = _table_html(result, s.mode)
         self.status.value = (
             f"θ1 = {s.theta1:g}°, θ2 = {s.theta2:g}°, payload {s.payload:g} kg, {s.base} base, "
             f"{s.nodes} nodes{', gravity prestress' if s.gravity else ''}: "
@@ -397,8 +397,8 @@ def mode_view(
     robot = paper_manipulator(joint_angles_deg=(theta1, theta2), base=base)
     mode = check.positive_int("mode", mode)
     result = modal(robot, nodes=nodes, n_modes=max(n_modes, mode))
-    fig, _, _ = mode_figure(result, mode_index(result, mode), figsize=(5.5, 4.2))
-    return fig, frequency_table(result)
+    fig, _, _ = mode_figure(result, _mode_index(result, mode), figsize=(5.5, 4.2))
+    return fig, _frequency_table(result)
 
 
 def show(theta1: float = 45.0, theta2: float = -15.0, nodes: int = 21, mode: int = 1) -> None:
@@ -416,5 +416,4 @@ def show(theta1: float = 45.0, theta2: float = -15.0, nodes: int = 21, mode: int
 
 # fmt: off
 __all__ = ["App", "BASE_CHOICES", "FRACTION", "GRAVITY", "MESHES", "State", "TURN_DEG", "View",
-    "frequency_table", "mode_index", "mode_view", "scale_note", "served", "shape", "show", "solve",
-    "table_html", "turn_curve"]
+    "mode_view", "scale_note", "served", "shape", "show", "solve", "turn_curve"]

@@ -35,10 +35,10 @@ TERMS = {
 }
 
 
-def move_label(move: str, move_time: float, angle_deg: float | None) -> str:
+def _move_label(move: str, move_time: float, angle_deg: float | None) -> str:
     """``"90° in 1 s"`` or ``"turn in 2 s"``.
 
-    >>> move_label("rest-to-rest", 0.37, 90.0), move_label("turn", 2.0, None)
+    >>> _move_label("rest-to-rest", 0.37, 90.0), _move_label("turn", 2.0, None)
     ('90° in 0.37 s', 'turn in 2 s')
     """
     if move == "turn":
@@ -46,7 +46,7 @@ def move_label(move: str, move_time: float, angle_deg: float | None) -> str:
     return f"{angle_deg:g}° in {move_time:g} s"
 
 
-def run_models(
+def _run_models(
     arm: RotatingArm, move: str, move_time: float, angle_deg: float | None, shaper: str
 ) -> dict:
     """The responses of the three :data:`MODELS` to one (shaped) move, by model name.
@@ -88,9 +88,9 @@ def compare_models(
     arm = RotatingArm(manipulator, nodes=nodes)
     rows, runs = [], {}
     for move, move_time, angle in moves:
-        label = move_label(move, move_time, angle)
+        label = _move_label(move, move_time, angle)
         for shaper in shapers:
-            for model, r in run_models(arm, move, move_time, angle, shaper).items():
+            for model, r in _run_models(arm, move, move_time, angle, shaper).items():
                 runs[label, shaper, model] = r
                 design = r.summary()["design_omega_rad_s"]
                 rows.append(
@@ -154,7 +154,7 @@ def deflection_range(
     by ``move_time_s``)."""
     rows = []
     for T in move_times:
-        runs = run_models(arm, "rest-to-rest", float(T), angle_deg, "none")
+        runs = _run_models(arm, "rest-to-rest", float(T), angle_deg, "none")
         res = {m: r.residual_amplitude for m, r in runs.items()}
         rows.append((float(T), res["linear"], res["coupled"], res["exudyn"],
                      runs["coupled"].deflection_ratio))  # fmt: skip
@@ -213,8 +213,6 @@ __all__ = [
     "attribution",
     "compare_models",
     "deflection_range",
-    "move_label",
     "published",
     "readme_summary",
-    "run_models",
 ]

@@ -100,7 +100,7 @@ class Chain:
         D = np.repeat((self.MD if payload else self.MD0)[None], n_cfg, axis=0)
         U = np.repeat(self.MU[None], n_cfg, axis=0)
         for a, e in enumerate(self.joint_elements, start=1):
-            t = joint_rotation(cs[:, a - 1, 0], cs[:, a - 1, 1])
+            t = _joint_rotation(cs[:, a - 1, 0], cs[:, a - 1, 1])
             turned = np.swapaxes(t, -1, -2) @ self.m_arm[a] @ t
             D[:, e] += turned[:, :3, :3]
             D[:, e + 1] += turned[:, 3:, 3:]
@@ -260,7 +260,7 @@ def _suffix_sum(a: np.ndarray) -> np.ndarray:
     return np.cumsum(a[:, ::-1], axis=1)[:, ::-1]
 
 
-def joint_rotation(c: np.ndarray, s: np.ndarray) -> np.ndarray:
+def _joint_rotation(c: np.ndarray, s: np.ndarray) -> np.ndarray:
     """``T = diag(R(theta), I3)`` (Eq. 9 on the first node only), shape (n, 6, 6)."""
     t = np.zeros((len(c), 6, 6))
     t[:, 0, 0] = t[:, 1, 1] = c
@@ -290,5 +290,4 @@ __all__ = [
     "Configurations",
     "block_matvec",
     "block_quadratic",
-    "joint_rotation",
 ]

@@ -69,7 +69,7 @@ def sampled(apply_at: Operator, Q: np.ndarray):
     return HQ[:-1].reshape(N_SAMPLES, -1), G[:-1].reshape(N_SAMPLES, -1)
 
 
-def dense_operator(apply_at: Operator, n: int) -> np.ndarray | None:
+def _dense_operator(apply_at: Operator, n: int) -> np.ndarray | None:
     """H's samples (N_SAMPLES, n * n) for :func:`weights` (None if H is not such a
     polynomial): ``H(theta) = (weights(theta) @ samples).reshape(-1, n, n)``."""
     both = sampled(apply_at, np.eye(n))
@@ -156,7 +156,7 @@ def dense_samples(chain: Chain, k: int) -> np.ndarray | None:
     if k not in cached:
         samples = None
         if chain.n_dof <= DENSE_MAX_DOF:
-            samples = dense_operator(partial(apply_at, chain, None), chain.n_dof)
+            samples = _dense_operator(partial(apply_at, chain, None), chain.n_dof)
         if samples is not None:
             n = chain.n_dof
             mu = np.linalg.eigvalsh(samples.reshape(-1, n, n))[:, ::-1]
@@ -186,7 +186,6 @@ __all__ = [
     "Ritz",
     "SETTLE_MARGIN",
     "apply_at",
-    "dense_operator",
     "dense_samples",
     "operator",
     "ritz_pairs",

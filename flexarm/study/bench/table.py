@@ -10,7 +10,7 @@ import pandas as pd
 def format_table(result: dict) -> str:
     """The benchmark's figures (a :func:`flexarm.study.bench.run` dict) as readable text."""
     w, sc = result["sweep"], result["scaling"]
-    lines = [f"flexarm bench ({result['mode']}): {machine_line(result['machine'])}", ""]
+    lines = [f"flexarm bench ({result['mode']}): {_machine_line(result['machine'])}", ""]
     for key in ("single_solve", "single_solve_9"):
         if key in result:
             lines += _single_solve_lines(result[key])
@@ -35,12 +35,12 @@ def format_table(result: dict) -> str:
     for r in sc["rows"]:
         line = (
             f"  {r['elements_per_arm']:>7} {r['n_dof']:>7}  {r['sparse_s']:8.3f} "
-            f"{(r['sparse_peak_bytes'] or 0) / 1e6:7.1f} {format_error(r.get('sparse_error')):>9}"
+            f"{(r['sparse_peak_bytes'] or 0) / 1e6:7.1f} {_format_error(r.get('sparse_error')):>9}"
             f"{'!' if r['sparse_warned'] else ' '}  {r['sweep_s']:8.3f} "
-            f"{r['sweep_peak_bytes'] / 1e6:7.1f} {format_error(r.get('sweep_error')):>9}"
+            f"{r['sweep_peak_bytes'] / 1e6:7.1f} {_format_error(r.get('sweep_error')):>9}"
         )
         if "opensees_s" in r:
-            line += f"   {r['opensees_s']:8.3f} {format_error(r.get('opensees_error')):>9}"
+            line += f"   {r['opensees_s']:8.3f} {_format_error(r.get('opensees_error')):>9}"
         lines.append(line)
     slopes = [format_slope(sc[k]) for k in ("slope", "slope_sweep", "slope_opensees")]
     lines.append(
@@ -53,7 +53,7 @@ def format_table(result: dict) -> str:
     )
     lines += ["", "omega1 error against the exact solution, by formulation"]
     for r in result["formulations"]["rows"]:
-        parts = [f"{k[:-6]} {format_error(v)}" for k, v in r.items() if k.endswith("_error")]
+        parts = [f"{k[:-6]} {_format_error(v)}" for k, v in r.items() if k.endswith("_error")]
         lines.append(f"  {r['elements_per_arm']:>5} el/arm: " + ", ".join(parts))
     if "targets" in result:
         lines += ["", "targets (issue 13)"]
@@ -65,7 +65,7 @@ def format_table(result: dict) -> str:
     return "\n".join(lines)
 
 
-def machine_line(m: dict) -> str:
+def _machine_line(m: dict) -> str:
     """The machine, NumPy/SciPy and each BLAS library with its default thread count and the
     one flexarm uses, in one line."""
     blas = m.get("blas")
@@ -108,10 +108,10 @@ def _single_solve_lines(s: dict) -> list[str]:
     return [*lines, ""]
 
 
-def format_error(x: float | None) -> str:
+def _format_error(x: float | None) -> str:
     """A relative error to 2 digits, "NaN" for a solve that gave none.
 
-    >>> format_error(5.4e-08), format_error(None)
+    >>> _format_error(5.4e-08), _format_error(None)
     ('5.4e-08', 'NaN')
     """
     return "NaN" if x is None else f"{x:.1e}"
@@ -199,7 +199,7 @@ def readme_block(result: dict) -> str:
     lines = [
         f"From one `python -m flexarm.study.bench` run ({result['mode']}, "
         "`data/results/bench.json`), "
-        f"on {machine_line(m)}. Medians over repetitions, flexarm and its peer interleaved in "
+        f"on {_machine_line(m)}. Medians over repetitions, flexarm and its peer interleaved in "
         "one process.",
         "",
         "| measurement | flexarm | peer | ratio | target |",
@@ -249,8 +249,8 @@ def readme_block(result: dict) -> str:
         lines.append(
             f"| lowest 6 modes, {big['elements_per_arm']:,} elements per arm "
             f"({big['n_dof']:,} DOF) | `fa.sweep` {big['sweep_s']:.2g} s, error of ω1 "
-            f"{format_error(big['sweep_error'])} | OpenSeesPy {big['opensees_s']:.2g} s, error "
-            f"{format_error(big.get('opensees_error'))} | | |"
+            f"{_format_error(big['sweep_error'])} | OpenSeesPy {big['opensees_s']:.2g} s, error "
+            f"{_format_error(big.get('opensees_error'))} | | |"
         )
     if result.get("collect_only_s") is not None:
         lines.append(
@@ -310,12 +310,10 @@ def formulation_roundoff(result: dict) -> pd.DataFrame:
 __all__ = [
     "FORMULATIONS",
     "discretization",
-    "format_error",
     "format_slope",
     "format_table",
     "formulation_accuracy",
     "formulation_roundoff",
-    "machine_line",
     "readme_block",
     "roundoff",
     "scaling_accuracy",

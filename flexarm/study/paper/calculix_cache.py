@@ -31,7 +31,7 @@ PAPER_RUNS = (
 PAPER_MODES = 12
 
 
-def paper_runs(n_modes: int = PAPER_MODES) -> pd.DataFrame:
+def _paper_runs(n_modes: int = PAPER_MODES) -> pd.DataFrame:
     """Run CalculiX on the paper's robot (Table I, clamped) for every entry of PAPER_RUNS."""
     tables = []
     for label, nodes, refine, planar in PAPER_RUNS:
@@ -44,7 +44,7 @@ def paper_runs(n_modes: int = PAPER_MODES) -> pd.DataFrame:
 
 
 def write_paper_cache(n_modes: int = PAPER_MODES) -> pd.DataFrame:
-    """Recompute :func:`paper_runs` and store under data/reference/: the decks of the paper's
+    """Recompute :func:`_paper_runs` and store under data/reference/: the decks of the paper's
     9- and 21-node meshes (``calculix_paper_<run>.inp``), the raw ``.dat`` of the 9-node run,
     and every run's frequencies with their labels (``calculix_paper.csv`` and ``.json``)."""
     REFERENCE.mkdir(parents=True, exist_ok=True)
@@ -55,7 +55,7 @@ def write_paper_cache(n_modes: int = PAPER_MODES) -> pd.DataFrame:
             (REFERENCE / f"calculix_paper_{label}.inp").write_text(deck)
             if label == "9nodes":  # a raw .dat sample for the parser's test
                 (REFERENCE / "calculix_paper_9nodes.dat").write_text(run(deck).dat)
-    df = paper_runs(n_modes)
+    df = _paper_runs(n_modes)
     df.to_csv(PAPER_CACHE, index=False, float_format="%.7g", lineterminator="\n")
     meta = {"ccx": ccx_version(), "element": "B32R (expanded to C3D20R)", "n_modes": n_modes}
     PAPER_CACHE.with_suffix(".json").write_text(json.dumps(meta, indent=1) + "\n")
@@ -72,7 +72,7 @@ def paper_results(recompute: bool | None = None, rtol: float = 1e-5) -> pd.DataF
     cached = pd.read_csv(PAPER_CACHE)
     if recompute is False or (recompute is None and not available()):
         return cached
-    fresh = paper_runs(int(cached["mode"].max()))
+    fresh = _paper_runs(int(cached["mode"].max()))
     same_kind = (fresh.kind.to_numpy() == cached.kind.to_numpy()).all()
     rel = np.abs(fresh.omega_rad_s.to_numpy() / cached.omega_rad_s.to_numpy() - 1)
     if len(fresh) != len(cached) or not same_kind or rel.max() > rtol:
@@ -113,7 +113,6 @@ __all__ = [
     "PAPER_MODES",
     "PAPER_RUNS",
     "paper_results",
-    "paper_runs",
     "run_frequencies",
     "summary",
     "write_paper_cache",
