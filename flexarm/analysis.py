@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as check
-from ._memory import MESH_BYTES_PER_ELEMENT, dense_bytes, guard_memory
+from ._memory import dense_bytes, guard_memory, guard_mesh, mesh_advice, mesh_size
 from ._threads import SINGLE_THREAD_DOF, single_blas_thread
 from .dense import clear_topologies, topology
 from .diagnosis import calculix_advice, exact_advice
@@ -60,7 +60,7 @@ CALCULIX_RTOL = 0.05
 EXACT_BOUND_RTOL = 1e-7
 
 
-def fem_omega(result: ModalResult, element: str | None = None) -> np.ndarray:
+def _fem_omega(result: ModalResult, element: str | None = None) -> np.ndarray:
     """flexarm's FEM frequencies (Cholesky reduction) on the result's own mesh."""
     element = result.element if element is None else element
     with warnings.catch_warnings():  # the FEM is the yardstick here, not the result checked
@@ -89,7 +89,7 @@ def _exact_check(result: ModalResult) -> np.ndarray:
 
 def _calculix_agreement(result: ModalResult) -> np.ndarray:
     """distance to flexarm's Timoshenko FEM on the same mesh"""
-    fem = fem_omega(result, "timoshenko")
+    fem = _fem_omega(result, "timoshenko")
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(fem > 0, np.abs(result.omega / fem - 1.0), 0.0)
 
@@ -221,7 +221,8 @@ def modal(
             "support them, give them a point mass, or remove them"
         )
     need = solver.memory(len(mesh.free_dofs), n_modes)
-    guard_memory(f"method {method!r}", need, n_elements, len(mesh.free_dofs))
+    n_free = len(mesh.free_dofs)
+    guard_memory(f"method {method!r} {mesh_size(n_elements, n_free)}", need, mesh_advice(n_free))
     prestressed = bool(gravity or base_rate or mesh.loaded)
     source = prestress_source(gravity, base_rate, mesh.loaded)
     if prestressed and not solver.takes_prestress:
@@ -272,9 +273,7 @@ def _cached_mesh(model, elements_per_arm, nodes) -> Mesh:
             _MESHES.move_to_end(key)
             return mesh
     n_elements = element_count(model, elements_per_arm, nodes)
-    guard_memory(
-        "meshing (nodes, elements_per_arm)", MESH_BYTES_PER_ELEMENT * n_elements, n_elements
-    )
+    guard_mesh(n_elements, "meshing (nodes, elements_per_arm)")
     mesh = mesh_model(model, elements_per_arm, nodes)
     if key is not None:
         _MESHES[key] = mesh
@@ -292,6 +291,5 @@ __all__ = [
     "PRESTRESS_METHODS",
     "ExactSolver",
     "clear_caches",
-    "fem_omega",
     "modal",
 ]

@@ -19,6 +19,7 @@ from ..analysis import METHODS, modal
 from ..control import closed_loop_modes
 from ..element_types import ELEMENTS
 from ..results import ModalResult
+from ..spec import INPUTS
 from .options import CLIError, add_model_options, add_prestress_options, robot_from_args
 from .output import check_finite, to_json
 
@@ -28,7 +29,7 @@ def add_parser(sub) -> None:
     p = sub.add_parser("modal", help="frequencies of a manipulator (Table I by default)")
     add_model_options(p)
     add_prestress_options(p)
-    p.add_argument("--modes", type=int, default=6, help="number of modes (default 6)")
+    p.add_argument("--modes", type=int, default=6, help=INPUTS["n_modes"].help("number of modes"))
     p.add_argument("--method", default="cholesky", help=f"solver: {', '.join(METHODS)}")
     p.add_argument("--element", default="euler-bernoulli", help=f"element: {', '.join(ELEMENTS)}")
     p.add_argument("--kp", type=float, help="PD motor at the base joint: kp (N m/rad)")
@@ -84,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
         file=out,
     )
     if lam is not None:
-        print(f"distance to buckling: {buckling_text(lam)}", file=out)
+        print(f"distance to buckling: {_buckling_text(lam)}", file=out)
     if result.shift:
         print(
             f"K is singular (base {robot.base!r}): solved with the shift of Eq. 24, "
@@ -108,7 +109,7 @@ def result_json(result: ModalResult) -> dict:
     }
 
 
-def buckling_text(lam: float) -> str:
+def _buckling_text(lam: float) -> str:
     """The load factor lambda_cr in words, for the text output of a prestressed run."""
     if not np.isfinite(lam):
         return "no multiple of the load buckles the model (λ_cr = inf)"
@@ -178,7 +179,6 @@ def run_closed_loop(args: argparse.Namespace, robot, n: int, out) -> int:
 
 __all__ = [
     "add_parser",
-    "buckling_text",
     "result_json",
     "run",
     "run_closed_loop",

@@ -31,6 +31,7 @@ from ..model import Manipulator, paper_manipulator
 from ..motion import DEFAULT_PHYSICS, MOVES, PHYSICS, SHAPERS, simulate
 from ..motion.multibody import simulate_exudyn
 from ..motion.rotating import EIGEN_METHODS
+from ..spec import INPUTS
 from . import closed_loop
 from .options import CLIError, add_model_options, robot_from_args
 from .output import check_finite, to_json
@@ -75,19 +76,19 @@ def add_parser(sub) -> None:
     """Register the ``simulate`` subcommand on the CLI's subparsers."""
     p = sub.add_parser("simulate", help="end of the arm, rigid vs flexible, during a base move")
     p.add_argument("--move", default="rest-to-rest", choices=MOVES, help="base move")
-    p.add_argument("--time", type=float, required=True, help="move time T (s)")
+    p.add_argument("--time", type=float, required=True, help=INPUTS["move_time"].help(default=""))
     p.add_argument("--angle", type=float, help="rest-to-rest angle (deg, default 90)")
     p.add_argument("--start", type=float, default=0.0, help="theta1 at the start (deg)")
     p.add_argument("--shaper", default="none", choices=SHAPERS, help="input shaper")
     p.add_argument(
-        "--design-omega", type=float, help="shaper design frequency (rad/s; needs --shaper)"
+        "--design-omega", type=float, help=INPUTS["design_omega"].help(note="needs --shaper")
     )
     p.add_argument("--damping", type=float, default=0.0, help="modal damping ratio zeta")
-    p.add_argument("--modes", type=int, help="modes kept, k (default all)")
+    p.add_argument("--modes", type=int, help=INPUTS["n_modes"].help("modes kept, k", "all"))
     p.add_argument(
         "--dt",
         type=float,
-        help="time step (s; default 1/64 of the first period T1, at most T1/8)",
+        help=INPUTS["dt"].help(default="1/64 of the first period T1, at most T1/8"),
     )
     p.add_argument(
         "--physics",
@@ -123,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
         raise CLIError("--base: simulate clamps the base to the turning hub (Section VI)")
     robot, n = robot_from_args(args, default=straight_robot)
     if args.control == "pd":
-        return closed_loop.run_pd(args, robot, n, out, option_names)
+        return closed_loop.run_pd(args, robot, n, out, _option_names)
     closed_loop.check_no_motor(args)
     if args.method == "exudyn":
         return run_exudyn(args, robot, n, out)
@@ -144,7 +145,7 @@ def run(args: argparse.Namespace) -> int:
             physics=args.physics,
         )
     except ValueError as exc:
-        raise CLIError(option_names(str(exc))) from exc
+        raise CLIError(_option_names(str(exc))) from exc
     summary = response.summary()
     keys = (*SUMMARY_KEYS, "physics")
     data = check_finite({k: summary[k] for k in keys})
@@ -187,7 +188,7 @@ def run_exudyn(args: argparse.Namespace, robot: Manipulator, n: int, out) -> int
             elements_per_arm=n if explicit else None,
         )
     except ValueError as exc:
-        raise CLIError(option_names(str(exc))) from exc
+        raise CLIError(_option_names(str(exc))) from exc
     summary = response.summary()
     keys = (*SUMMARY_KEYS, "physics", "method")
     data = check_finite({k: summary[k] for k in keys})
@@ -241,10 +242,10 @@ def _print_design(args: argparse.Namespace, summary: dict, out) -> None:
     print(f"shaper designed on {summary['design_omega_rad_s']:.4f} rad/s ({basis})", file=out)
 
 
-def option_names(message: str) -> str:
+def _option_names(message: str) -> str:
     """``message`` of :func:`flexarm.motion.simulate` with its keywords as options.
 
-    >>> option_names("move_time must be a positive finite number (s), got 0.0")
+    >>> _option_names("move_time must be a positive finite number (s), got 0.0")
     '--time must be a positive finite number (s), got 0.0'
     """
     return _KEYWORD.sub(lambda m: OPTION_NAMES[m.group(1)], message)
@@ -255,7 +256,6 @@ __all__ = [
     "OPTION_NAMES",
     "SUMMARY_KEYS",
     "add_parser",
-    "option_names",
     "run",
     "run_exudyn",
     "straight_robot",

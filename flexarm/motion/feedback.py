@@ -54,9 +54,10 @@ from .._threads import single_blas_thread
 from ..model import Manipulator
 from ..spec import STANDARD_GRAVITY
 from .closed_loop import ClosedLoopResponse
-from .commands import Command, command_for, run_samples, shape
+from .commands import Command, command_for, shape
 from .coupled import DEFAULT_PHYSICS, PHYSICS, Coupling
 from .rotating import RotatingArm
+from .samples import run_samples
 from .shapers import check_design, make_shaper
 
 #: Default observation time after the move, in periods of the clamped robot's first mode.
@@ -120,7 +121,7 @@ class ServoArm:
             if cp.coriolis:
                 self._gyro = model.gyro
         self.radial = physics == "coupled"  # the 2 c^T u terms of the hub equation
-        self.g = arm.g
+        self.gravity = arm.gravity
         self._w2, self._d = arm.omega**2, 2 * arm.zeta * arm.omega
         self._on_eta = np.vstack(
             [self._gx, self._gy, self._gc, self._gyro_t, self._geo_t, self.fx, self.fy, self.fc]
@@ -133,7 +134,7 @@ class ServoArm:
         k = self.k
         eta, rate, eta_dot = y[1 : 1 + k], y[1 + k], y[2 + k :]
         s, c = math.sin(y[0]), math.cos(y[0])
-        cx, cy, r2 = -self.g * s, -self.g * c, rate * rate
+        cx, cy, r2 = -self.gravity * s, -self.gravity * c, rate * rate
         # every product with eta, then with eta', in one matrix-vector product each
         e = self._on_eta @ eta
         gx, gy, gc, gyro_t, geo_t = (
@@ -153,7 +154,7 @@ class ServoArm:
             - self._d * eta_dot
             - (2 * rate) * on_rate[:k]
         )
-        q_g = -self.g * (c * (self.S[0] + fx) - s * (self.S[1] + fy))
+        q_g = -self.gravity * (c * (self.S[0] + fx) - s * (self.S[1] + fy))
         inertia, rhs_h = self.J, tau + q_g
         if self.radial:
             inertia += 2 * fc
@@ -195,7 +196,7 @@ class ServoArm:
         kp, kd = (0.0, 0.0) if saturated else (self.motor.kp, self.motor.kd)
         theta, eta, rate, eta_dot = y[0], y[1 : 1 + k], y[1 + k], y[2 + k :]
         s, c = np.sin(theta), np.cos(theta)
-        cx, cy, g = -self.g * s, -self.g * c, self.g
+        cx, cy, g = -self.gravity * s, -self.gravity * c, self.gravity
         n = k + 1
         K, D = np.zeros((n, n)), np.zeros((n, n))
         K[0, 0] = kp - g * (s * (self.S[0] + self.fx @ eta) + c * (self.S[1] + self.fy @ eta))
@@ -222,14 +223,16 @@ class ServoArm:
         for _ in range(200):
             theta, eta = y[0], y[1 : 1 + k]
             s, c = np.sin(theta), np.cos(theta)
-            cx, cy = -self.g * s, -self.g * c
+            cx, cy = -self.gravity * s, -self.gravity * c
             stiff = np.diag(w**2)
             if self.model is not None:
                 stiff = (
                     stiff + self.model.matrices(np.array([cx, cy, 0, 0]), 0.0, self.coupling)[0]
                 )
             eta_new = np.linalg.solve(stiff, cx * self.fx + cy * self.fy)
-            q_g = -self.g * (c * (self.S[0] + self.fx @ eta) - s * (self.S[1] + self.fy @ eta))
+            q_g = -self.gravity * (
+                c * (self.S[0] + self.fx @ eta) - s * (self.S[1] + self.fy @ eta)
+            )
             theta_new = theta_ref + q_g / self.motor.kp
             change = abs(theta_new - theta) + np.abs(eta_new - eta).max()
             y[0], y[1 : 1 + k] = theta_new, eta_new
@@ -257,7 +260,7 @@ def check_hub_inertia(hub_inertia) -> float:
     return x
 
 
-def integrate_servo(servo: ServoArm, command: Command, t: np.ndarray) -> tuple:
+def _integrate_servo(servo: ServoArm, command: Command, t: np.ndarray) -> tuple:
     """The trapezoidal rule with Newton's iteration (module docstring): states and torques."""
     dt = float(t[1] - t[0])
     y = np.empty((len(t), 2 * servo.k + 2))
@@ -280,7 +283,7 @@ def _newton_matrices(servo: ServoArm, saturated: bool, state, rate, h: float) ->
 
 
 def _steps(servo, t, ref, y, torque, cache, dt):
-    """The steps of :func:`integrate_servo`, each by Newton's iteration with (P, Q) of
+    """The steps of :func:`_integrate_servo`, each by Newton's iteration with (P, Q) of
     :func:`_newton_matrices` kept until an iteration converges slowly."""
     h, n_q = 0.5 * dt, servo.k + 1
     f, torque[0], sat = servo.rate_of(ref[0], y[0])
@@ -329,7 +332,7 @@ def simulate_pd(
     elements_per_arm: int | None = None,
     nodes: int | None = None,
     start_deg: float = 0.0,
-    g: float = STANDARD_GRAVITY,
+    gravity: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     physics: str = DEFAULT_PHYSICS,
@@ -356,7 +359,7 @@ def simulate_pd(
             f"{manipulator.base!r}"
         )
     base = command_for(move, move_time, angle_deg, start_deg)
-    arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, g)
+    arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, gravity)
     arm.check_buckling(base)
     w = arm.design_omega(base, physics) if design_omega is None else design_omega
     command = shape(base, make_shaper(shaper, w, arm.zeta))
@@ -372,7 +375,7 @@ def simulate_pd(
     dt, n_move, n_total = run_samples(command.end_time, dt, settle)
     servo = ServoArm(arm, motor, physics, Coupling())
     t = dt * np.arange(n_total + 1)
-    y, torque = integrate_servo(servo, command, t)
+    y, torque = _integrate_servo(servo, command, t)
     final = servo.equilibrium(float(command.theta(command.end_time)))
     return ClosedLoopResponse(servo, command, t, n_move, y, torque, final)
 
@@ -386,6 +389,5 @@ __all__ = [
     "REFRESH",
     "ServoArm",
     "check_hub_inertia",
-    "integrate_servo",
     "simulate_pd",
 ]

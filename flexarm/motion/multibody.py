@@ -25,8 +25,9 @@ from ..references.exudyn import (
     exudyn_response,
 )
 from ..spec import STANDARD_GRAVITY
-from .commands import Command, command_for, run_samples, shape
+from .commands import Command, command_for, shape
 from .rotating import SETTLE_PERIODS, RotatingArm
+from .samples import run_samples
 from .shapers import check_design, make_shaper
 
 #: Default time step of the Exudyn integration (s), ~T1/160 for the paper's robot. Measured (90 deg
@@ -117,7 +118,7 @@ def simulate_exudyn(
     shaper: str = "none",
     design_omega: float | None = None,
     start_deg: float = 0.0,
-    g: float = STANDARD_GRAVITY,
+    gravity: float = STANDARD_GRAVITY,
     dt: float | None = None,
     settle: float | None = None,
     elements_per_arm: int | None = None,
@@ -161,11 +162,11 @@ def simulate_exudyn(
         )
     design_omega = check_design(shaper, design_omega)
     dt = EXUDYN_DT if dt is None else spec.check("dt", dt)
-    g = check.non_negative("g", g, "m/s^2")
+    gravity = check.non_negative("gravity", gravity, "m/s^2")
     n = ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm
     n = check.positive_int("elements_per_arm", n)
     base = command_for(move, move_time, angle_deg, start_deg)
-    linear = RotatingArm(manipulator, g=g)
+    linear = RotatingArm(manipulator, gravity=gravity)
     if design_omega is not None:
         spec.check_design_omega(design_omega, linear.omega1)
     w = linear.design_omega(base) if design_omega is None else design_omega
@@ -182,12 +183,12 @@ def simulate_exudyn(
     )
     dt, n_move, n_total = run_samples(command.end_time, dt, settle)
     history = exudyn_response(
-        manipulator, lambda t: float(command.theta(t)), n_total * dt, dt, g, n
+        manipulator, lambda t: float(command.theta(t)), n_total * dt, dt, gravity, n
     )
     final = np.degrees(float(command.theta(command.end_time)))
     start = np.degrees(float(command.theta(0.0)))
-    static_final = fx.exudyn_static_tip(manipulator, final, g, n)
-    omega1 = exudyn_first_frequency(manipulator, start, g, n)
+    static_final = fx.exudyn_static_tip(manipulator, final, gravity, n)
+    omega1 = exudyn_first_frequency(manipulator, start, gravity, n)
     # the sample at the move's end (Exudyn's sensor writes every step, n_total + 1 samples)
     move_index = int(np.argmin(np.abs(history.t - command.end_time)))
     reach = sum(a.length for a in manipulator.arms)
