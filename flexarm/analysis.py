@@ -23,6 +23,7 @@ from .diagnosis import calculix_advice, exact_advice
 from .element_types import ELEMENTS
 from .mesh import Mesh, element_count, mesh_model
 from .model import Manipulator
+from .out_of_plane import OUT_OF_PLANE_ELEMENT, OutOfPlaneResult, out_of_plane_mesh
 from .prestress import (
     buckling_factor,
     check_buckling,
@@ -50,6 +51,7 @@ from .solvers import (
     Solver,
     Sparse,
 )
+from .spectrum import PLANES, PlaneSpectrum
 from .validity import warn_if_outside
 
 #: CalculiX's 3-D shear-flexible model may differ from flexarm's Timoshenko FEM by this much
@@ -161,7 +163,8 @@ def modal(
     shift: float | None = None,
     gravity: float = 0.0,
     base_rate: float = 0.0,
-) -> ModalResult:
+    plane: str = "in",
+) -> ModalResult | PlaneSpectrum:
     """Modal analysis of a :class:`~flexarm.Manipulator`, a :class:`~flexarm.Frame` or a mesh.
 
     Parameters
@@ -189,6 +192,13 @@ def modal(
         Steady base rate Omega (rad/s) about the base: adds the centrifugal pair
         ``K_G(N_centrifugal) - Omega^2 M_t`` (no Coriolis); same methods and base as gravity.
         A static state outside the linear model warns (:func:`~flexarm.validity.warn_if_outside`).
+    plane : {"in", "out", "both"}
+        "in" (default: the paper's planar model, and every result as before): u, v, theta.
+        "out": the decoupled out-of-plane problem, out-of-plane bending and torsion
+        (:mod:`flexarm.out_of_plane`; needs each arm's ``inertia_out`` and
+        ``torsion_constant``, no prestress, methods "cholesky", "eigh", "sparse"), an
+        :class:`~flexarm.out_of_plane.OutOfPlaneResult`. "both": the two merged, a
+        :class:`~flexarm.spectrum.PlaneSpectrum` with each mode's ``plane``.
 
     A Frame with static nodal loads (:meth:`~flexarm.structure.Frame.add_load`) is always
     solved prestressed by them, with no switch: the loads are part of the model, like its
@@ -205,10 +215,18 @@ def modal(
     >>> r.shift > 0, r.n_rigid, float(r.omega[0])
     (True, 1, 0.0)
     """
+    check.choice("plane", plane, PLANES)
+    if plane == "both":
+        args = (elements_per_arm, nodes, n_modes, method, element, shift, gravity, base_rate)
+        return _both_planes(model, *args)
     check.choice("method", method, METHODS)
     check.choice("element", element, ELEMENTS)
     solver = METHOD_REGISTRY[method]
     mesh = _cached_mesh(model, elements_per_arm, nodes)
+    if plane == "out":
+        mesh, element = _out_of_plane(mesh, solver, method, element, gravity, base_rate)
+    elif mesh.plane != "in":
+        raise ValueError(f"model: an out-of-plane mesh is solved with plane='out', got {plane!r}")
     n_elements = mesh.n_elements
     n_modes = check.n_modes(n_modes, len(mesh.free_dofs))
     if shift is not None:
@@ -242,7 +260,36 @@ def modal(
         result = finalize(raw, mesh, n_modes, method, element, solver.accuracy(prestress), lam)
     if prestressed:  # the numbers are right for the model: is the model right?
         warn_if_outside(mesh, gravity, base_rate, element)
-    return result
+    return OutOfPlaneResult.of(result) if plane == "out" else result
+
+
+def _out_of_plane(mesh: Mesh, solver: Solver, method, element, gravity, base_rate):
+    """The out-of-plane view of ``mesh`` and its element, or one ValueError line."""
+    if not solver.out_of_plane:
+        allowed = ", ".join(repr(n) for n, s in METHOD_REGISTRY.items() if s.out_of_plane)
+        raise ValueError(f"method {method!r} has no out-of-plane model (plane='out'): use {allowed}")
+    if element != ELEMENTS[0]:
+        raise ValueError(
+            f"element {element!r}: plane='out' bends members by Euler-Bernoulli (the grillage "
+            f"element); use element={ELEMENTS[0]!r}"
+        )
+    gravity, base_rate = prestress_inputs(gravity, base_rate)
+    if gravity or base_rate or mesh.loaded:
+        source = prestress_source(gravity, base_rate, mesh.loaded)
+        raise ValueError(f"{source}: plane='out' has no prestress (out-of-plane K_G): omit it")
+    return out_of_plane_mesh(mesh), OUT_OF_PLANE_ELEMENT
+
+
+def _both_planes(model, elements_per_arm, nodes, n_modes, *rest) -> PlaneSpectrum:
+    """``plane="both"``: each plane's lowest modes (as many as it has), merged."""
+    mesh = _cached_mesh(model, elements_per_arm, nodes)
+    sizes = [len(mesh.free_dofs), len(out_of_plane_mesh(mesh).free_dofs)]
+    n_modes = check.n_modes(n_modes, sum(sizes))
+    results = [
+        modal(mesh, None, None, min(n_modes, size), *rest, plane=plane)
+        for plane, size in zip(("in", "out"), sizes, strict=True)
+    ]
+    return PlaneSpectrum(results[0], results[1], n_modes)
 
 
 #: Meshes of recently solved Manipulators, by value (a Manipulator is immutable): repeated

@@ -47,8 +47,7 @@ def assemble_boolean(mesh: Mesh, matrices: np.ndarray) -> sp.csr_matrix:
 
 def point_mass_matrix(mesh: Mesh) -> sp.dia_matrix:
     """Diagonal mass matrix of the point masses and rotary inertias at the nodes."""
-    m, j = mesh.point_masses.T
-    return sp.diags(np.column_stack([m, m, j]).ravel())
+    return sp.diags(mesh.nodal_masses().ravel())
 
 
 def point_spring_matrix(mesh: Mesh) -> sp.dia_matrix:

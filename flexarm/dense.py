@@ -91,10 +91,8 @@ def _build(mesh: Mesh) -> Topology:
     cols = np.broadcast_to(local[:, None, :], (len(dofs), 6, 6))
     scatter = np.where((rows >= 0) & (cols >= 0), rows * n_free + cols, n_free * n_free)
     T = el.rotation(mesh.beta)
-    A = np.broadcast_to(np.eye(3), (len(dofs), 3, 3)).copy()
-    A[:, 1, 2] = mesh.length  # the near node's rigid motion at the far one: v + L theta
+    A = mesh.near_node_transfer()  # the near node's rigid motion at the far one
     relative = np.concatenate([-A @ T[:, :3, :3], T[:, 3:, 3:]], axis=2)
-    m, j = mesh.point_masses.T
     springs = getattr(mesh, "point_springs", None)
     springs = np.zeros(mesh.n_dof) if springs is None else np.asarray(springs).ravel()
     return Topology(
@@ -104,7 +102,7 @@ def _build(mesh: Mesh) -> Topology:
         length=mesh.length,
         rotation=T,
         relative=relative,
-        point_mass=np.column_stack([m, m, j]).ravel()[free],
+        point_mass=mesh.nodal_masses().ravel()[free],
         point_spring=springs[free],
         springs=springs,
         rigid=rigid_body_modes(mesh),

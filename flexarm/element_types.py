@@ -17,6 +17,7 @@ import numpy as np
 
 from . import _validate as check
 from . import elements as el
+from . import grillage as gr
 from ._numerics import shear_modulus
 
 
@@ -29,6 +30,8 @@ class Element:
     opensees: ClassVar[str]
     #: Whether bending has shear flexibility (kappa G S) and rotary inertia.
     shear_flexible: ClassVar[bool]
+    #: The motion it models: "in" the plane (u, v, theta), or "out" of it.
+    plane: ClassVar[str] = "in"
 
     def local_matrices(self, mesh) -> tuple[np.ndarray, np.ndarray]:
         """Local-axis stiffness and mass of every element of ``mesh``, each (n_elements, 6, 6);
@@ -95,10 +98,37 @@ class Timoshenko(Element):
         return tuple(map(float, values))
 
 
-#: Every kind of element, by the name users pass.
-ELEMENT_TYPES: dict[str, Element] = {e.name: e for e in (EulerBernoulli(), Timoshenko())}
-#: The names ``element=`` accepts.
-ELEMENTS = tuple(ELEMENT_TYPES)
+class Grillage(Element):
+    """Out-of-plane bending (Euler-Bernoulli, E I_out) and St-Venant torsion (G J, rho I_p)
+    of a planar frame's members (:mod:`flexarm.grillage`), on the out-of-plane view of a mesh
+    (:func:`flexarm.out_of_plane.out_of_plane_mesh`), which carries I_out and J."""
+
+    name = "grillage"
+    opensees = "elasticBeamColumn"
+    shear_flexible = False
+    plane = "out"
+
+    def local_matrices(self, mesh):
+        G = shear_modulus(mesh.E, mesh.poisson)
+        J, Io = mesh.torsion_constant, mesh.inertia_out
+        k = gr.grillage_stiffness(mesh.E, G, Io, J, mesh.length)
+        m = gr.grillage_mass(mesh.rho, mesh.area, mesh.inertia + Io, mesh.length)
+        return k, m
+
+    def geometric_stiffness(self, profile, length, axial: bool = True) -> np.ndarray:
+        raise ValueError("plane='out' has no geometric stiffness (prestress) yet")
+
+    def opensees_properties(self, mesh, e):
+        raise ValueError("plane='out' has no OpenSees model yet")
+
+
+#: Every kind of element, by name.
+ELEMENT_TYPES: dict[str, Element] = {
+    e.name: e for e in (EulerBernoulli(), Timoshenko(), Grillage())
+}
+#: The names ``element=`` accepts: the in-plane elements (``plane="out"`` bends out of the
+#: plane with the Euler-Bernoulli theory of :class:`Grillage`).
+ELEMENTS = tuple(name for name, e in ELEMENT_TYPES.items() if e.plane == "in")
 
 
 def element_type(element: str | Element) -> Element:
@@ -106,7 +136,17 @@ def element_type(element: str | Element) -> Element:
     value is one ValueError line naming the allowed names."""
     if isinstance(element, Element):
         return element
+    if isinstance(element, str) and element in ELEMENT_TYPES:
+        return ELEMENT_TYPES[element]
     return ELEMENT_TYPES[check.choice("element", element, ELEMENTS)]
 
 
-__all__ = ["ELEMENTS", "ELEMENT_TYPES", "Element", "EulerBernoulli", "Timoshenko", "element_type"]
+__all__ = [
+    "ELEMENTS",
+    "ELEMENT_TYPES",
+    "Element",
+    "EulerBernoulli",
+    "Grillage",
+    "Timoshenko",
+    "element_type",
+]

@@ -10,11 +10,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import ClassVar
 
 import numpy as np
 import scipy.sparse as sp
 
 from .model import Frame, Manipulator
+from .structure import NODE_DOFS
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,6 +37,34 @@ class Mesh:
     point_masses: np.ndarray  # (n_nodes, 2) lumped mass (kg) and rotary inertia (kg m^2)
     point_springs: np.ndarray  # (n_nodes, 3) grounded spring on u, v (N/m), theta (N m/rad)
     point_loads: np.ndarray  # (n_nodes, 3) static nodal load fx, fy (N), moment (N m)
+    #: Out-of-plane second moment and torsion constant J (m^4) per element, NaN where the
+    #: member has none (:mod:`flexarm.out_of_plane`).
+    inertia_out: np.ndarray | None = None
+    torsion_constant: np.ndarray | None = None
+
+    #: Which motion the DOF describe; the names of a node's three DOF.
+    plane: ClassVar[str] = "in"
+    dof_names: ClassVar[tuple[str, ...]] = NODE_DOFS
+
+    def nodal_masses(self) -> np.ndarray:
+        """(n_nodes, 3) lumped mass on each DOF of each node: m, m and the rotary inertia."""
+        m, j = self.point_masses.T
+        return np.column_stack([m, m, j])
+
+    def rigid_fields(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """(n, 3 DOF, 3 motions) the rigid motions of nodes at (x, y) (about their centroid):
+        two translations and the spin, on (u, v, theta)."""
+        fields = np.zeros((len(x), 3, 3))
+        fields[:, 0, 0] = fields[:, 1, 1] = fields[:, 2, 2] = 1.0
+        fields[:, 0, 2], fields[:, 1, 2] = -(y - y.mean()), x - x.mean()
+        return fields
+
+    def near_node_transfer(self) -> np.ndarray:
+        """(n_elements, 3, 3) A: the rigid motion ``A q1`` of each element's near node at its
+        far node, in local axes: ``(u1, v1 + L theta1, theta1)``."""
+        A = np.broadcast_to(np.eye(3), (self.n_elements, 3, 3)).copy()
+        A[:, 1, 2] = self.length
+        return A
 
     @property
     def loaded(self) -> bool:
@@ -167,6 +197,8 @@ def mesh_frame(frame: Frame) -> Mesh:
         point_masses=masses,
         point_springs=springs,
         point_loads=loads,
+        inertia_out=prop("inertia_out"),
+        torsion_constant=prop("torsion_constant"),
     )
 
 
@@ -221,9 +253,7 @@ def rigid_body_modes(mesh: Mesh) -> np.ndarray:
     for p in range(n_pieces):
         nodes = np.flatnonzero(piece == p)
         x, y = mesh.coords[nodes].T
-        fields = np.zeros((len(nodes), 3, 3))  # node, DOF (u, v, theta), motion (tx, ty, spin)
-        fields[:, 0, 0] = fields[:, 1, 1] = fields[:, 2, 2] = 1.0
-        fields[:, 0, 2], fields[:, 1, 2] = -(y - y.mean()), x - x.mean()
+        fields = mesh.rigid_fields(x, y)  # node, DOF (u, v, theta), motion (tx, ty, spin)
         rows = fields[fixed[nodes]]  # (n_supported_dof, 3)
         free = _null_space(rows) if len(rows) else np.eye(3)
         if free.shape[1]:
@@ -253,11 +283,12 @@ def rigid_body_count(mesh: Mesh) -> int:
 def _null_space(rows: np.ndarray) -> np.ndarray:
     """Basis (3, k) of the vectors c with ``rows @ c = 0``.
 
-    The rows hold 0, 1 and lever arms (m): the spin column is taken per unit of the largest
-    lever arm and every row scaled to unit length, so the rank test is free of the units.
+    The rows hold 0, 1 and lever arms (m): each motion's column is taken per unit of its
+    largest entry (the spin's: its largest lever arm) and every row scaled to unit length, so
+    the rank test is free of the units.
     """
-    arm = np.abs(rows[:, 2]).max()
-    scale = np.array([1.0, 1.0, 1.0 / arm if arm > 0 else 1.0])
+    arm = np.abs(rows).max(axis=0)
+    scale = np.where(arm > 0, 1.0 / np.where(arm > 0, arm, 1.0), 1.0)
     a = rows * scale
     a = a / np.linalg.norm(a, axis=1, keepdims=True).clip(1e-300)
     _, s, vt = np.linalg.svd(a)
@@ -316,10 +347,10 @@ def massless_free_dofs(mesh: Mesh) -> str:
     >>> massless_free_dofs(mesh_frame(f))
     'node 2 u, node 2 v, node 2 theta'
     """
-    names = ("u", "v", "theta")
+    names = mesh.dof_names
     touched = np.zeros(mesh.n_nodes, dtype=bool)
     touched[mesh.connectivity.ravel()] = True
-    has_mass = np.column_stack([mesh.point_masses[:, [0, 0]], mesh.point_masses[:, 1]]) > 0
+    has_mass = mesh.nodal_masses() > 0
     bad = np.flatnonzero(~mesh.fixed & ~np.repeat(touched, 3) & ~has_mass.ravel())
     if not len(bad):
         return ""

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as check
+from .sections import rectangle_of, rectangle_section
 from .structure import NODE_DOFS, Arm, Frame, Member  # noqa: F401  (re-exported)
 
 BASES = ("clamped", "pinned", "free", "spring")
@@ -232,13 +233,21 @@ def paper_manipulator(**overrides) -> Manipulator:
     """The two-arm robot of Table I: E = 71 GPa, rho = 2710 kg/m^3, S = 0.0012 m^2, L = 1 m,
     I = 9e-8 m^4, theta1 = 45 deg, theta2 = -15 deg, clamped base.
 
+    Its arms also carry the out-of-plane constants of the rectangle that S and I describe
+    (0.04 m across the plane, 0.03 m in it: :func:`~flexarm.sections.rectangle_of`):
+    ``inertia_out = 1.6e-7 m^4`` and Saint-Venant's J (:func:`~flexarm.sections.rectangle_section`).
+
     Keyword ``overrides`` replace Manipulator fields (``base``, ``joint_angles_deg``, ...).
 
     >>> paper_manipulator().total_mass
     6.504
     """
     t = read_table1()
-    arm = Arm(t["L"], t["E"], t["rho"], t["S"], t["I"])
+    section = rectangle_section(*rectangle_of(t["S"], t["I"]))
+    arm = Arm(
+        t["L"], t["E"], t["rho"], t["S"], t["I"],
+        inertia_out=section["inertia_out"], torsion_constant=section["torsion_constant"],
+    )  # fmt: skip
     fields: dict[str, Any] = dict(arms=(arm, arm), joint_angles_deg=(t["theta1"], t["theta2"]))
     fields.update(overrides)
     return Manipulator(**fields)

@@ -57,6 +57,8 @@ class Solver:
     description: str = ""
     #: Whether :meth:`solve` takes a prestress (geometric stiffness) K_G.
     takes_prestress: bool = False
+    #: Whether it solves the out-of-plane problem (:mod:`flexarm.out_of_plane`) too.
+    out_of_plane: bool = False
 
     def solve(self, mesh: Mesh, n_modes: int, element, shift, prestress: Prestress | None = None):
         """Raw eigenpairs (:class:`~flexarm.results.RawEigen`) of the ``n_modes`` lowest modes
@@ -76,6 +78,7 @@ class FEMSolver(Solver):
     """flexarm's assembled FE model: K, M (Eq. 4), supports, then :meth:`eigenpairs`."""
 
     takes_prestress = True
+    out_of_plane = True
     #: Small unstressed models are assembled dense (:mod:`flexarm.dense`) when True.
     dense_lane = True
 

@@ -14,6 +14,8 @@ from . import _validate as check
 
 #: The degrees of freedom of a node, in order, as :meth:`Frame.add_spring` names them.
 NODE_DOFS = ("u", "v", "theta")
+#: The optional section constants of out-of-plane bending and torsion (m^4).
+OUT_OF_PLANE_SECTION = ("inertia_out", "torsion_constant")
 
 
 @dataclass(frozen=True)
@@ -36,6 +38,11 @@ class Arm:
         Poisson's ratio, used only by the Timoshenko element (shear modulus ``E / (2 (1 + nu))``).
     shear_coefficient : float
         Timoshenko shear coefficient kappa (5/6 for a rectangle).
+    inertia_out, torsion_constant : float, optional
+        Second moment of area about the arm's in-plane normal (bending out of the plane) and
+        St-Venant torsion constant J (m^4), for ``modal(..., plane="out")``; the polar moment
+        of the torsional inertia is ``inertia + inertia_out``. :mod:`flexarm.sections`
+        derives them from a rectangle or a tube. None (default): no out-of-plane model.
 
     >>> Arm(1.0, 71e9, 2710.0, 0.0012, 9e-8).mass
     3.252
@@ -48,6 +55,8 @@ class Arm:
     inertia: float
     poisson: float = 0.33
     shear_coefficient: float = 5.0 / 6.0
+    inertia_out: float | None = None
+    torsion_constant: float | None = None
 
     def __post_init__(self):
         for name, unit in (
@@ -65,6 +74,10 @@ class Arm:
         if not -1.0 < nu < 0.5:
             raise ValueError(f"Arm.poisson must lie in (-1, 0.5), got {check.shown(self.poisson)}")
         object.__setattr__(self, "poisson", nu)
+        for name in OUT_OF_PLANE_SECTION:
+            if getattr(self, name) is not None:
+                value = check.positive(f"Arm.{name}", getattr(self, name), "m^4")
+                object.__setattr__(self, name, value)
 
     @property
     def mass(self) -> float:
@@ -80,6 +93,8 @@ class Arm:
             inertia=self.inertia,
             poisson=self.poisson,
             shear_coefficient=self.shear_coefficient,
+            inertia_out=self.inertia_out,
+            torsion_constant=self.torsion_constant,
         )
 
 
@@ -96,6 +111,8 @@ class Member:
     elements: int = 1
     poisson: float = 0.33
     shear_coefficient: float = 5.0 / 6.0
+    inertia_out: float | None = None
+    torsion_constant: float | None = None
 
 
 class Frame:
@@ -143,8 +160,11 @@ class Frame:
         elements: int = 1,
         poisson: float = 0.33,
         shear_coefficient: float = 5.0 / 6.0,
+        inertia_out: float | None = None,
+        torsion_constant: float | None = None,
     ) -> int:
-        """Add a member from node ``i`` to node ``j``; return its index."""
+        """Add a member from node ``i`` to node ``j``; return its index (the keywords are
+        those of :class:`Arm`)."""
         self._check_node("Frame.add_member i", i)
         self._check_node("Frame.add_member j", j)
         if i == j:
@@ -153,7 +173,10 @@ class Frame:
         length = math.hypot(xj - xi, yj - yi)
         if length == 0.0:
             raise ValueError(f"Frame.add_member: nodes {i} and {j} coincide (zero length)")
-        arm = Arm(length, E, rho, area, inertia, poisson, shear_coefficient)  # validates
+        arm = Arm(  # validates
+            length, E, rho, area, inertia, poisson, shear_coefficient, inertia_out,
+            torsion_constant,
+        )  # fmt: skip
         elements = check.positive_int("Frame.add_member elements", elements)
         self.members.append(Member(i, j, elements=elements, **arm.section()))
         return len(self.members) - 1
@@ -225,4 +248,5 @@ __all__ = [
     "Frame",
     "Member",
     "NODE_DOFS",
+    "OUT_OF_PLANE_SECTION",
 ]
