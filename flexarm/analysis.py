@@ -12,6 +12,7 @@ from __future__ import annotations
 import warnings
 from collections import OrderedDict
 from dataclasses import dataclass
+from typing import Any, Literal, overload
 
 import numpy as np
 
@@ -153,6 +154,22 @@ METHODS = tuple(METHOD_REGISTRY)
 PRESTRESS_METHODS = tuple(name for name, s in METHOD_REGISTRY.items() if s.takes_prestress)
 
 
+# fmt: off
+@overload
+def modal(model, elements_per_arm: int | None = ..., nodes: int | None = ..., n_modes: int = ...,
+          method: str = ..., element: str = ..., shift: float | None = ..., gravity: float = ...,
+          base_rate: float = ..., plane: Literal["in", "out"] = ...) -> ModalResult: ...
+@overload
+def modal(model, elements_per_arm: int | None = ..., nodes: int | None = ..., n_modes: int = ...,
+          method: str = ..., element: str = ..., shift: float | None = ..., gravity: float = ...,
+          base_rate: float = ..., *, plane: Literal["both"]) -> PlaneSpectrum: ...
+@overload
+def modal(model, elements_per_arm: int | None = ..., nodes: int | None = ..., n_modes: int = ...,
+          method: str = ..., element: str = ..., shift: float | None = ..., gravity: float = ...,
+          base_rate: float = ..., *, plane: str) -> Any: ...
+# fmt: on
+
+
 def modal(
     model,
     elements_per_arm: int | None = None,
@@ -267,7 +284,9 @@ def _out_of_plane(mesh: Mesh, solver: Solver, method, element, gravity, base_rat
     """The out-of-plane view of ``mesh`` and its element, or one ValueError line."""
     if not solver.out_of_plane:
         allowed = ", ".join(repr(n) for n, s in METHOD_REGISTRY.items() if s.out_of_plane)
-        raise ValueError(f"method {method!r} has no out-of-plane model (plane='out'): use {allowed}")
+        raise ValueError(
+            f"method {method!r} has no out-of-plane model (plane='out'): use {allowed}"
+        )
     if element != ELEMENTS[0]:
         raise ValueError(
             f"element {element!r}: plane='out' bends members by Euler-Bernoulli (the grillage "

@@ -235,7 +235,8 @@ def paper_manipulator(**overrides) -> Manipulator:
 
     Its arms also carry the out-of-plane constants of the rectangle that S and I describe
     (0.04 m across the plane, 0.03 m in it: :func:`~flexarm.sections.rectangle_of`):
-    ``inertia_out = 1.6e-7 m^4`` and Saint-Venant's J (:func:`~flexarm.sections.rectangle_section`).
+    ``inertia_out = 1.6e-7 m^4`` and Saint-Venant's J
+    (:func:`~flexarm.sections.rectangle_section`).
 
     Keyword ``overrides`` replace Manipulator fields (``base``, ``joint_angles_deg``, ...).
 

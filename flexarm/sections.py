@@ -39,9 +39,7 @@ def saint_venant_torsion_constant(a: float, b: float, terms: int = SAINT_VENANT_
     a = check.positive("width", a, "m")
     b = check.positive("height", b, "m")
     a, b = max(a, b), min(a, b)
-    series = sum(
-        math.tanh(n * math.pi * a / (2 * b)) / n**5 for n in range(1, 2 * terms, 2)
-    )
+    series = sum(math.tanh(n * math.pi * a / (2 * b)) / n**5 for n in range(1, 2 * terms, 2))
     return a * b**3 / 3.0 * (1.0 - 192.0 / math.pi**5 * (b / a) * series)
 
 

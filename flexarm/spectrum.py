@@ -37,12 +37,16 @@ class PlaneSpectrum:
         omega = np.concatenate([self.in_plane.omega, self.out_of_plane.omega])
         plane = np.repeat([0, 1], [self.in_plane.n_modes, self.out_of_plane.n_modes])
         order = np.argsort(omega, kind="stable")[: self.n_modes]
-        index = np.concatenate([np.arange(self.in_plane.n_modes), np.arange(self.out_of_plane.n_modes)])
+        index = np.concatenate(
+            [np.arange(self.in_plane.n_modes), np.arange(self.out_of_plane.n_modes)]
+        )
         return plane[order], index[order]
 
     def _merged(self, in_values, out_values) -> np.ndarray:
         which, index = self._order
-        values = np.concatenate([np.asarray(in_values, dtype=float), np.asarray(out_values, dtype=float)])
+        values = np.concatenate(
+            [np.asarray(in_values, dtype=float), np.asarray(out_values, dtype=float)]
+        )
         offset = np.where(which == 1, self.in_plane.n_modes, 0)
         return values[offset + index]
 
@@ -57,7 +61,7 @@ class PlaneSpectrum:
 
     @property
     def plane(self) -> np.ndarray:
-        """"in" or "out" for each mode."""
+        """ "in" or "out" for each mode."""
         return np.array(["in", "out"])[self._order[0]]
 
     @property

@@ -19,6 +19,7 @@ from ..analysis import METHODS, modal
 from ..control import closed_loop_modes
 from ..element_types import ELEMENTS
 from ..results import ModalResult
+from ..spectrum import PLANES, PlaneSpectrum
 from .options import CLIError, add_model_options, add_prestress_options, robot_from_args
 from .output import check_finite, to_json
 
@@ -31,6 +32,12 @@ def add_parser(sub) -> None:
     p.add_argument("--modes", type=int, default=6, help="number of modes (default 6)")
     p.add_argument("--method", default="cholesky", help=f"solver: {', '.join(METHODS)}")
     p.add_argument("--element", default="euler-bernoulli", help=f"element: {', '.join(ELEMENTS)}")
+    p.add_argument(
+        "--plane",
+        default="in",
+        help=f"{', '.join(PLANES)}: in-plane modes (default), out-of-plane bending and torsion, "
+        "or both merged (each mode labelled)",
+    )
     p.add_argument("--kp", type=float, help="PD motor at the base joint: kp (N m/rad)")
     p.add_argument("--kd", type=float, help="PD motor at the base joint: kd (N m s/rad)")
     p.add_argument(
@@ -47,6 +54,10 @@ def run(args: argparse.Namespace) -> int:
     out = getattr(args, "out", None) or sys.stdout
     robot, n = robot_from_args(args)
     if (args.kp, args.kd, args.strain_rate_gain) != (None, None, None):
+        if args.plane != "in":
+            raise CLIError(
+                f"--plane: the closed-loop modes (--kp/--kd) are in-plane, got {args.plane}"
+            )
         return run_closed_loop(args, robot, n, out)
     gravity, base_rate = args.gravity, args.base_rate
     result = modal(
@@ -57,9 +68,12 @@ def run(args: argparse.Namespace) -> int:
         element=args.element,
         gravity=gravity,
         base_rate=base_rate,
+        plane=args.plane,
     )
     data = result_json(result)
-    lam = result.buckling_factor
+    # plane "both": the header of the in-plane part
+    head = result.in_plane if isinstance(result, PlaneSpectrum) else result
+    lam = head.buckling_factor
     if gravity or base_rate:  # the JSON of an unstressed run stays as it was
         # null: no multiple of the load buckles the model (JSON has no infinity)
         buckling = None if lam is None or not np.isfinite(lam) else float(lam)
@@ -71,11 +85,12 @@ def run(args: argparse.Namespace) -> int:
         print(to_json(data), file=out)
         return 0
     print(
-        f"flexarm modal: {result.n_nodes} nodes, {result.n_dof} DOF ({result.n_free_dof} free), "
+        f"flexarm modal: {head.n_nodes} nodes, {head.n_dof} DOF ({head.n_free_dof} free), "
         f"base {robot.base}"
         + (f" (k = {robot.base_stiffness:g} N m/rad)" if robot.base == "spring" else "")
         + (f", joint masses (kg, kg m^2) {list(robot.joint_masses)}" if robot.joint_masses else "")
-        + f", method {result.method}, element {result.element}"
+        + f", method {head.method}, element {head.element}"
+        + (f", plane {args.plane}" if args.plane != "in" else "")
         + (
             f", prestress: gravity {gravity:g} m/s^2, base rate {base_rate:g} rad/s"
             if gravity or base_rate
@@ -85,25 +100,47 @@ def run(args: argparse.Namespace) -> int:
     )
     if lam is not None:
         print(f"distance to buckling: {buckling_text(lam)}", file=out)
-    if result.shift:
+    if head.shift:
         print(
             f"K is singular (base {robot.base!r}): solved with the shift of Eq. 24, "
-            f"alpha = {result.shift:.4g} rad^2/s^2",
+            f"alpha = {head.shift:.4g} rad^2/s^2",
             file=out,
         )
+    if "plane" in data:
+        print(f"{'mode':>4}  {'omega (rad/s)':>14}  {'f (Hz)':>12}  plane  torsion", file=out)
+        columns = ("omega_rad_s", "freq_hz", "plane", "torsion_share")
+        rows = zip(*(data[c] for c in columns), strict=True)
+        for k, (w, f, p, t) in enumerate(rows, start=1):
+            shown = "" if t is None else f"{t:.4f}"
+            print(f"{k:>4}  {w:>14.4f}  {f:>12.4f}  {p:>5}  {shown:>7}", file=out)
+        return 0
     print(f"{'mode':>4}  {'omega (rad/s)':>14}  {'f (Hz)':>12}", file=out)
     for k, (w, f) in enumerate(zip(data["omega_rad_s"], data["freq_hz"], strict=True), start=1):
         print(f"{k:>4}  {w:>14.4f}  {f:>12.4f}", file=out)
     return 0
 
 
-def result_json(result: ModalResult) -> dict:
-    """What ``modal --json`` prints: omega (rad/s), f (Hz), mesh size and method."""
+def result_json(result) -> dict:
+    """What ``modal --json`` prints: omega (rad/s), f (Hz), mesh size and method; out of the
+    plane (``--plane out|both``) also each mode's ``plane`` and ``torsion_share`` (null for an
+    in-plane or rigid mode)."""
+    if isinstance(result, ModalResult) and not hasattr(result, "plane"):
+        return {
+            "omega_rad_s": [float(w) for w in result.omega],
+            "freq_hz": [float(f) for f in result.hz],
+            "n_nodes": result.n_nodes,
+            "n_dof": result.n_dof,
+            "method": result.method,
+        }
+    parts = [result] if isinstance(result, ModalResult) else [result.in_plane, result.out_of_plane]
+    share = [None if np.isnan(t) else float(t) for t in result.torsion_share]
     return {
         "omega_rad_s": [float(w) for w in result.omega],
         "freq_hz": [float(f) for f in result.hz],
-        "n_nodes": result.n_nodes,
-        "n_dof": result.n_dof,
+        "plane": [str(p) for p in result.plane],
+        "torsion_share": share,
+        "n_nodes": parts[0].n_nodes,
+        "n_dof": sum(r.n_dof for r in parts),
         "method": result.method,
     }
 
