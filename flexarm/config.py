@@ -31,7 +31,7 @@ from . import _validate as check
 from .model import Arm, Manipulator
 
 ARM_FIELDS = ("length", "E", "rho", "area", "inertia")
-ARM_OPTIONAL = ("poisson", "shear_coefficient")
+ARM_OPTIONAL = ("poisson", "shear_coefficient", "inertia_out", "torsion_constant")
 ROBOT_OPTIONAL = (
     "base",
     "base_stiffness",

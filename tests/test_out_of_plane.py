@@ -246,3 +246,25 @@ def test_cli_plane_both_json(capsys):
     assert "plane" not in json.loads(out)  # the in-plane JSON stays as it was
     code, _, err = run_cli(capsys, "modal", "--plane", "out", "--method", "opensees")
     assert code == 2 and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("base, nodes", [("clamped", 21), ("pinned", 41)])
+def test_opensees_3d_elastic_beam_agrees_to_round_off(base, nodes):
+    ops = pytest.importorskip("flexarm.references.opensees")
+    if not ops.available():
+        pytest.skip("OpenSeesPy is not importable")
+    from flexarm.out_of_plane import out_of_plane_mesh
+    from flexarm.references.opensees_out_of_plane import modal_opensees_out_of_plane
+
+    from test_opensees import eigenvalue_bound
+
+    robot = fa.paper_manipulator(base=base, tip_mass=0.5)
+    view = out_of_plane_mesh(mesh_model(robot, nodes=nodes))
+    w2, modes = modal_opensees_out_of_plane(view, 6)
+    K, M = fa.assembly.apply_boundary_conditions(
+        *fa.assembly.global_matrices(view, "grillage"), view
+    )
+    bound = eigenvalue_bound(K.toarray(), M.toarray(), w2, modes[view.free_dofs])
+    # flexarm's own estimate plus OpenSees's residual bound (relative on omega: half of it)
+    r = fa.modal(robot, nodes=nodes, plane="out", n_modes=6)
+    assert within_estimates(np.sqrt(w2), r.omega, r.error_estimate, bound / (2 * w2)) <= 1
