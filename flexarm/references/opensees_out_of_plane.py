@@ -34,12 +34,13 @@ def modal_opensees_out_of_plane(mesh: OutOfPlaneMesh, n_modes: int):
         if mesh.point_masses[k, 0]:
             ops.mass(k, 0.0, 0.0, float(mesh.point_masses[k, 0]), 0.0, 0.0, 0.0)
     G = shear_modulus(mesh.E, mesh.poisson)
-    Ip = mesh.inertia + mesh.inertia_out
+    Io, J = mesh.inertia_out, mesh.torsion_constant
+    assert Io is not None and J is not None  # out_of_plane_mesh checked them
+    Ip = mesh.inertia + Io
     for e, (i, j) in enumerate(mesh.connectivity):
         ops.geomTransf("Linear", e, 0.0, 0.0, 1.0)
         section = (
-            mesh.area[e], mesh.E[e], G[e] * mesh.torsion_constant[e] / Ip[e], Ip[e],
-            mesh.inertia_out[e], mesh.inertia[e],
+            mesh.area[e], mesh.E[e], G[e] * J[e] / Ip[e], Ip[e], Io[e], mesh.inertia[e],
         )  # fmt: skip
         mass = float(mesh.rho[e] * mesh.area[e])
         ops.element("elasticBeamColumn", e, int(i), int(j), *map(float, section), e,
