@@ -121,6 +121,16 @@ INPUTS: dict[str, Input] = _inputs(
     Input("length", "m", 0.0, math.inf, 1.0, "length of an arm", low_open=True),
     Input("area", "m^2", 0.0, math.inf, 0.0012, "cross-section area S", low_open=True),
     Input("inertia", "m^4", 0.0, math.inf, 9e-8, "second moment of area I", low_open=True),
+    Input("inertia_out", "m^4", 0.0, math.inf, None, "out-of-plane I (optional)", low_open=True),
+    Input(
+        "torsion_constant",
+        "m^4",
+        0.0,
+        math.inf,
+        None,
+        "torsion constant J (optional)",
+        low_open=True,
+    ),
     Input("E", "Pa", 0.0, math.inf, 71e9, "Young's modulus", low_open=True),
     Input("rho", "kg/m^3", 0.0, math.inf, 2710.0, "density", low_open=True),
     Input(

@@ -16,6 +16,8 @@ from . import spec
 
 #: The degrees of freedom of a node, in order, as :meth:`Frame.add_spring` names them.
 NODE_DOFS = ("u", "v", "theta")
+#: The optional section constants of out-of-plane bending and torsion (m^4).
+OUT_OF_PLANE_SECTION = ("inertia_out", "torsion_constant")
 
 
 @dataclass(frozen=True)
@@ -38,6 +40,11 @@ class Arm:
         Poisson's ratio, used only by the Timoshenko element (shear modulus ``E / (2 (1 + nu))``).
     shear_coefficient : float
         Timoshenko shear coefficient kappa (5/6 for a rectangle).
+    inertia_out, torsion_constant : float, optional
+        Second moment of area about the arm's in-plane normal (bending out of the plane) and
+        St-Venant torsion constant J (m^4), for ``modal(..., plane="out")``; the polar moment
+        of the torsional inertia is ``inertia + inertia_out``. :mod:`flexarm.sections`
+        derives them from a rectangle or a tube. None (default): no out-of-plane model.
 
     >>> Arm(1.0, 71e9, 2710.0, 0.0012, 9e-8).mass
     3.252
@@ -50,10 +57,15 @@ class Arm:
     inertia: float
     poisson: float = 0.33
     shear_coefficient: float = 5.0 / 6.0
+    inertia_out: float | None = None
+    torsion_constant: float | None = None
 
     def __post_init__(self):
         for field in dataclasses.fields(self):  # each a declared input (flexarm.spec)
-            value = spec.check(field.name, getattr(self, field.name), f"Arm.{field.name}")
+            value = getattr(self, field.name)
+            if value is None and field.name in OUT_OF_PLANE_SECTION:
+                continue  # optional: needed by plane="out" only
+            value = spec.check(field.name, value, f"Arm.{field.name}")
             object.__setattr__(self, field.name, value)
 
     @property
@@ -70,6 +82,8 @@ class Arm:
             inertia=self.inertia,
             poisson=self.poisson,
             shear_coefficient=self.shear_coefficient,
+            inertia_out=self.inertia_out,
+            torsion_constant=self.torsion_constant,
         )
 
 
@@ -86,6 +100,8 @@ class Member:
     elements: int = 1
     poisson: float = 0.33
     shear_coefficient: float = 5.0 / 6.0
+    inertia_out: float | None = None
+    torsion_constant: float | None = None
 
 
 class Frame:
@@ -133,8 +149,11 @@ class Frame:
         elements: int = 1,
         poisson: float = 0.33,
         shear_coefficient: float = 5.0 / 6.0,
+        inertia_out: float | None = None,
+        torsion_constant: float | None = None,
     ) -> int:
-        """Add a member from node ``i`` to node ``j``; return its index."""
+        """Add a member from node ``i`` to node ``j``; return its index (the keywords are
+        those of :class:`Arm`)."""
         self._check_node("Frame.add_member i", i)
         self._check_node("Frame.add_member j", j)
         if i == j:
@@ -143,7 +162,10 @@ class Frame:
         length = math.hypot(xj - xi, yj - yi)
         if length == 0.0:
             raise ValueError(f"Frame.add_member: nodes {i} and {j} coincide (zero length)")
-        arm = Arm(length, E, rho, area, inertia, poisson, shear_coefficient)  # validates
+        arm = Arm(  # validates
+            length, E, rho, area, inertia, poisson, shear_coefficient, inertia_out,
+            torsion_constant,
+        )  # fmt: skip
         elements = check.positive_int("Frame.add_member elements", elements)
         self.members.append(Member(i, j, elements=elements, **arm.section()))
         return len(self.members) - 1
@@ -215,4 +237,5 @@ __all__ = [
     "Frame",
     "Member",
     "NODE_DOFS",
+    "OUT_OF_PLANE_SECTION",
 ]

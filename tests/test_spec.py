@@ -142,7 +142,7 @@ def test_every_declared_input_is_a_cli_option_or_a_robot_file_field():
 def _robot_json(name, value):
     arm = {"length": 1.0, "E": 71e9, "rho": 2710.0, "area": 0.0012, "inertia": 9e-8}
     data = {"arms": [dict(arm), dict(arm)], "joint_angles_deg": [45, -15]}
-    if name in arm or name in ("poisson", "shear_coefficient"):
+    if name in arm or name in ("poisson", "shear_coefficient", "inertia_out", "torsion_constant"):
         data["arms"][0][name] = value
     else:
         data[name] = value
