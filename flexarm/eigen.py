@@ -29,6 +29,11 @@ SINGULAR_PIVOT_RTOL = 1e-13
 SPARSE_TOL = 1e-10
 #: ARPACK restarts before solve_sparse gives up (past the round-off floor it stalls).
 SPARSE_MAXITER = 300
+#: Lanczos computes this many pairs beyond those asked for: a mode it would find last (the
+#: slowest to converge) is not the one a caller sees.
+SPARSE_EXTRA = 2
+#: Seed of the start vector of Lanczos (deterministic on every machine).
+START_SEED = 20261221
 #: The automatic shift of Eq. 24, as a fraction of trace(K) / trace(M) (about omega_max^2).
 AUTO_SHIFT_FRACTION = 1e-6
 
@@ -177,7 +182,10 @@ def solve_sparse(K, M, n_modes: int, shift: float = 0.0, rigid: np.ndarray | Non
     if n_modes >= n - 1 - r:  # ARPACK needs k < n - 1: small problems go dense
         w2, q = solve_cholesky_reduction(K, M, min(n_modes + r, n), shift)
         return w2[r:], q[:, r:]
-    v0 = np.ones(n)  # a fixed start vector keeps the result deterministic
+    # a fixed start vector keeps the result deterministic; a generic one (not the ones vector,
+    # which a symmetric structure's symmetric modes can be orthogonal to: Lanczos then never
+    # sees them) lets every eigenspace into the Krylov space
+    v0 = np.random.default_rng(START_SEED).uniform(0.5, 1.5, n)
     opinv = None
     if rigid is not None and r:
         opinv = _deflated_inverse(K + shift * M, M, rigid)
@@ -185,7 +193,7 @@ def solve_sparse(K, M, n_modes: int, shift: float = 0.0, rigid: np.ndarray | Non
     try:
         w2, modes = spla.eigsh(
             K,
-            k=n_modes,
+            k=min(n_modes + SPARSE_EXTRA, n - 2 - r),
             M=M,
             sigma=-shift,
             which="LM",
@@ -206,7 +214,7 @@ def solve_sparse(K, M, n_modes: int, shift: float = 0.0, rigid: np.ndarray | Non
             f"shift-invert Lanczos failed on this {n}-DOF problem ({reason}): its stiffness or "
             "mass spreads beyond double precision; use method 'cholesky' or check the model"
         ) from exc
-    order = np.argsort(w2)
+    order = np.argsort(w2)[:n_modes]
     w2, modes = w2[order], modes[:, order]
     norms = np.sqrt(np.einsum("ij,ij->j", modes, M @ modes))
     return w2, modes / norms

@@ -129,3 +129,22 @@ def test_blas_is_limited_to_one_thread_inside_the_solve_and_restored(monkeypatch
         after = blas_threads()
     assert seen and all(n == 1 for n in seen[0])
     assert after == [2] * len(after)
+
+
+def test_lanczos_finds_the_symmetric_mode_of_a_symmetric_structure():
+    """A free straight robot is symmetric about its middle: Lanczos started from the ones
+    vector (orthogonal to a symmetric mode after the rigid deflation) missed the first elastic
+    mode at 400 elements per arm and returned the second, 683.454 rad/s, with no warning. Its
+    start vector is now generic: the sparse solve matches the dense one mode by mode."""
+    from shared import within_estimates
+
+    robot = fa.Manipulator((ARM, ARM), (0.0, 0.0), base="free")
+    for n_modes in (4, 5):
+        sparse = fa.modal(robot, 400, n_modes=n_modes, method="sparse")
+        # the same mesh by the sweep's relative coordinates (its error ~1e-12 at any size)
+        swept = fa.sweep(robot, [(0.0, 0.0)], elements_per_arm=400, n_modes=n_modes)[0]
+        elastic = slice(3, None)
+        assert (
+            within_estimates(sparse.omega[elastic], swept[elastic], sparse.error_estimate[elastic])
+            <= 1.0
+        )
