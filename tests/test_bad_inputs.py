@@ -538,7 +538,7 @@ API_27 = [
     ("mode must be an integer from 1 to 6", lambda: explorer.shape(RESULT, True)),
     (
         "mode must be an integer from 1 to 6 (1-based), got 7",
-        lambda: explorer.scale_note(RESULT, 7, 1.0),
+        lambda: explorer.drawn_shape(RESULT, 7, 1.0),
     ),
     ("mode must be an integer >= 1", lambda: explorer.mode_view(nodes=9, mode=0)),
 ]

@@ -1,0 +1,137 @@
+"""The explorer's pictures, each its own small figure rendered to PNG: the mode over the
+undeformed robot (:class:`ModeView`, animated by blitting: the axes are drawn once per state,
+each frame redraws only the moving line) and omega_1 against theta_1 (:class:`TurnView`, the
+paper's Fig. 9). Artists are created once and updated in place (``set_data``).
+
+A mode's amplitude is arbitrary: it is drawn at a chosen visual scale (its largest
+displacement a fraction of the robot's size). A rigid-body mode is drawn as the rigid rotation
+about the pivot, not as its linearisation (which would stretch the arms).
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
+from PIL import Image
+
+from flexarm._numerics import rotate
+from flexarm.plotting import DEFORMED, UNDEFORMED, polyline
+from flexarm.results import ModalResult
+from flexarm.shapes import deformed_shape, element_points, mode_scale
+
+from .state import FRACTION, FRAMES, State, first_flexible, mode_index, shape, solve, turn_curve
+
+#: Stations drawn along each element.
+POINTS = 11
+
+
+def png(canvas: FigureCanvasAgg) -> bytes:
+    """The canvas's current buffer as PNG bytes (Pillow, light compression: twice as fast as
+    ``savefig``); the caller has drawn it."""
+    image = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba())
+    buffer = io.BytesIO()
+    image.convert("RGB").save(buffer, format="png", compress_level=1)
+    return buffer.getvalue()
+
+
+def drawn_shape(
+    result: ModalResult, mode: int, amplitude: float, fraction: float = FRACTION
+) -> tuple[np.ndarray, np.ndarray]:
+    """The robot in mode ``mode`` at ``amplitude`` (-1 to 1) of the drawn scale, whose largest
+    displacement is ``fraction`` of the robot's size: ``(stations (n_el, POINTS, 2), nodes
+    (n, 2))``. A rigid-body mode (index below ``result.n_rigid``) is turned rigidly about the
+    pivot by the angle that moves the farthest node that far."""
+    mesh, q = result.mesh, shape(result, mode)
+    if mode_index(result, mode) < result.n_rigid:
+        pivot = mesh.coords[0]
+        reach = np.hypot(*(mesh.coords - pivot).T).max()
+        size = np.ptp(mesh.coords, axis=0).max()
+        chord = min(fraction * size / (2.0 * reach), 1.0)  # the farthest node moves that far
+        angle = amplitude * np.sign(q[2] or 1.0) * 2.0 * np.arcsin(chord)
+        nodes = pivot + rotate(angle, mesh.coords - pivot)
+        return pivot + rotate(angle, element_points(mesh, POINTS) - pivot), nodes
+    scale = amplitude * mode_scale(mesh, q, fraction)
+    nodes = mesh.coords + scale * q.reshape(-1, 3)[:, :2]
+    return deformed_shape(mesh, q, scale, POINTS), nodes
+
+
+class ModeView:
+    """The mode over the undeformed robot; :meth:`draw` renders one frame to PNG."""
+
+    def __init__(self, dpi: int = 80):
+        self.fig = Figure(figsize=(5.4, 4.2), dpi=dpi)
+        self.fig.subplots_adjust(left=0.14, right=0.97, bottom=0.12, top=0.92)
+        self.canvas = FigureCanvasAgg(self.fig)
+        self.ax = self.fig.subplots()
+        (self.rest,) = self.ax.plot([], [], color=UNDEFORMED, lw=3, solid_capstyle="round")
+        (self.line,) = self.ax.plot([], [], color=DEFORMED, lw=1.8, animated=True)
+        (self.dots,) = self.ax.plot([], [], "o", color=DEFORMED, ms=3.5, animated=True)
+        self.ax.set(xlabel="X (m)", ylabel="Y (m)", aspect="equal")
+        for axis in (self.ax.xaxis, self.ax.yaxis):
+            axis.set_major_locator(MaxNLocator(4))  # few tick labels: no overlap, fast
+        self._drawn: tuple | None = None
+        self._background = None
+
+    def _setup(self, state: State, fraction: float) -> None:
+        """Draw what stays during the animation: the robot at rest, the limits, the title."""
+        result = solve(state)
+        mesh = result.mesh
+        self.rest.set_data(*polyline(element_points(mesh, 2)))
+        ends = [drawn_shape(result, state.mode, a, fraction)[0] for a in (1.0, -1.0)]
+        xy = np.vstack([mesh.coords, *(e.reshape(-1, 2) for e in ends)])
+        lo, hi = xy.min(axis=0) - 0.1, xy.max(axis=0) + 0.1
+        self.ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
+        w = result.omega[state.mode - 1]
+        self.ax.set_title(f"mode {state.mode}: ω = {w:.2f} rad/s", fontsize=10)
+        self.canvas.draw()
+        self._background = self.canvas.copy_from_bbox(self.fig.bbox)
+        self._drawn = (state, fraction)
+
+    def draw(self, state: State, phase: int = 0, fraction: float = FRACTION) -> bytes:
+        """Render ``state`` at animation frame ``phase`` (amplitude cos(2 pi phase / FRAMES))
+        with the drawn scale ``fraction``; returns the PNG bytes."""
+        if self._drawn != (state, fraction):
+            self._setup(state, fraction)
+        amplitude = np.cos(2.0 * np.pi * phase / FRAMES)
+        stations, nodes = drawn_shape(solve(state), state.mode, amplitude, fraction)
+        self.line.set_data(*polyline(stations))
+        self.dots.set_data(nodes[:, 0], nodes[:, 1])
+        self.canvas.restore_region(self._background)
+        self.ax.draw_artist(self.line)
+        self.ax.draw_artist(self.dots)
+        return png(self.canvas)
+
+
+class TurnView:
+    """The first flexible omega against theta_1 (Fig. 9), the current theta_1 marked."""
+
+    def __init__(self, dpi: int = 80):
+        self.fig = Figure(figsize=(4.6, 4.2), dpi=dpi)
+        self.fig.subplots_adjust(left=0.2, right=0.96, bottom=0.12, top=0.92)
+        self.canvas = FigureCanvasAgg(self.fig)
+        self.ax = self.fig.subplots()
+        (self.curve,) = self.ax.plot([], [], ".-", color="C1", lw=1.6, ms=4)
+        (self.here,) = self.ax.plot([], [], "o", color="C3", ms=6, label="current θ1")
+        self.ax.set(xlabel="θ1 (deg)", ylabel="first flexible ω (rad/s)", xlim=(0, 360))
+        self.ax.set_xticks(range(0, 361, 90))
+        self.ax.yaxis.set_major_locator(MaxNLocator(5))
+        self.ax.legend(loc="lower right", fontsize=8)
+
+    def draw(self, state: State) -> bytes:
+        """Render the curve of ``state``'s configuration and its theta_1; PNG bytes."""
+        result, (turn, curve) = solve(state), turn_curve(state)
+        here = result.omega[first_flexible(result, state)]
+        self.curve.set_data(turn, curve)
+        self.here.set_data([state.theta1 % 360.0], [here])
+        pad = max(0.15 * np.ptp(curve), 0.005 * curve.max(), 1e-3)
+        self.ax.set_ylim(min(curve.min(), here) - pad, max(curve.max(), here) + pad)
+        self.ax.set_title(f"Fig. 9: ω against θ1 at θ2 = {state.theta2:g}°", fontsize=10)
+        self.canvas.draw()
+        return png(self.canvas)
+
+
+__all__ = ["ModeView", "POINTS", "TurnView", "drawn_shape", "png"]
