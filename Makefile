@@ -32,10 +32,10 @@ bench: venv
 	env -u OPENBLAS_NUM_THREADS $(PY) -m flexarm.study.bench --json --output data/results/bench.json >/dev/null
 	$(PY) tools/reproduce.py --machine-outputs notebooks/11_performance.ipynb
 
-## All tests: lint (ruff, import layers, mypy), unit/property tests with doctests, then the
-## notebooks under nbval.
+## All tests: lint (ruff, import layers, mypy), unit/property tests with doctests on every
+## core (pytest-xdist), then the notebooks under nbval.
 test: venv lint
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto
 	MPLBACKEND=$(INLINE) $(PY) -m pytest -q -p nbval --nbval --nbval-current-env \
 		--nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
 

@@ -133,7 +133,6 @@ def test_shown_as_compares_at_the_written_digits():
 #: Notebooks whose prose still has numbers no output prints (issue 23, in progress): expected
 #: to fail, strictly, so that a notebook fixed must leave this list.
 STILL_FLAGGED = {
-    "00_explore.ipynb",
     "02_assembly.ipynb",
     "04_table2_eigenfrequencies.ipynb",
     "06_mode_shapes_21_nodes.ipynb",
@@ -145,7 +144,6 @@ STILL_FLAGGED = {
     "10b_input_shaping.ipynb",
     "11_performance.ipynb",
     "12_payload_and_hub.ipynb",
-    "13_closing_the_loop.ipynb",
 }
 FLAGGED = pytest.mark.xfail(
     strict=True, reason="issue 23: prose numbers still to print or to assert"
