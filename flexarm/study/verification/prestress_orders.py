@@ -58,10 +58,22 @@ def observed_orders(table: pd.DataFrame) -> pd.DataFrame:
             resolved = np.all(np.abs(e[i : i + 2]) > 10 * est[i : i + 2])
             order = np.log(abs(e[i] / e[i + 1])) / np.log(n[i + 1] / n[i]) if resolved else np.nan
             spread = (est[i] / abs(e[i]) + est[i + 1] / abs(e[i + 1])) / np.log(2)
+            spread = spread if resolved else np.nan  # an unresolved pair has no order to spread
             rows.append(
                 {"case": name, "meshes": f"{n[i]}-{n[i + 1]}", "order": order, "spread": spread}
             )
     return pd.DataFrame(rows)
+
+
+def resolved_errors(table: pd.DataFrame, digits: int = 3) -> pd.DataFrame:
+    """The convergence table as committed: each relative error at ``digits`` significant
+    digits where it stands 10 times above its estimate, NaN where round-off decides it, and no
+    estimate column (round-off, which differs between BLAS kernels)."""
+    e, est = table.rel_error.to_numpy(), table.error_estimate.to_numpy()
+    shown = np.array([float(f"{x:.{digits}g}") for x in e])
+    return table.drop(columns="error_estimate").assign(
+        rel_error=np.where(np.abs(e) > 10 * est, shown, np.nan)
+    )
 
 
 def omega1_with_motor(robot, theta1, joint_mass: tuple[float, float], nodes: int, g: float):
@@ -86,6 +98,7 @@ def omega1_with_motor(robot, theta1, joint_mass: tuple[float, float], nodes: int
 
 
 __all__ = [
+    "resolved_errors",
     "COLUMN_GAMMA",
     "observed_orders",
     "omega1_with_motor",
