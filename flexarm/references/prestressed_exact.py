@@ -45,7 +45,7 @@ def member_tension(
 
     >>> from flexarm.mesh import mesh_model
     >>> column = mesh_model(fa.Manipulator((paper_manipulator().arms[0],), (90.0,)), nodes=5)
-    >>> (member_tension(column, 9.81) / (2710 * 0.0012 * 9.81)).round(9).tolist()
+    >>> ((member_tension(column, 9.81) / (2710 * 0.0012 * 9.81)).round(9) + 0.0).tolist()
     [[-1.0, 1.0, 0.0]]
     """
     profile = prestress_axial_profile(mesh, gravity, base_rate, element)
