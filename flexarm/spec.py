@@ -192,16 +192,6 @@ def check(name: str, value, label: str | None = None) -> float:
     return INPUTS[name].check(value, label)
 
 
-def gravity_alias(gravity: float, g: float | None) -> float:
-    """``gravity``, or ``g`` (its former keyword, still accepted where a notebook passes it)
-    if that is given; both given is a TypeError unless ``gravity`` is the default."""
-    if g is None:
-        return gravity
-    if gravity != STANDARD_GRAVITY:
-        raise TypeError("give gravity (m/s^2) only: g is its former name")
-    return g
-
-
 #: A shaper's design frequency is accepted within omega1 / SPAN .. omega1 * SPAN: a shaper
 #: lasts pi / omega (ZV), so one designed far below omega1 makes the run many periods long
 #: for nothing, and one far above it shapes nothing; mode 3 of the Table I robot is ~17 omega1.
@@ -284,7 +274,6 @@ __all__ = [
     "budget_dt",
     "check",
     "check_design_omega",
-    "gravity_alias",
     "guard_run",
     "run_seconds",
     "step_seconds",

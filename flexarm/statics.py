@@ -79,16 +79,12 @@ def end_of_arm_under_gravity(
     elements_per_arm=None,
     nodes=None,
     gravity: float = STANDARD_GRAVITY,
-    *,
-    g: float | None = None,
 ):
-    """Rigid and flexible (statically sagging) end-of-arm positions as theta1 goes round
-    (``g``: the former name of ``gravity``, still accepted).
+    """Rigid and flexible (statically sagging) end-of-arm positions as theta1 goes round.
 
     Returns two arrays of shape (n_angles, 2): the rigid positions (Eq. 7 with R = 0) and the
     flexible ones ``r + R`` with R the gravity deflection at each angle.
     """
-    gravity = spec.gravity_alias(gravity, g)
     theta1 = np.atleast_1d(np.asarray(theta1_deg, dtype=float))
     rigid, flexible = [], []
     for t in theta1:

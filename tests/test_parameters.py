@@ -35,7 +35,7 @@ BAD = [
     (dict(base="hinged"), "base must be one of 'clamped', 'pinned', 'free'"),
     (dict(E=-71e9), r"E must be a positive finite number \(Pa\)"),
     (dict(rho="2710"), "rho must be a positive finite number"),
-    (dict(g=-9.81), "g must be a non-negative finite number"),
+    (dict(gravity=-9.81), "gravity must be a non-negative finite number"),
     (dict(zeta=1.0), r"zeta must be a damping ratio in \[0, 1\)"),
     (dict(n_angles=1), "n_angles must be an integer >= 2"),
     (dict(meshes=[4, 16, 8]), "meshes must be strictly increasing"),
@@ -79,9 +79,13 @@ def test_free_dof_bound_is_the_mesh_free_dof():
 
 
 def test_good_values_come_back_checked_in_order():
-    out = check_parameters(theta1=45, theta2=-15, nodes=(9, 21), n_modes=3, base="clamped", g=0)
-    assert out == dict(theta1=45.0, theta2=-15.0, nodes=(9, 21), n_modes=3, base="clamped", g=0.0)
-    assert list(out) == ["theta1", "theta2", "nodes", "n_modes", "base", "g"]
+    out = check_parameters(
+        theta1=45, theta2=-15, nodes=(9, 21), n_modes=3, base="clamped", gravity=0
+    )
+    assert out == dict(
+        theta1=45.0, theta2=-15.0, nodes=(9, 21), n_modes=3, base="clamped", gravity=0.0
+    )
+    assert list(out) == ["theta1", "theta2", "nodes", "n_modes", "base", "gravity"]
     assert type(out["theta1"]) is float
 
 

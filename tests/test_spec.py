@@ -7,7 +7,6 @@ import math
 import re
 from dataclasses import MISSING, fields
 
-import numpy as np
 import pytest
 
 from flexarm import spec
@@ -184,22 +183,21 @@ def test_the_notebook_rules_of_physical_parameters_are_the_declared_ranges():
         check_parameters(move_time=2 * spec.MAX_MOVE_TIME)
 
 
-def test_gravity_has_one_name_and_g_is_only_its_silent_former_name():
-    import warnings
-
+def test_gravity_has_one_name():
+    """``gravity`` everywhere: the former keyword ``g`` is refused (no silent alias is left,
+    the notebooks pass ``gravity=``), and the notebooks' rules know ``gravity`` only."""
     import flexarm as fa
     from flexarm.motion import RotatingArm
     from flexarm.statics import end_of_arm_under_gravity
+    from flexarm.study import check_parameters
 
     robot = fa.paper_manipulator(joint_angles_deg=(0.0, 0.0))
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")  # the alias warns nothing: the notebooks' bytes stay
-        arm = RotatingArm(robot, nodes=5, n_modes=2, g=3.0)
-        old = end_of_arm_under_gravity(robot, [30.0], nodes=5, g=3.0)
-    assert arm.gravity == arm.g == 3.0
-    new = end_of_arm_under_gravity(robot, [30.0], nodes=5, gravity=3.0)
-    np.testing.assert_array_equal(old[1], new[1])
-    with pytest.raises(TypeError, match="give gravity"):
-        RotatingArm(robot, nodes=5, gravity=1.0, g=2.0)
-    with pytest.raises(AttributeError):
-        arm.g = 1.0  # read-only
+    assert RotatingArm(robot, nodes=5, n_modes=2, gravity=3.0).gravity == 3.0
+    assert not hasattr(RotatingArm(robot, nodes=5, n_modes=2), "g")
+    with pytest.raises(TypeError, match="'g'"):
+        RotatingArm(robot, nodes=5, g=3.0)
+    with pytest.raises(TypeError, match="'g'"):
+        end_of_arm_under_gravity(robot, [30.0], nodes=5, g=3.0)
+    with pytest.raises(TypeError, match="no rule for 'g'"):
+        check_parameters(g=9.81)
+    assert check_parameters(gravity=9.81) == {"gravity": 9.81}

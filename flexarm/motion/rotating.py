@@ -105,8 +105,6 @@ class RotatingArm:
         gravity: float = STANDARD_GRAVITY,
         element: str = "euler-bernoulli",
         method: str = "eigh",
-        *,
-        g: float | None = None,
     ) -> None:
         if not isinstance(manipulator, Manipulator):
             raise TypeError(f"manipulator must be a Manipulator, got {type(manipulator).__name__}")
@@ -122,7 +120,7 @@ class RotatingArm:
             self.body = dataclasses.replace(self.body, base="clamped")
         n = self.body.elements_per_arm(elements_per_arm, nodes)
         self.zeta = damping_ratio(damping)
-        self.gravity = spec.check("gravity", spec.gravity_alias(gravity, g))
+        self.gravity = spec.check("gravity", gravity)
         guard_mesh(element_count(self.body, n))  # as modal()
         n_free = len(mesh_model(self.body, n).free_dofs)
         k = n_free if n_modes is None else check.n_modes(n_modes, n_free)
@@ -141,8 +139,6 @@ class RotatingArm:
         tip = tip_node(self.mesh)
         self.tip_dofs = np.array([3 * tip, 3 * tip + 1])
         self.tip_body = self.mesh.coords[tip]
-
-    g = property(lambda self: self.gravity, doc="The former name of gravity (m/s^2), read-only.")
 
     @property
     def n_modes(self) -> int:

@@ -81,7 +81,6 @@ PARAMETER_RULES: dict[str, Rule] = {
     "I": declared("inertia"),
     "arm_length": declared("length"),
     "gravity": declared("gravity", non_negative=True),
-    "g": declared("gravity", non_negative=True),
     "magnification": _positive_number(),
     "zeta": _damping_ratio,
     "turn_time": declared("move_time"),
