@@ -34,6 +34,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from . import _validate as check
+from . import spec
 from ._threads import SINGLE_THREAD_DOF, single_blas_thread
 from .analysis import modal
 from .assembly import apply_boundary_conditions
@@ -169,9 +170,8 @@ def closed_loop_modes(
     >>> r.omega.round(2).tolist(), r.damping_ratio.round(3).tolist()
     ([25.88, 186.48], [0.037, 0.086])
     """
-    kp = check.non_negative("kp", kp, "N m/rad")
-    kd = check.non_negative("kd", kd, "N m s/rad")
-    ks = check.finite("strain_rate_gain", strain_rate_gain, "N m^2 s")
+    kp, kd = spec.check("kp", kp), spec.check("kd", kd)
+    ks = spec.check("strain_rate_gain", strain_rate_gain)
     robot = _motor_model(model, hub_inertia)
     mesh = mesh_model(robot, elements_per_arm, nodes)
     free = mesh.free_dofs

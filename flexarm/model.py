@@ -92,7 +92,8 @@ class Manipulator:
                 f"got {check.shown(self.joint_angles_deg)}"
             )
         angles = tuple(
-            check.angle(f"Manipulator.joint_angles_deg[{k}]", a) for k, a in enumerate(angles)
+            spec.check("joint_angle", a, f"Manipulator.joint_angles_deg[{k}]")
+            for k, a in enumerate(angles)
         )
         object.__setattr__(self, "arms", arms)
         object.__setattr__(self, "joint_angles_deg", angles)
@@ -205,15 +206,20 @@ class Manipulator:
 
 
 def _joint_masses(value, n_arms: int) -> tuple[tuple[float, float], ...]:
-    """``Manipulator.joint_masses`` checked: none, or ``n_arms - 1`` pairs (m, J) of finite
-    numbers >= 0, as a tuple of float pairs (hashable: a Manipulator is a cache key)."""
+    """``Manipulator.joint_masses`` checked: none, or ``n_arms - 1`` pairs (m, J) inside the
+    declared ranges of ``joint_mass`` and ``joint_inertia`` (:data:`flexarm.spec.INPUTS`), as a
+    tuple of float pairs (hashable: a Manipulator is a cache key)."""
+    mass, inertia = (spec.INPUTS[n] for n in spec.VECTOR_INPUTS["joint_masses"])
     try:
         pairs = tuple(tuple(p) for p in value)
         ok = all(len(p) == 2 for p in pairs) and len(pairs) in (0, n_arms - 1)
         floats = tuple((check.as_float(m), check.as_float(j)) for m, j in pairs) if ok else ()
     except TypeError:
         ok, floats = False, ()
-    if not ok or not all(m is not None and j is not None and m >= 0 and j >= 0 for m, j in floats):
+    if not ok or not all(
+        m is not None and j is not None and mass.contains(m) and inertia.contains(j)
+        for m, j in floats
+    ):
         raise ValueError(
             f"Manipulator.joint_masses must be {n_arms - 1} pair(s) (m kg, J kg m^2) of finite "
             f"numbers >= 0, one per joint between arms (or none), got {check.shown(value)}"

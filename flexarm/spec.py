@@ -50,7 +50,15 @@ class Input:
         """What is allowed, in the words of :mod:`flexarm._validate` where the range is one of
         its rules: ``a positive finite number (s), at most 1e+06``, else ``in [a, b] unit``."""
         unit = f" ({self.unit})" if self.unit else ""
-        cap = "" if math.isinf(self.high) else f", at most {self.high:g}"
+        cap = (
+            ""
+            if math.isinf(self.high)
+            else f", {'below' if self.high_open else 'at most'} {self.high:g}"
+        )
+        if math.isinf(self.low) and math.isinf(self.high):
+            return f"a finite number{unit}"
+        if self.unit == "deg" and self.low == -self.high:
+            return f"a finite angle within +-{self.high:g} deg"
         if self.low == 0 and self.low_open:
             return f"a positive finite number{unit}{cap}"
         if self.low == 0:
@@ -61,7 +69,9 @@ class Input:
 
     def bounds(self) -> str:
         """The range in a few characters, for a help text: ``> 0``, ``>= 0``, ``within +-1e+04``,
-        else :meth:`allowed` without the unit."""
+        ``any finite value``, else :meth:`allowed` without the unit."""
+        if math.isinf(self.low) and math.isinf(self.high):
+            return "any finite value"
         if math.isinf(self.high):
             return f"{'>' if self.low_open else '>='} {self.low:g}"
         if self.low == -self.high:
@@ -84,9 +94,8 @@ class Input:
         if self.integer:
             n = v.positive_int(label, value)
             if not self.contains(n):
-                raise ValueError(
-                    f"{label} must be an integer in {self.allowed()}, got {v.shown(n)}"
-                )
+                allowed = f">= {self.low:g}" if math.isinf(self.high) else f"in {self.allowed()}"
+                raise ValueError(f"{label} must be an integer {allowed}, got {v.shown(n)}")
             return n
         x = v.as_float(value)
         if x is None or not self.contains(x):
@@ -185,12 +194,34 @@ INPUTS: dict[str, Input] = _inputs(
     Input("design_omega", "rad/s", 0.0, math.inf, None, "shaper design frequency", low_open=True),
     Input("elements_per_arm", "", 1, MAX_ELEMENTS_PER_ARM, 10, "elements per arm", integer=True),
     Input("n_modes", "", 1, math.inf, 6, "modes computed or kept", integer=True),
+    Input(
+        "nodes", "", 2, math.inf, None, "total nodes, n_arms * n + 1 (9, 21, ...)", integer=True
+    ),
+    Input("joint_angle", "deg", -v.MAX_ANGLE_DEG, v.MAX_ANGLE_DEG, 0.0, "joint angle"),
+    Input("move_angle", "deg", -v.MAX_ANGLE_DEG, v.MAX_ANGLE_DEG, 90.0, "rest-to-rest angle"),
+    Input("joint_mass", "kg", 0.0, math.inf, 0.0, "mass at a joint between arms"),
+    Input("joint_inertia", "kg m^2", 0.0, math.inf, 0.0, "rotary inertia at a joint"),
+    Input("damping", "", 0.0, 1.0, 0.0, "modal damping ratio zeta", high_open=True),
+    Input("kp", "N m/rad", 0.0, math.inf, None, "PD motor gain kp"),
+    Input("kd", "N m s/rad", 0.0, math.inf, 0.0, "PD motor gain kd"),
+    Input("torque_limit", "N m", 0.0, math.inf, None, "motor torque saturation", low_open=True),
+    Input(
+        "strain_rate_gain",
+        "N m^2 s",
+        -math.inf,
+        math.inf,
+        0.0,
+        "gain ks of the motor torque -ks kappa' on the root curvature rate",
+    ),
 )
 
 
 #: Inputs given as one vector (a Manipulator field, a CLI option of several numbers): the
 #: declared inputs of its components, in order.
-VECTOR_INPUTS: dict[str, tuple[str, ...]] = {"tip_load": TIP_LOAD}
+VECTOR_INPUTS: dict[str, tuple[str, ...]] = {
+    "tip_load": TIP_LOAD,
+    "joint_masses": ("joint_mass", "joint_inertia"),
+}
 
 
 def check(name: str, value, label: str | None = None) -> float:

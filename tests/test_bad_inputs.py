@@ -134,7 +134,7 @@ CLI = [
     ([*SIM, "--shaper", "zv", "--design-omega", "0"], "--design-omega"),
     ([*SIM, "--shaper", "zv", "--design-omega", "nan"], "--design-omega"),
     ([*SIM, "--shaper", "zvd", "--design-omega", "inf"], "--design-omega"),
-    ([*SIM, "--damping", "1"], "--damping (zeta) must lie in [0, 1)"),
+    ([*SIM, "--damping", "1"], "--damping (zeta) must be a non-negative finite number, below 1"),
     ([*SIM, "--damping", "-0.1"], "--damping"),
     ([*SIM, "--damping", "nan"], "--damping"),
     ([*SIM, "--damping", "inf"], "--damping"),

@@ -86,7 +86,7 @@ def test_simulate_pd_text_names_the_four_numbers(capsys):
         (PD[1:] + ["--hub-inertia", "0"], "--hub-inertia must be a positive finite number"),
         (PD[1:] + ["--hub-inertia", "-1"], "hub-inertia"),
         (["--control", "pd", "--hub-inertia", "0.1"], "--kp: --control pd needs"),
-        (PD[1:] + ["--kp", "0"], "--kp must be a positive finite number"),
+        (PD[1:] + ["--kp", "0"], "--kp must be > 0 (N m/rad) for a PD move"),
         (PD[1:] + ["--kd", "-1"], "--kd must be a non-negative finite number"),
         (PD[1:] + ["--torque-limit", "0"], "--torque-limit must be a positive finite"),
         (PD[1:] + ["--method", "exudyn"], "--method: --control pd uses eigh"),

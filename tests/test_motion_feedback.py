@@ -37,7 +37,7 @@ def test_a_stiff_servo_approaches_the_prescribed_hub():
 def test_summary_and_bad_gains():
     s = simulate_pd(ROBOT, 2e4, 300.0, move_time=1.0, nodes=9).summary()
     assert s["settling_time_s"] > s["move_end_s"] and s["peak_torque_N_m"] > 0
-    with pytest.raises(ValueError, match="kp must be a positive finite"):
+    with pytest.raises(ValueError, match=r"kp must be > 0 \(N m/rad\) for a PD move"):
         simulate_pd(ROBOT, 0.0, 1.0, nodes=9)
     with pytest.raises(ValueError, match="torque_limit must be a positive finite"):
         simulate_pd(ROBOT, 1e4, 1.0, torque_limit=-1.0, nodes=9)

@@ -50,23 +50,6 @@ def test_the_design_frequency_span_is_about_omega1():
 
 # --- one declaration feeds the CLI, robot.json and the notebooks' rules ----------------------
 
-#: Numeric CLI options that are not declared inputs: angles (checked by
-#: flexarm._validate.angle), the mesh as a node count (checked against the robot), the damping
-#: ratio and the motor's gains (checked by their own models). Adding a numeric option means
-#: declaring it in flexarm.spec.INPUTS or naming it here.
-UNDECLARED_OPTIONS = {
-    "theta1",
-    "theta2",
-    "angle",
-    "start",
-    "nodes",
-    "joint_mass",
-    "damping",
-    "kp",
-    "kd",
-    "torque_limit",
-    "strain_rate_gain",
-}
 #: Non-numeric robot.json fields (a choice, the arms, the angles, pairs of masses).
 NON_NUMERIC_FIELDS = {"arms", "joint_angles_deg", "base", "joint_masses"}
 
@@ -86,25 +69,24 @@ def _numeric_options():
 
 
 def _input_of(dest: str) -> str:
-    from flexarm.cli.simulate import OPTION_NAMES
+    from flexarm.cli.options import OPTION_INPUTS
 
-    by_option = {option[2:].replace("-", "_"): name for name, option in OPTION_NAMES.items()}
-    return by_option.get(dest, dest)
+    return OPTION_INPUTS.get(dest, dest)
 
 
 def test_every_numeric_cli_option_is_a_declared_input_whose_help_shows_its_range():
     options = _numeric_options()
     assert options
     for (command, dest), action in options.items():
-        if dest in UNDECLARED_OPTIONS:
-            continue
         name = _input_of(dest)
         for part in spec.VECTOR_INPUTS.get(name, (name,)):  # a vector: each component
             assert part in spec.INPUTS, f"{command} --{dest} is not declared in spec.INPUTS"
             item = spec.INPUTS[part]
             assert item.bounds() in action.help and (item.unit or "") in action.help, action.help
             assert (action.type is int) == item.integer, (command, dest)
-    assert {d for _, d in options} >= UNDECLARED_OPTIONS, "a stale name in UNDECLARED_OPTIONS"
+    from flexarm.cli.options import OPTION_INPUTS
+
+    assert {d for _, d in options} >= set(OPTION_INPUTS), "a stale name in OPTION_INPUTS"
 
 
 def _robot_fields():

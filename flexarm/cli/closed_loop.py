@@ -16,6 +16,7 @@ import argparse
 
 from ..model import Manipulator
 from ..motion.feedback import simulate_pd
+from ..spec import INPUTS
 from .move_options import move_keywords
 from .options import CLIError
 from .output import check_finite, to_json
@@ -54,11 +55,11 @@ def add_options(p: argparse.ArgumentParser) -> None:
         choices=CONTROLS,
         help="none: the hub follows the command exactly; pd: a PD motor drives it",
     )
-    p.add_argument("--kp", type=float, help="PD motor gain kp (N m/rad; with --control pd)")
-    p.add_argument("--kd", type=float, help="PD motor gain kd (N m s/rad; default 0)")
     p.add_argument(
-        "--torque-limit", type=float, help="motor torque saturation (N m; default none)"
+        "--kp", type=float, help=INPUTS["kp"].help(note="> 0 for a move; with --control pd")
     )
+    p.add_argument("--kd", type=float, help=INPUTS["kd"].help())
+    p.add_argument("--torque-limit", type=float, help=INPUTS["torque_limit"].help(default="none"))
 
 
 def check_no_motor(args: argparse.Namespace) -> None:

@@ -39,12 +39,12 @@ def add_parser(sub) -> None:
         help=f"{', '.join(PLANES)}: in-plane modes (default), out-of-plane bending and torsion, "
         "or both merged (each mode labelled)",
     )
-    p.add_argument("--kp", type=float, help="PD motor at the base joint: kp (N m/rad)")
-    p.add_argument("--kd", type=float, help="PD motor at the base joint: kd (N m s/rad)")
+    p.add_argument("--kp", type=float, help=INPUTS["kp"].help("PD motor at the base joint: kp"))
+    p.add_argument("--kd", type=float, help=INPUTS["kd"].help("PD motor at the base joint: kd"))
     p.add_argument(
         "--strain-rate-gain",
         type=float,
-        help="motor torque -ks kappa' on the root curvature rate: ks (N m^2 s; with --kp/--kd)",
+        help=INPUTS["strain_rate_gain"].help(note="with --kp/--kd"),
     )
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(run=run)

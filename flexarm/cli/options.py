@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 from ..config import load_config, shown_path
 from ..model import BASES, Manipulator, paper_manipulator
-from ..spec import INPUTS, TIP_LOAD
+from ..spec import INPUTS, TIP_LOAD, VECTOR_INPUTS
 
 
 class CLIError(Exception):
@@ -26,20 +26,35 @@ class CLIError(Exception):
 #: declared input (:data:`flexarm.spec.INPUTS`) shows that input's unit, range and default.
 MODEL_HELP = {
     "config": "robot.json describing the arms (default: Table I)",
-    "nodes": "total nodes, n_arms * n + 1 (9, 21, ...)",
+    "nodes": INPUTS["nodes"].help(default="21"),
     "elements_per_arm": INPUTS["elements_per_arm"].help(),
-    "theta1": "joint angle theta1 (deg)",
-    "theta2": "joint angle theta2 (deg)",
+    "theta1": INPUTS["joint_angle"].help("joint angle theta1", default=""),
+    "theta2": INPUTS["joint_angle"].help("joint angle theta2", default=""),
     "base": f"base support: {', '.join(BASES)}",
     "tip_mass": INPUTS["tip_mass"].help(),
     "base_stiffness": INPUTS["base_stiffness"].help(note="with --base spring"),
     "hub_inertia": INPUTS["hub_inertia"].help(),
-    "joint_mass": "mass (kg) and rotary inertia (kg m^2) at a joint between arms; once per "
-    "joint, from the base outwards",
+    "joint_mass": "mass M (kg) and rotary inertia J (kg m^2) at a joint between arms, once per "
+    "joint from the base outwards ("
+    + ", ".join(INPUTS[name].bounds() for name in VECTOR_INPUTS["joint_masses"][:1])
+    + " each; default none)",
     "tip_load": "static dead load at the tip: forces FX, FY (N) along X, Y and moment M (N m); "
     "the modes are those about its static state ("
     + ", ".join(INPUTS[name].bounds() for name in TIP_LOAD[:1])
     + " each; default none)",
+}
+
+
+#: The declared input (:data:`flexarm.spec.INPUTS`, or a vector of them,
+#: :data:`flexarm.spec.VECTOR_INPUTS`) behind each numeric option whose name is not the input's.
+OPTION_INPUTS = {
+    "theta1": "joint_angle",
+    "theta2": "joint_angle",
+    "start": "joint_angle",
+    "angle": "move_angle",
+    "time": "move_time",
+    "modes": "n_modes",
+    "joint_mass": "joint_masses",
 }
 
 
@@ -175,6 +190,7 @@ def _replace(robot: Manipulator, option: str, **change) -> Manipulator:
 __all__ = [
     "CLIError",
     "MODEL_HELP",
+    "OPTION_INPUTS",
     "add_model_options",
     "add_prestress_options",
     "output_path",

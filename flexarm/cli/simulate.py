@@ -78,13 +78,15 @@ def add_parser(sub) -> None:
     p = sub.add_parser("simulate", help="end of the arm, rigid vs flexible, during a base move")
     p.add_argument("--move", default="rest-to-rest", choices=MOVES, help="base move")
     p.add_argument("--time", type=float, required=True, help=INPUTS["move_time"].help(default=""))
-    p.add_argument("--angle", type=float, help="rest-to-rest angle (deg, default 90)")
-    p.add_argument("--start", type=float, default=0.0, help="theta1 at the start (deg)")
+    p.add_argument("--angle", type=float, help=INPUTS["move_angle"].help())
+    p.add_argument(
+        "--start", type=float, default=0.0, help=INPUTS["joint_angle"].help("theta1 at the start")
+    )
     p.add_argument("--shaper", default="none", choices=SHAPERS, help="input shaper")
     p.add_argument(
         "--design-omega", type=float, help=INPUTS["design_omega"].help(note="needs --shaper")
     )
-    p.add_argument("--damping", type=float, default=0.0, help="modal damping ratio zeta")
+    p.add_argument("--damping", type=float, default=0.0, help=INPUTS["damping"].help())
     p.add_argument("--modes", type=int, help=INPUTS["n_modes"].help("modes kept, k", "all"))
     p.add_argument(
         "--dt",
@@ -107,8 +109,10 @@ def add_parser(sub) -> None:
     add_model_options(
         p,
         config="robot.json describing the arms (default: Table I, theta2 = 0)",
-        theta1="not here: the move sets theta1 (see --start)",
-        theta2="theta2 (deg, default 0 as in VI)",
+        theta1=INPUTS["joint_angle"].help(
+            "not here: the move sets theta1, see --start", default=""
+        ),
+        theta2=INPUTS["joint_angle"].help("theta2", default="0 as in VI"),
         base="not here: the base is clamped to the turning hub",
     )
     closed_loop.add_options(p)

@@ -122,7 +122,7 @@ def command_for(
     """
     check.choice("move", move, MOVES)
     if angle_deg is not None:
-        angle_deg = check.angle("angle_deg", angle_deg)
+        angle_deg = spec.check("move_angle", angle_deg, "angle_deg")
     if move == "turn":
         if angle_deg is not None and angle_deg != 360.0:
             raise ValueError(
@@ -133,7 +133,7 @@ def command_for(
     elif angle_deg is None:
         angle_deg = 90.0
     angle = np.radians(angle_deg)
-    start = np.radians(check.angle("start_deg", start_deg))
+    start = np.radians(spec.check("joint_angle", start_deg, "start_deg"))
     return Cycloidal(angle, spec.check("move_time", move_time), start)
 
 

@@ -50,6 +50,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate as check
+from .. import spec
 from .._threads import single_blas_thread
 from ..model import Manipulator
 from ..spec import STANDARD_GRAVITY
@@ -79,10 +80,13 @@ class Motor:
     torque_limit: float | None = None
 
     def __post_init__(self):
-        object.__setattr__(self, "kp", check.positive("kp", self.kp, "N m/rad"))
-        object.__setattr__(self, "kd", check.non_negative("kd", self.kd, "N m s/rad"))
+        kp = spec.check("kp", self.kp)
+        if kp == 0:  # closed_loop_modes takes kp = 0 (a rigid mode); a move needs a rest
+            raise ValueError("kp must be > 0 (N m/rad) for a PD move: kp = 0 holds no position")
+        object.__setattr__(self, "kp", kp)
+        object.__setattr__(self, "kd", spec.check("kd", self.kd))
         if self.torque_limit is not None:
-            limit = check.positive("torque_limit", self.torque_limit, "N m")
+            limit = spec.check("torque_limit", self.torque_limit)
             object.__setattr__(self, "torque_limit", limit)
 
     def torque(self, theta_ref, theta, rate):

@@ -13,6 +13,7 @@ import scipy.linalg as sla
 from numpy.typing import ArrayLike
 
 from .. import _validate as check
+from .. import spec
 from .._numerics import dense, expm_taylor
 
 #: Below this ``omega dt`` the one-step matrices come from the augmented exponential.
@@ -22,10 +23,7 @@ _CHUNK = 20_000
 
 def damping_ratio(zeta) -> float:
     """Validate a modal damping ratio: a finite number in [0, 1)."""
-    z = check.finite("damping (zeta)", zeta)
-    if not 0.0 <= z < 1.0:
-        raise ValueError(f"damping (zeta) must lie in [0, 1), got {check.shown(zeta)}")
-    return z
+    return spec.check("damping", zeta, "damping (zeta)")
 
 
 def transition(omega: ArrayLike, zeta: ArrayLike, tau: ArrayLike) -> np.ndarray:

@@ -172,7 +172,7 @@ class RotatingArm:
         mode kept, the default, it is the full model's; fewer give an upper bound): ``1 /
         mu_max`` of ``-D phi = mu diag(w^2) phi``, inf if no multiple of the weight buckles
         it."""
-        theta = np.radians(check.angle("theta1_deg", theta1_deg))
+        theta = np.radians(spec.check("joint_angle", theta1_deg, "theta1_deg"))
         scaled = -self._weight_stiffness(theta) / np.outer(self.omega, self.omega)
         mu = float(np.linalg.eigvalsh(0.5 * (scaled + scaled.T))[-1])
         return 1.0 / mu if mu > ROUND_OFF_MU * np.abs(scaled).max(initial=0.0) else np.inf
@@ -196,7 +196,7 @@ class RotatingArm:
         weight: the lowest root of ``diag(w^2) + Phi^T K_G(N_weight(theta1)) Phi`` on the kept
         modes (Rayleigh-Ritz; with every mode kept it is ``flexarm.modal(..., gravity=...)``).
         A weight that buckles the robot there is refused (:meth:`buckling_factor`)."""
-        theta = np.radians(check.angle("theta1_deg", theta1_deg))
+        theta = np.radians(spec.check("joint_angle", theta1_deg, "theta1_deg"))
         lam = self.buckling_factor(theta1_deg)
         if lam <= 1.0:
             raise ValueError(

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from .. import _validate as check
+from .. import spec
 from .._numerics import rotate
 from ..model import Manipulator
 from ..spec import STANDARD_GRAVITY
@@ -227,7 +228,7 @@ def exudyn_frequencies(
     tangent stiffness holds the weight's geometric stiffness of the sagged arms.
     """
     theta1 = robot.joint_angles_deg[0] if theta1_deg is None else theta1_deg
-    theta1 = np.radians(check.angle("theta1_deg", theta1))
+    theta1 = np.radians(spec.check("joint_angle", theta1, "theta1_deg"))
     n_modes = check.positive_int("n_modes", n_modes)
     model = build_robot(robot, lambda t: theta1, gravity, elements_per_arm)
     settings = _settings(model.exu)
@@ -268,7 +269,7 @@ def exudyn_static_tip(
     angle ``theta1_deg`` (default the robot's ``theta1``): Exudyn's geometrically nonlinear
     static solution."""
     theta1 = robot.joint_angles_deg[0] if theta1_deg is None else theta1_deg
-    theta1 = np.radians(check.angle("theta1_deg", theta1))
+    theta1 = np.radians(spec.check("joint_angle", theta1, "theta1_deg"))
     model = build_robot(robot, lambda t: theta1, gravity, elements_per_arm)
     if gravity:
         _solve_static(model, _settings(model.exu))
