@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from .mesh import Mesh
+from .mesh import Mesh, pieces, rigid_body_modes
 
 #: A grounded spring below this fraction of the structure's bending stiffness scale
 #: (:func:`_bending_scales`) is near zero: the lowest omega^2 it sets is that fraction (or less)
@@ -120,7 +120,29 @@ def calculix_advice(result: Any) -> str:
     )
 
 
+def free_motion_summary(mesh: Mesh) -> str:
+    """Which parts of the frame the supports leave free to move rigidly, in words.
+
+    >>> from flexarm import paper_manipulator
+    >>> from flexarm.mesh import mesh_model
+    >>> free_motion_summary(mesh_model(paper_manipulator(base="pinned"), nodes=9))
+    'nodes 0-8 keep 1 of their 3 rigid motions (support more DOF there)'
+    """
+    n, (n_pieces, piece) = mesh.n_nodes, pieces(mesh)
+    R = rigid_body_modes(mesh)
+    moving = np.abs(R).reshape(n, 3, -1).sum(axis=1) > 0  # (n_nodes, n_rigid)
+    parts = []
+    for p in range(n_pieces):
+        nodes = np.flatnonzero(piece == p)
+        k = int(np.linalg.matrix_rank(R[(3 * nodes[:, None] + np.arange(3)).ravel()]))
+        if k and moving[nodes].any():
+            span = f"node {nodes[0]}" if len(nodes) == 1 else f"nodes {nodes[0]}-{nodes[-1]}"
+            parts.append(f"{span} keep {k} of their 3 rigid motions")
+    return "; ".join(parts) + " (support more DOF there)" if parts else "nothing moves rigidly"
+
+
 __all__ = [
+    "free_motion_summary",
     "DENSE_ADVICE_DOF",
     "SOFT_SPRING_RATIO",
     "SPRING_DOF",

@@ -15,6 +15,7 @@ from typing import ClassVar
 import numpy as np
 import scipy.sparse as sp
 
+from . import spec
 from .model import Frame, Manipulator
 from .structure import NODE_DOFS
 
@@ -142,6 +143,19 @@ def _read_only(a: np.ndarray) -> np.ndarray:
     return a
 
 
+#: The Mesh field of each section property and the Arm (Member) attribute it comes from.
+_SECTION_FIELDS = {
+    "E": "E",
+    "rho": "rho",
+    "area": "area",
+    "inertia": "inertia",
+    "poisson": "poisson",
+    "kappa": "shear_coefficient",
+    "inertia_out": "inertia_out",
+    "torsion_constant": "torsion_constant",
+}
+
+
 def mesh_frame(frame: Frame) -> Mesh:
     """Divide every member of ``frame`` into its equal elements and number nodes and DOF."""
     if not frame.members:
@@ -179,6 +193,8 @@ def mesh_frame(frame: Frame) -> Mesh:
     def prop(name):  # per member, then per element: the same floats, one array operation
         return np.array([getattr(m, name) for m in frame.members], dtype=float)[member_of]
 
+    sections = {field: prop(name) for field, name in _SECTION_FIELDS.items()}
+
     n_nodes = len(coords)
     fixed = np.zeros(3 * n_nodes, dtype=bool)
     for fnode, dofs in frame.supports.items():
@@ -196,20 +212,53 @@ def mesh_frame(frame: Frame) -> Mesh:
     return Mesh(
         coords=coords,
         connectivity=conn.astype(int),
-        E=prop("E"),
-        rho=prop("rho"),
-        area=prop("area"),
-        inertia=prop("inertia"),
-        poisson=prop("poisson"),
-        kappa=prop("shear_coefficient"),
+        **sections,
         member=member_of,
         frame_nodes=mesh_id.copy(),
         fixed=fixed,
         point_masses=masses,
         point_springs=springs,
         point_loads=loads,
-        inertia_out=prop("inertia_out"),
-        torsion_constant=prop("torsion_constant"),
+    )
+
+
+def mesh_manipulator(robot: Manipulator, elements_per_arm: int) -> Mesh:
+    """The mesh of ``robot.to_frame(elements_per_arm)`` by array operations on the chain: the
+    same nodes, numbering and floats as :func:`mesh_frame` of that frame (base node 0, each
+    arm's interior, then its far joint), without building the frame."""
+    n, joints = int(spec.check("elements_per_arm", elements_per_arm)), robot.joints
+    n_arms, n_nodes = robot.n_arms, robot.n_arms * n + 1
+    t = (np.arange(1, n)[:, None] / n)[None]
+    interior = (1 - t) * joints[:-1, None] + t * joints[1:, None]  # mesh_frame's, per arm
+    coords = np.concatenate([joints[:-1, None], interior], axis=1).reshape(-1, 2)
+    member = np.repeat(np.arange(n_arms), n)
+    frame_nodes = np.arange(n_arms + 1) * n
+    fixed = np.zeros((n_nodes, 3), dtype=bool)
+    fixed[0] = {"clamped": (True, True, True), "free": (False, False, False)}.get(
+        robot.base, (True, True, False)
+    )
+    masses, springs, loads = np.zeros((n_nodes, 2)), np.zeros((n_nodes, 3)), np.zeros((n_nodes, 3))
+    masses[0, 1] = robot.hub_inertia
+    if robot.joint_masses:
+        masses[frame_nodes[1:-1]] = robot.joint_masses
+    masses[-1] += (robot.tip_mass, robot.tip_inertia)
+    if robot.base == "spring":
+        springs[0, 2] = robot.base_stiffness
+    loads[-1] = robot.tip_load
+
+    def prop(name):  # per arm, then per element, as mesh_frame's
+        return np.array([getattr(a, name) for a in robot.arms], dtype=float)[member]
+
+    return Mesh(
+        coords=np.concatenate([coords, joints[-1:]]),
+        connectivity=np.column_stack([np.arange(n_nodes - 1), np.arange(1, n_nodes)]),
+        **{field: prop(name) for field, name in _SECTION_FIELDS.items()},
+        member=member,
+        frame_nodes=frame_nodes,
+        fixed=fixed.ravel(),
+        point_masses=masses,
+        point_springs=springs,
+        point_loads=loads,
     )
 
 
@@ -217,7 +266,7 @@ def mesh_model(model, elements_per_arm=None, nodes=None) -> Mesh:
     """Mesh a :class:`Manipulator` (with ``elements_per_arm`` or ``nodes``) or a :class:`Frame`;
     a :class:`Mesh` is returned as it is."""
     if isinstance(model, Manipulator):
-        return mesh_frame(model.to_frame(model.elements_per_arm(elements_per_arm, nodes)))
+        return mesh_manipulator(model, model.elements_per_arm(elements_per_arm, nodes))
     if isinstance(model, Frame | Mesh):
         if elements_per_arm is not None or nodes is not None:
             raise ValueError(
@@ -329,33 +378,6 @@ def element_count(model, elements_per_arm=None, nodes=None) -> int:
     raise TypeError(f"model must be a flexarm Manipulator or Frame, got {type(model).__name__}")
 
 
-def free_motion_summary(mesh: Mesh) -> str:
-    """Which parts of the frame the supports leave free to move rigidly, in words.
-
-    >>> from flexarm import paper_manipulator
-    >>> free_motion_summary(mesh_model(paper_manipulator(base="pinned"), nodes=9))
-    'nodes 0-8 keep 1 of their 3 rigid motions (support more DOF there)'
-    """
-    from scipy.sparse.csgraph import connected_components
-
-    n = mesh.n_nodes
-    edges = sp.coo_matrix(
-        (np.ones(mesh.n_elements), (mesh.connectivity[:, 0], mesh.connectivity[:, 1])),
-        shape=(n, n),
-    )
-    n_pieces, piece = connected_components(edges, directed=False)
-    R = rigid_body_modes(mesh)
-    moving = np.abs(R).reshape(n, 3, -1).sum(axis=1) > 0  # (n_nodes, n_rigid)
-    parts = []
-    for p in range(n_pieces):
-        nodes = np.flatnonzero(piece == p)
-        k = int(np.linalg.matrix_rank(R[(3 * nodes[:, None] + np.arange(3)).ravel()]))
-        if k and moving[nodes].any():
-            span = f"node {nodes[0]}" if len(nodes) == 1 else f"nodes {nodes[0]}-{nodes[-1]}"
-            parts.append(f"{span} keep {k} of their 3 rigid motions")
-    return "; ".join(parts) + " (support more DOF there)" if parts else "nothing moves rigidly"
-
-
 def massless_free_dofs(mesh: Mesh) -> str:
     """The free DOF with neither stiffness nor mass, in words ("" if none): DOF of nodes that
     no element touches and whose point mass (u, v) or rotary inertia (theta) is zero. They have
@@ -385,8 +407,8 @@ __all__ = [
     "Mesh",
     "boolean_matrix",
     "element_count",
-    "free_motion_summary",
     "massless_free_dofs",
+    "mesh_manipulator",
     "mesh_frame",
     "mesh_model",
     "pieces",

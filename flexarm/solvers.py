@@ -21,8 +21,13 @@ from . import eigen
 from ._memory import dense_bytes, sparse_bytes
 from .assembly import apply_boundary_conditions, global_matrices
 from .dense import DENSE_DOF, dense_system, topology
-from .diagnosis import mesh_advice, prestressed_mesh_advice, soft_spring_advice
-from .mesh import Mesh, free_motion_summary
+from .diagnosis import (
+    free_motion_summary,
+    mesh_advice,
+    prestressed_mesh_advice,
+    soft_spring_advice,
+)
+from .mesh import Mesh
 from .prestress import buckling_factor, prestressed_rayleigh
 from .results import RAYLEIGH, AccuracyCheck, RawEigen, SolverCheckError, energy_omega_squared
 

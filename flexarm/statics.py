@@ -13,8 +13,9 @@ from .assembly import (
     gravity_load,
     translational_mass_matrix,
 )
+from .diagnosis import free_motion_summary
 from .eigen import SingularStiffnessError
-from .mesh import Mesh, free_motion_summary, mesh_model, rigid_body_count
+from .mesh import Mesh, mesh_model, rigid_body_count
 from .model import Manipulator
 from .shapes import end_of_arm_flexible
 from .spec import STANDARD_GRAVITY

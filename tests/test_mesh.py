@@ -2,6 +2,7 @@
 and angles (Eq. 10), DOF numbering, supports, lumped masses and the rigid-body modes the supports
 leave, for chains and for a frame that is not a chain."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -11,10 +12,11 @@ from hypothesis import strategies as st
 
 import flexarm as fa
 from flexarm.assembly import global_matrices
+from flexarm.diagnosis import free_motion_summary
 from flexarm.mesh import (
     element_count,
-    free_motion_summary,
     mesh_frame,
+    mesh_manipulator,
     mesh_model,
     rigid_body_count,
     rigid_body_modes,
@@ -38,6 +40,46 @@ def test_chain_nodes_lie_on_the_arms_and_elements_split_them_evenly(theta1, thet
     beta = np.unwrap(mesh.beta)
     np.testing.assert_allclose(np.cos(beta[:n]), math.cos(b1), atol=1e-12)
     np.testing.assert_allclose(np.sin(beta[n:]), math.sin(b2), atol=1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    n_arms=st.integers(1, 4),
+    n=st.integers(1, 9),
+    base=st.sampled_from(fa.model.BASES),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_a_chain_is_meshed_directly_into_the_floats_its_frame_gives(n_arms, n, base, seed):
+    """mesh_manipulator (array operations) and mesh_frame(robot.to_frame(n)) agree bit for bit
+    on every field, payloads, springs, loads and out-of-plane sections included."""
+    rng = np.random.default_rng(seed)
+    arms = tuple(
+        fa.Arm(
+            length=rng.uniform(0.1, 3.0),
+            E=rng.uniform(1e9, 2e11),
+            rho=rng.uniform(1e3, 8e3),
+            area=rng.uniform(1e-4, 1e-2),
+            inertia=rng.uniform(1e-9, 1e-6),
+            inertia_out=rng.choice([None, 2e-7]),
+        )
+        for _ in range(n_arms)
+    )
+    robot = fa.Manipulator(
+        arms=arms,
+        joint_angles_deg=tuple(rng.uniform(-360, 360, n_arms)),
+        base=base,
+        base_stiffness=rng.uniform(1.0, 1e4) if base == "spring" else None,
+        tip_mass=rng.choice([0.0, 1.5]),
+        tip_inertia=rng.choice([0.0, 0.02]),
+        hub_inertia=rng.choice([0.0, 0.3]),
+        joint_masses=tuple((rng.uniform(0, 2), rng.uniform(0, 0.1)) for _ in range(n_arms - 1)),
+        tip_load=tuple(rng.choice([0.0, 5.0], 3)),
+    )
+    direct, framed = mesh_manipulator(robot, n), mesh_frame(robot.to_frame(n))
+    for field in dataclasses.fields(direct):
+        got, want = getattr(direct, field.name), getattr(framed, field.name)
+        assert got.dtype == want.dtype and got.shape == want.shape, field.name
+        assert np.array_equal(got, want, equal_nan=True), field.name
 
 
 def test_element_dofs_are_the_three_of_each_end_node():
