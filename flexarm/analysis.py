@@ -22,7 +22,7 @@ from ._threads import blas_context
 from .cantilever import Relative
 from .dense import clear_topologies, topology
 from .diagnosis import calculix_advice, exact_advice
-from .element_types import ELEMENTS
+from .element_types import ELEMENTS, element_type
 from .mesh import Mesh, element_count, mesh_model
 from .model import Manipulator
 from .out_of_plane import OUT_OF_PLANE_ELEMENT, OutOfPlaneResult, out_of_plane_mesh
@@ -322,7 +322,7 @@ def _out_of_plane(mesh: Mesh, solver: Solver, method, element, gravity, base_rat
         raise ValueError(
             f"method {method!r} has no out-of-plane model (plane='out'): use {allowed}"
         )
-    if element != ELEMENTS[0]:
+    if element_type(element).shear_flexible:  # the grillage bends by Euler-Bernoulli
         raise ValueError(
             f"element {element!r}: plane='out' bends members by Euler-Bernoulli (the grillage "
             f"element); use element={ELEMENTS[0]!r}"

@@ -43,7 +43,7 @@ from ..assembly import (
     rigid_translation,
     translational_mass_matrix,
 )
-from ..element_types import ELEMENTS
+from ..element_types import ELEMENTS, element_type
 from ..mesh import mesh_model
 from ..model import Manipulator
 from ..out_of_plane import OUT_OF_PLANE_ELEMENT, out_of_plane_mesh
@@ -290,7 +290,7 @@ def sweep_options(gravity, base_rate, plane, element: str) -> tuple[float, float
         raise ValueError(
             f"gravity/base_rate: plane={plane!r} has no prestress (out-of-plane K_G): omit it"
         )
-    if plane != "in" and element != ELEMENTS[0]:
+    if plane != "in" and element_type(element).shear_flexible:  # grillage: Euler-Bernoulli
         raise ValueError(
             f"element {element!r}: plane={plane!r} bends members by Euler-Bernoulli (the "
             f"grillage element); use element={ELEMENTS[0]!r}"
