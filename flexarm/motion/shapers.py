@@ -11,8 +11,6 @@ from numpy.typing import ArrayLike
 from .. import _validate as check
 from .integrators import damping_ratio
 
-SHAPERS = ("none", "zv", "zvd")
-
 
 @dataclass(frozen=True, eq=False)
 class Shaper:
@@ -68,6 +66,11 @@ def zvd_shaper(omega: float, zeta: float = 0.0) -> Shaper:
     return Shaper("zvd", np.array([0.0, half, 2 * half]), amplitudes, omega, zeta)
 
 
+#: The design of each input shaper by name (Singer & Seering); ``SHAPERS`` adds "none".
+DESIGNS = {"zv": zv_shaper, "zvd": zvd_shaper}
+SHAPERS = ("none", *DESIGNS)
+
+
 def check_design(shaper: str, design_omega: float | None) -> float | None:
     """Validate a shaper name and its optional design frequency (rad/s): one ValueError line,
     also when a design frequency comes without a shaper. Returns the frequency (or None)."""
@@ -75,7 +78,7 @@ def check_design(shaper: str, design_omega: float | None) -> float | None:
     if design_omega is None:
         return None
     design_omega = check.positive("design_omega", design_omega, "rad/s")
-    if shaper == "none":
+    if shaper not in DESIGNS:
         raise ValueError(
             f"design_omega ({design_omega:g} rad/s) is the design frequency of an input "
             "shaper: give it with shaper 'zv' or 'zvd', not with shaper 'none'"
@@ -86,9 +89,7 @@ def check_design(shaper: str, design_omega: float | None) -> float | None:
 def make_shaper(name: str, omega: float, zeta: float = 0.0) -> Shaper | None:
     """The shaper ``name`` ("none", "zv", "zvd") for ``omega`` and ``zeta``; None for "none"."""
     check.choice("shaper", name, SHAPERS)
-    if name == "none":
-        return None
-    return zv_shaper(omega, zeta) if name == "zv" else zvd_shaper(omega, zeta)
+    return DESIGNS[name](omega, zeta) if name in DESIGNS else None
 
 
 def shaper_residual(shaper: Shaper, omega: ArrayLike, zeta: float = 0.0) -> np.ndarray:
@@ -158,13 +159,13 @@ def shaper_residual_curve(name: str, ratios: ArrayLike, zeta: float = 0.0) -> np
     >>> shaper_residual_curve("zv", [1.0, 1.2]).round(4).tolist()  # |cos(pi / 2 / 1.2)|
     [0.0, 0.2588]
     """
-    check.choice("shaper", name, SHAPERS[1:])
-    design = zv_shaper if name == "zv" else zvd_shaper
+    design = DESIGNS[check.choice("shaper", name, tuple(DESIGNS))]
     q = np.asarray(ratios, dtype=float).ravel()
     return np.array([float(shaper_residual(design(float(r), zeta), 1.0, zeta)) for r in q])
 
 
 __all__ = [
+    "DESIGNS",
     "SHAPERS",
     "Shaper",
     "check_design",
