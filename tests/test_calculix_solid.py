@@ -10,8 +10,8 @@ from shared import rel
 import flexarm as fa
 from flexarm.mesh import mesh_model
 from flexarm.references import calculix as cx
-from flexarm.references.calculix_solid import solid_lattice, write_solid_deck
 from flexarm.study.verification import solid_calculix as sc
+from flexarm.study.verification.solid_deck import solid_lattice, write_solid_deck
 
 ROBOT = fa.paper_manipulator()
 ARM = ROBOT.arms[0]

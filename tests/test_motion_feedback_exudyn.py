@@ -1,6 +1,6 @@
 """The closed-loop time response (flexarm.motion.feedback.simulate_pd) against Exudyn's robot on
-the same PD motor (flexarm.motion.feedback_exudyn: geometrically exact ANCF cables, the motor a
-ConnectorCoordinateSpringDamper with a user-function torque on a free hub of inertia J_h):
+the same PD motor (flexarm.study.verification.exudyn_servo: geometrically exact ANCF cables, the
+motor a ConnectorCoordinateSpringDamper with a user-function torque on a free hub of inertia J_h):
 issue 22 asks agreement within 1 % on the tip residual and the settling time (to 1 mm) for the
 three moves of notebook 10a.
 
@@ -19,7 +19,7 @@ pytest.importorskip(
     "exudyn", reason="Exudyn is not installed (pip install exudyn==1.13.6, see environment.txt)"
 )
 from flexarm.motion.feedback import simulate_pd  # noqa: E402
-from flexarm.motion.feedback_exudyn import simulate_pd_exudyn  # noqa: E402
+from flexarm.study.verification.exudyn_servo import simulate_pd_exudyn  # noqa: E402
 
 ROBOT = fa.paper_manipulator(joint_angles_deg=(0.0, 0.0), hub_inertia=0.1)
 #: A stiff, well-damped motor (rigid pole ~47 rad/s above omega_1 = 39 rad/s, zeta ~0.5 of

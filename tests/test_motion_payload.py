@@ -1,4 +1,4 @@
-"""The payload and hub studies of notebook 12 (:mod:`flexarm.motion.payload`): the cantilever
+"""The payload and hub studies of notebook 12 (:mod:`flexarm.study.payload`): the cantilever
 with a tip mass and rotary inertia against its frequency equation, the base's moment of
 inertia, the spring base's limits and inverse, and the shaper's payload robustness against the
 one-mode closed form."""
@@ -11,7 +11,7 @@ from shared import ARM, RHO, E, I, S, grid_roots, rel
 import flexarm as fa
 from flexarm import motion as dyn
 from flexarm import study
-from flexarm.motion import payload as pl
+from flexarm.study import payload as pl
 from flexarm.study import payload_tables as pt
 
 

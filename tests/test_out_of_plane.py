@@ -256,7 +256,7 @@ def test_opensees_3d_elastic_beam_agrees_to_round_off(base, nodes):
     from test_opensees import eigenvalue_bound
 
     from flexarm.out_of_plane import out_of_plane_mesh
-    from flexarm.references.opensees_out_of_plane import modal_opensees_out_of_plane
+    from flexarm.study.verification.opensees_out_of_plane import modal_opensees_out_of_plane
 
     robot = fa.paper_manipulator(base=base, tip_mass=0.5)
     view = out_of_plane_mesh(mesh_model(robot, nodes=nodes))

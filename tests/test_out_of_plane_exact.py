@@ -149,7 +149,7 @@ def test_l_frame_exact_against_opensees_3d(tip_mass):
     ops = pytest.importorskip("flexarm.references.opensees")
     if not ops.available():
         pytest.skip("OpenSeesPy is not importable")
-    from flexarm.references.opensees_out_of_plane import modal_opensees_out_of_plane
+    from flexarm.study.verification.opensees_out_of_plane import modal_opensees_out_of_plane
 
     exact = fa.modal(l_frame(tip_mass=tip_mass), method="exact", plane="out", n_modes=4)
     omega = []

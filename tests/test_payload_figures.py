@@ -8,8 +8,8 @@ import pandas as pd
 import pytest
 
 import flexarm as fa
-from flexarm.motion import payload as pl
 from flexarm.study import figures as pf
+from flexarm.study import payload as pl
 from flexarm.study import payload_tables as pt
 
 

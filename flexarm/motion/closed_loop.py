@@ -22,7 +22,7 @@ class ServoMetrics:
     """The figures of merit of a closed-loop run, from its ``t``, ``move_index``, ``torque``,
     ``theta``, ``theta_final`` (the hub's final static angle), ``command`` and ``distance()``
     (the tip's distance from its final static position at every sample); shared by flexarm's
-    run and Exudyn's (:mod:`flexarm.motion.feedback_exudyn`)."""
+    run and Exudyn's (:mod:`flexarm.study.verification.exudyn_servo`)."""
 
     t: np.ndarray
     move_index: int

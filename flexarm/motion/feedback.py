@@ -21,7 +21,7 @@ mass, G the gyroscopic matrix, K_G(N_a) the prestress of the tangential inertia'
 (per unit alpha). ``physics="linear"`` keeps only J, b, the weight and ``K``.
 
 A motor with rotor inertia is needed: ``hub_inertia > 0`` (:func:`check_hub_inertia`). Checked
-against Exudyn's robot on the same motor (:mod:`flexarm.motion.feedback_exudyn`,
+against Exudyn's robot on the same motor (:mod:`flexarm.study.verification.exudyn_servo`,
 tests/test_motion_feedback_exudyn.py). The strain-rate term of :func:`flexarm.closed_loop_modes` is
 not in the time response.
 

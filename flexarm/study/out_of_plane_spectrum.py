@@ -103,7 +103,7 @@ def agreement_table(robot: fa.Manipulator, nodes: int, n_modes: int = 6) -> pd.D
     """The out-of-plane modes of ``robot``: the grillage FEM on ``nodes`` nodes and on twice
     as many elements (the FEM's error estimate is their change), the exact solution and
     OpenSees' 3-D elasticBeamColumn on the same mesh (rad/s)."""
-    from flexarm.references.opensees_out_of_plane import modal_opensees_out_of_plane
+    from flexarm.study.verification.opensees_out_of_plane import modal_opensees_out_of_plane
 
     fem = fa.modal(robot, nodes=nodes, plane="out", n_modes=n_modes)
     finer = fa.modal(robot, nodes=2 * nodes - 1, plane="out", n_modes=n_modes)

@@ -1,5 +1,5 @@
 """The tables, grids and README block of notebook ``12_payload_and_hub``, built from the studies
-of :mod:`flexarm.motion.payload` (payload frequencies, spring base, shaper robustness)."""
+of :mod:`flexarm.study.payload` (payload frequencies, spring base, shaper robustness)."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ from numpy.typing import ArrayLike
 from flexarm import _validate as check
 from flexarm.model import Manipulator
 from flexarm.motion.coupled import PHYSICS
-from flexarm.motion.payload import LEVEL, stiffness_for, tolerated_payload, worst_residual
 from flexarm.motion.shapers import SHAPERS, make_shaper, shaper_residual, tolerance_band, zv_shaper
+from flexarm.study.payload import LEVEL, stiffness_for, tolerated_payload, worst_residual
 
 from .parameters import declared
 
@@ -41,7 +41,7 @@ def zv_band(level: float = LEVEL) -> tuple[float, float]:
 
 def inertia_change(by_inertia: pd.DataFrame) -> pd.DataFrame:
     """Relative change of omega_1 and omega_2 per tip mass from zero to the largest tip rotary
-    inertia of a :func:`~flexarm.motion.payload.payload_frequencies` table (columns
+    inertia of a :func:`~flexarm.study.payload.payload_frequencies` table (columns
     ``omega1_change``, ``omega2_change``, indexed by ``tip_mass_kg``)."""
     cols = ["omega1_rad_s", "omega2_rad_s"]
     j = by_inertia.tip_inertia_kg_m2
@@ -76,7 +76,7 @@ def servo_stiffness_table(
     robot: Manipulator, fractions: ArrayLike, nodes: int | None = None
 ) -> pd.DataFrame:
     """The servo stiffness k (N m/rad) at which omega_1 reaches each fraction of the clamped
-    value (:func:`~flexarm.motion.payload.stiffness_for`), and k in units of the first arm's
+    value (:func:`~flexarm.study.payload.stiffness_for`), and k in units of the first arm's
     bending stiffness ``EI / L``; indexed by the fraction."""
     arm = robot.arms[0]
     ei_over_l = arm.E * arm.inertia / arm.length
@@ -87,7 +87,7 @@ def servo_stiffness_table(
 
 
 def tolerance_table(robust: pd.DataFrame, shapers=("zv", "zvd")) -> pd.DataFrame:
-    """Per shaper of a :func:`~flexarm.motion.payload.payload_robustness` table: the largest
+    """Per shaper of a :func:`~flexarm.study.payload.payload_robustness` table: the largest
     payload (kg) tolerated at 5 % from 0 kg (:func:`tolerated_payload`) and ``omega_1 /
     omega_d`` there (interpolated)."""
     tol = {s: tolerated_payload(robust.tip_mass_kg, robust[f"{s}_relative"])[1] for s in shapers}

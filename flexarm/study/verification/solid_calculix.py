@@ -3,7 +3,7 @@ evidence for where the -0.9 % of out-of-plane mode 2 against CalculiX's B32R bea
 
 B32R expands into one brick across the section, whose bilinear warping stiffens torsion by
 18 % (:mod:`flexarm.references.calculix`); the solid model of
-:mod:`flexarm.references.calculix_solid` has several bricks across the 0.04 x 0.03 m
+:mod:`flexarm.study.verification.solid_deck` has several bricks across the 0.04 x 0.03 m
 rectangle, so its section warps freely. :func:`solid_results` reads the cached runs (and
 reruns ccx, checking them, where it is installed); :func:`solid_comparison` puts them beside
 flexarm's exact out-of-plane modes and the B32R model.
@@ -19,9 +19,9 @@ import pandas as pd
 import flexarm as fa
 from flexarm.mesh import mesh_model
 from flexarm.references.calculix import available, ccx_version, run
-from flexarm.references.calculix_solid import write_solid_deck
 from flexarm.study.outputs import REFERENCE
 from flexarm.study.paper.calculix_cache import paper_results, run_frequencies
+from flexarm.study.verification.solid_deck import write_solid_deck
 
 SOLID_CACHE = REFERENCE / "calculix_solid.csv"
 #: (label, theta2 (deg), bricks along each arm, bricks across (in the plane, along Z), modes)

@@ -19,9 +19,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _validate as check
-from ..mesh import Mesh
-from .calculix import rectangle
+from flexarm import _validate as check
+from flexarm.mesh import Mesh
+from flexarm.references.calculix import rectangle
 
 #: Corner and mid-edge positions of the C3D20 node order (Abaqus), in lattice steps (0, 1, 2)
 #: along (the member, across it in the plane, Z).

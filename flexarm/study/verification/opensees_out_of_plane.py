@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._numerics import shear_modulus
-from ..out_of_plane import OutOfPlaneMesh
-from .opensees import import_opensees
+from flexarm._numerics import shear_modulus
+from flexarm.out_of_plane import OutOfPlaneMesh
+from flexarm.references.opensees import import_opensees
 
 
 def modal_opensees_out_of_plane(mesh: OutOfPlaneMesh, n_modes: int):

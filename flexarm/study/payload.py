@@ -23,15 +23,15 @@ import pandas as pd
 import scipy.optimize as so
 from numpy.typing import ArrayLike
 
-from .. import _validate as check
-from ..analysis import modal
-from ..assembly import global_matrices
-from ..mesh import mesh_model
-from ..model import Manipulator
-from .commands import Cycloidal, shape
-from .coupled import DEFAULT_PHYSICS, PHYSICS
-from .rotating import RotatingArm
-from .shapers import SHAPERS, make_shaper, shaper_residual
+from flexarm import _validate as check
+from flexarm.analysis import modal
+from flexarm.assembly import global_matrices
+from flexarm.mesh import mesh_model
+from flexarm.model import Manipulator
+from flexarm.motion.commands import Cycloidal, shape
+from flexarm.motion.coupled import DEFAULT_PHYSICS, PHYSICS
+from flexarm.motion.rotating import RotatingArm
+from flexarm.motion.shapers import SHAPERS, make_shaper, shaper_residual
 
 #: Relative residual (shaped over unshaped) counted as tolerated (Singer & Seering's 5 %).
 LEVEL = 0.05
