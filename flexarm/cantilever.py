@@ -1,24 +1,12 @@
 """Large meshes solved in relative (cantilever) coordinates, where K is exact and block diagonal.
 
-On a fine mesh the assembled K loses digits to cancellation: its entries grow like ``h^-3``
-while a smooth mode's strain energy does not, so ``q^T K q`` and every eigensolver working on
-K (dense Cholesky, shift-invert Lanczos) carries an error of about ``eps (L / h)^4`` (1e-4 at
-640 elements per arm). In the coordinates ``d_e = T q_far - A T q_near`` of each element (its
-far node's motion relative to the rigid motion of its near node,
-:attr:`flexarm.dense.Topology.relative`) the strain energy is ``sum d_e^T Ke[3:, 3:] d_e / 2``
-exactly, so ``K = C C^T`` with C the element blocks' Cholesky factors, and the lowest modes are
-the largest eigenvalues ``lambda = 1 / omega^2`` of ``H = C^-1 S^T M S C^-T`` (Eq. 18-22),
-``S = G^-1`` the map from relative to nodal motion. G is sparse and triangular in the order of
-a tree, so H costs two sparse triangular solves and one product with M, and no
-ill-conditioned solve: :func:`flexarm.sweep` uses the same coordinates, for chains, over many
-configurations.
-
-This applies to a frame that is a tree (one element fewer than nodes, connected) with all its
-supports and grounded springs on one node (the root), whose free DOF r then complete the
-coordinates: a sprung r has the spring's stiffness; r without one carry no stiffness (the
-rigid-body motions of a pinned or free base), M is condensed on them exactly and the rigid
-modes are their geometric basis (:func:`flexarm.mesh.rigid_body_modes`). Other frames (loops,
-supports on two nodes) have no such coordinates: :meth:`CantileverCoordinates.applies` says so.
+On a fine mesh assembled K loses about ``eps (L / h)^4`` to cancellation. In the coordinates
+``d_e = T q_far - A T q_near`` of each element (:attr:`flexarm.dense.Topology.relative`) the
+strain energy is ``sum d_e^T Ke[3:, 3:] d_e / 2`` exactly, so ``K = C C^T`` block by block and
+the lowest modes are the largest ``lambda = 1 / omega^2`` of ``H = C^-1 S^T M S C^-T``
+(Eq. 18-22), ``S = G^-1`` sparse triangular. This applies to a tree with all supports and
+springs on its root (:meth:`CantileverCoordinates.applies`); the root's unsupported DOF carry
+the rigid-body modes (:func:`flexarm.mesh.rigid_body_modes`).
 """
 
 from __future__ import annotations

@@ -6,20 +6,11 @@
      "joint_angles_deg": [45, -15], "base": "clamped", "tip_mass": 0.0, "tip_inertia": 0.0,
      "hub_inertia": 0.0, "elements_per_arm": 10}
 
-Masses at the joints between arms (a motor at the elbow) are ``"joint_masses": [[m, J], ...]``,
-one ``[kg, kg m^2]`` pair per joint from the base outwards (``n_arms - 1`` of them; optional).
-A static load at the tip is ``"tip_load": [fx, fy, moment]`` (N, N, N m; optional, default
-none): the model is then solved about its static state under it.
-
-A servo-driven base between clamped and pinned is ``"base": "spring"`` with its rotational
-stiffness ``"base_stiffness"`` in N m/rad (required with that base, refused with any other).
-
-A file is refused in one line, naming it, before anything is read from it if its path is empty
-or it is not a regular file (a directory, a FIFO, a device), and before it is parsed if it is
-larger than :data:`MAX_CONFIG_BYTES`; then if it is not UTF-8, not JSON (``NaN`` and
-``Infinity`` are not JSON), nests deeper than :data:`MAX_DEPTH`, repeats a field, or has a
-missing or invalid field (the validators of :mod:`flexarm._validate`: huge integers, strings
-and bools are not numbers).
+Optional: ``"joint_masses": [[m, J], ...]`` (kg, kg m^2, ``n_arms - 1`` pairs),
+``"tip_load": [fx, fy, moment]`` (N, N, N m), ``"base": "spring"`` with ``"base_stiffness"``
+(N m/rad). A file is refused in one line if it is not a regular file, larger than
+:data:`MAX_CONFIG_BYTES`, not UTF-8 or JSON, nested deeper than :data:`MAX_DEPTH`, repeats a
+field, or has a missing or invalid one.
 """
 
 from __future__ import annotations

@@ -1,27 +1,16 @@
-"""Closed-loop modes of the robot on a motor: the base joint is driven by a PD servo instead of
-being clamped, pinned or sprung.
+"""Closed-loop modes of the robot on a motor: the base joint driven by a PD servo.
 
-The motor holds the base node's translations (a pinned base) and turns the hub, of rotary
-inertia ``J_h``, with the torque ``tau = kp (theta_ref - theta) - kd theta' - ks kappa'``
-(theta: the hub angle, the base node's rotation DOF; kappa: the bending curvature of the first
-element at the hub, a collocated strain gauge, Euler-Bernoulli shape functions; ks is optional).
-With ``theta_ref = 0`` the free-DOF equations of the FE model are the quadratic eigenproblem
+The motor holds the base translations (a pinned base) and turns the hub (inertia ``J_h``) with
+``tau = kp (theta_ref - theta) - kd theta' - ks kappa'`` (kappa: the curvature of the first
+element at the hub, a collocated strain gauge; ks optional). With ``theta_ref = 0`` this is the
+quadratic eigenproblem ``(lambda^2 M + lambda C + K) x = 0``, ``K = K_pinned + kp e e^T``,
+``C = kd e e^T + ks e kappa^T`` (e the hub rotation), solved in the first companion form
+``A = [[0, I], [-K, -C]]``, ``B = [[I, 0], [0, M]]`` scaled as Fan, Lin & Van Dooren (SIAM J.
+Matrix Anal. Appl. 26(1), 2004), with ``scipy.linalg.eig``. Each mode is checked by Tisseur's
+backward error (Linear Algebra Appl. 309, 2000) times its condition number.
 
-``(lambda^2 M + lambda C + K) x = 0``, ``K = K_pinned + kp e e^T``,
-``C = kd e e^T + ks e kappa^T``
-
-(e the unit vector of the hub rotation). It is solved by linearisation: the first companion
-form ``A z = lambda B z``, ``A = [[0, I], [-K, -C]]``, ``B = [[I, 0], [0, M]]``, on the problem
-scaled by Fan, Lin & Van Dooren (2004, SIAM J. Matrix Anal. Appl. 26(1)) so that the companion
-form is backward stable, by ``scipy.linalg.eig`` with left and right vectors. Each mode is
-checked: Tisseur's backward error (2000, Linear Algebra Appl. 309) of ``(lambda, x)`` on the
-original matrices, and the error estimate of lambda, backward error times its condition number.
-
-A mode is one pole of each complex-conjugate pair (Im lambda > 0) and each real pole (an
-overdamped mode gives two): natural frequency ``|lambda|``, damping ratio
-``-Re lambda / |lambda|``. The limits (``tests/test_control.py``): kp -> infinity with kd = 0 is
-the clamped robot; kp = kd = 0 the pinned one, whose rigid rotation is a double pole at 0;
-stiff arms leave the rigid oscillator ``J_total s^2 + kd s + kp``.
+A mode is one pole per conjugate pair (Im lambda > 0) or a real pole: natural frequency
+``|lambda|``, damping ratio ``-Re lambda / |lambda|``.
 """
 
 from __future__ import annotations

@@ -1,18 +1,11 @@
 """The out-of-plane problem of a planar frame: the same mesh seen with other DOF.
 
-A planar frame's motion out of its plane decouples from the in-plane one (linear theory: no
-prestress). Node k then carries ``(theta_X, theta_Y, w)``: the rotations about the global X
-and Y axes and the displacement along Z, at the same global DOF numbers ``3k .. 3k + 2`` as
-the in-plane ``(u, v, theta)``, so the whole pipeline (assembly, solvers, the checks of
-:func:`~flexarm.results.finalize`) solves it unchanged: :class:`OutOfPlaneMesh` is the same
-mesh with its rigid motions, point masses and near-to-far transfer of the out-of-plane DOF, and
-its elements are :class:`~flexarm.element_types.Grillage`.
-
-The supports of the planar model are read as hinges about Z (the manipulator's revolute
-joint): a node whose u and v are both held is held out of the plane too (w, theta_X,
-theta_Y); one held translation (a roller) holds w only; theta alone holds nothing out of the
-plane. Point masses act on w (their rotary inertia is about Z only: none about X, Y);
-in-plane grounded springs have no out-of-plane part.
+Out of its plane a planar frame decouples (linear theory, no prestress): node k carries
+``(theta_X, theta_Y, w)`` at the DOF ``3k .. 3k + 2``, so assembly, solvers and
+:func:`~flexarm.results.finalize` solve it unchanged; :class:`OutOfPlaneMesh` is the mesh with
+its elements :class:`~flexarm.element_types.Grillage`. Supports are hinges about Z: u and v
+held hold w, theta_X, theta_Y; one held translation holds w; theta alone nothing. Point
+masses act on w only; grounded springs have no out-of-plane part.
 
 >>> from flexarm import paper_manipulator
 >>> from flexarm.mesh import mesh_model

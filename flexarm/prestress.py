@@ -1,26 +1,19 @@
-"""Prestress: the axial forces of the weight, of a steady base rate and of a Frame's static
-nodal loads (:meth:`~flexarm.structure.Frame.add_load`), the stiffness they add to a modal
-analysis (``fa.modal(..., gravity=9.81, base_rate=...)``; a loaded Frame always), and the
-distance to buckling under them.
+"""Prestress: the axial forces of the weight, of a steady base rate and of a Frame's nodal loads
+(:meth:`~flexarm.structure.Frame.add_load`), the stiffness they add to a modal analysis
+(``fa.modal(..., gravity=9.81, base_rate=...)``), and the distance to buckling.
 
-The linearization about the static state keeps the undeformed geometry (small sag) and adds
+The linearization about the static state keeps the undeformed geometry and adds
 
-- ``K_G(N)``, the geometric stiffness of the static axial forces N
-  (:func:`~flexarm.elements.geometric_stiffness_profile`), from ``K q = f`` under the weight
-  (gravity along -Y of the drawing, in the plane) plus, with a base rate Omega, the
-  centrifugal load ``Omega^2 M_t r`` about the base, plus the nodal loads. Each element carries
-  N as it varies along it (:func:`~flexarm.assembly.axial_force_profile`): linear under the
-  weight, quadratic under the centrifugal load, constant between nodal loads; along a
-  straight arm of length R turning about its root with a tip mass m,
-  ``N(s) = rho S Omega^2 (R^2 - s^2) / 2 + m Omega^2 R``. With the variation kept the
-  prestressed frequencies converge as h^4, like the unstressed ones;
-- with a base rate, the spin softening ``-Omega^2 M_t`` of the turning frame
-  (:func:`~flexarm.assembly.translational_mass_matrix`), the other half of the centrifugal
-  pair. The Coriolis coupling (gyroscopic, skew) is left out: it needs a quadratic eigenproblem.
+- ``K_G(N)`` (:func:`~flexarm.elements.geometric_stiffness_profile`) of the axial forces of
+  ``K q = f`` under the weight (along -Y), the centrifugal load ``Omega^2 M_t r`` and the
+  nodal loads, N varying along each element
+  (:func:`~flexarm.assembly.axial_force_profile`), so the frequencies converge as h^4;
+- with a base rate, the spin softening ``-Omega^2 M_t``
+  (:func:`~flexarm.assembly.translational_mass_matrix`); Coriolis is left out (it needs a
+  quadratic eigenproblem).
 
-Both terms scale with the load (g, Omega^2 and the nodal loads together), so the load factor
-at which the configuration buckles is the smallest positive lambda with ``K + lambda P``
-singular (:func:`buckling_factor`); :func:`check_buckling` refuses a load at or past it and warns
+The buckling load factor is the smallest positive lambda with ``K + lambda P`` singular
+(:func:`buckling_factor`); :func:`check_buckling` refuses a load at or past it and warns
 within :data:`NEAR_BUCKLING` of it.
 """
 

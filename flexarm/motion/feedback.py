@@ -1,44 +1,24 @@
 """The base joint driven by a PD motor instead of prescribed: the closed-loop time response of
-the rotating robot (issue 22; ``simulate --control pd``).
+the rotating robot (``simulate --control pd``).
 
-The hub angle theta is a state. The motor's torque is
-``tau = sat(kp (theta_ref(t) - theta) - kd theta')``, saturated at ``+-torque_limit``, with
-``theta_ref`` the (optionally shaped) cycloidal command; no gravity feed-forward, so the weight
-leaves a static hub offset ``tau_g / kp``. In the frame turning with the hub, with the elastic
-deflection ``u = Phi eta`` of :class:`~flexarm.motion.RotatingArm` (k modes of the robot clamped
-to the hub), Lagrange's equations, kept to first order in u as in
-:mod:`~flexarm.motion.coupled`, are
+The hub angle theta is a state; the torque is ``tau = sat(kp (theta_ref(t) - theta) - kd
+theta')``, saturated at ``+-torque_limit``, with no gravity feed-forward. In the frame turning
+with the hub, with ``u = Phi eta`` (k modes of the robot clamped to the hub), Lagrange's
+equations to first order in u (as in :mod:`~flexarm.motion.coupled`) are
 
 * hub: ``(J + 2 c^T u) alpha + (b + G u)^T u'' + 2 Omega c^T u' = tau + Q_g``,
   ``Q_g = -g [cos theta (S_x + a_x^T u) - sin theta (S_y + a_y^T u)]``;
 * arms: ``M u'' + (b + G u - K_G(N_a) u) alpha + [K + K_G(N) - Omega^2 M_t] u
-  + 2 Omega G u' = f``, the
-  coupled model's equation with ``alpha = theta''`` now unknown;
+  + 2 Omega G u' = f``, with ``alpha = theta''`` unknown;
 
-J the rigid robot's (and hub's) rotary inertia about the joint, ``b = M (-y, x, 1)``,
-``c = M (x, y, 0)``, ``a_x, a_y = M`` times the unit translations, ``S`` the first moment of
-mass, G the gyroscopic matrix, K_G(N_a) the prestress of the tangential inertia's axial forces
-(per unit alpha). ``physics="linear"`` keeps only J, b, the weight and ``K``.
+J the rigid robot's and hub's rotary inertia, ``b = M (-y, x, 1)``, ``c = M (x, y, 0)``,
+``a_x, a_y`` M times the unit translations, S the first moment of mass, G the gyroscopic
+matrix, K_G(N_a) the prestress of the tangential inertia per unit alpha.
+``physics="linear"`` keeps only J, b, the weight and K. ``hub_inertia > 0`` is required.
 
-A motor with rotor inertia is needed: ``hub_inertia > 0`` (:func:`check_hub_inertia`). Checked
-against Exudyn's robot on the same motor (:mod:`flexarm.study.verification.exudyn_servo`,
-tests/test_motion_feedback_exudyn.py). The strain-rate term of :func:`flexarm.closed_loop_modes` is
-not in the time response.
-
-Integration: the trapezoidal rule on the 2k + 2 first-order states (A-stable, second order in
-dt, no numerical damping), each step solved by Newton's method from the linear extrapolation of
-the last two states, with the full Jacobian (:meth:`ServoArm.tangent`, checked against finite
-differences in tests/test_motion_feedback.py) kept from step to step and refreshed when a step
-needs more than :data:`REFRESH` iterations; the correction is solved by blocks (one (k + 1)-square
-factorization, :func:`_newton_matrices`) with one BLAS thread. Where the torque switches
-between the limits within a step the servo's Jacobian is used (the saturated one cycles). The
-state starts and is compared at the static equilibria of the same equations at ``theta_ref(0)``
-and at the final reference angle. Measured (Table I, default 21 nodes, all 60 modes, kp = 2e4,
-kd = 300, J_h = 0.1): the three moves of notebook 10a take 0.4-0.9 s each (was 1.8-6.9 s: a
-122-square ``inv`` per refresh with multi-threaded BLAS contending for two cores, and a
-Jacobian without the weight's, the turn's and the mass matrix's terms), with the same residuals
-to 1e-13; keeping 20 modes instead of 60 changes the residual, settling time and peak torque by
-< 1e-8 relative.
+Integration: the trapezoidal rule on the 2k + 2 states, each step by Newton's method with the
+full Jacobian (:meth:`ServoArm.tangent`), refreshed after :data:`REFRESH` iterations; the run
+starts and ends at the static equilibria at ``theta_ref(0)`` and the final angle.
 """
 
 from __future__ import annotations

@@ -1,28 +1,19 @@
 """The robot in the frame turning with the base joint (Section VI, Figure 9): its loads, its
 modal reduction, and the one-call :func:`simulate` of a (shaped) base move.
 
-The model, stated once (notebook ``10a_end_of_arm_dynamics`` repeats it with numbers):
-
-* The base joint follows a prescribed angle ``theta1(t)``; every other joint is held rigid at its
-  angle. The elastic deflection ``u`` is measured in the *body frame* that turns with the base
-  joint, in which the robot is the ``base="clamped"`` structure of the modal analysis drawn at
-  ``theta1 = 0`` (Eq. 7-10 with the elastic joint rotations ``psi`` zero).
-* Linear elasticity, small deflection: ``M u'' + C u' + K u = f(t)`` with the consistent M, K of
-  Eq. 1-4 and modal damping ``zeta`` (C = 0 by default). This is ``physics="linear"``. The
-  default, ``physics="coupled"`` (:mod:`~flexarm.motion.coupled`), adds what couples the
-  elastic motion with the rigid one: the geometric stiffness of the weight's and of the turn's
-  axial forces, the spin softening ``-Omega^2 M``, Coriolis ``-2 M (Omega x u')`` and
-  ``-M (alpha x u)`` on the deflected position. The weight's prestress is not small in
-  ``Omega / omega_1``: it moves omega_1 by -0.25 % with the arm up, at rest.
-* Loads, consistent through the mass matrix like :func:`flexarm.assembly.gravity_load`: the
-  weight, whose direction turns in the body frame, ``g_body = R(theta1)^T (0, -g)``; the
-  tangential inertia of the rigid motion, ``-M (alpha x r)``; and the centripetal one,
-  ``+M Omega^2 r`` (r: undeformed node positions, Omega = theta1', alpha = theta1''). Rigid
-  translations and rotations are exact in the element's shape functions, so each load is M times
-  a rigid field (:func:`load_fields`).
-* The robot starts at rest in static equilibrium under its weight at ``theta1(0)``.
-* Modal superposition of the lowest k modes, each integrated exactly for a load linear between
-  samples (:func:`~flexarm.motion.integrators.integrate_modal`; ``newmark`` checks it).
+* The base joint follows ``theta1(t)``; the other joints are rigid. The deflection ``u`` is
+  measured in the body frame turning with the base, where the robot is the clamped structure
+  drawn at ``theta1 = 0`` (Eq. 7-10 with ``psi = 0``).
+* ``physics="linear"``: ``M u'' + C u' + K u = f(t)`` with M, K of Eq. 1-4 and modal damping
+  ``zeta``. The default ``physics="coupled"`` (:mod:`~flexarm.motion.coupled`) adds the
+  geometric stiffness of the weight and the turn, spin softening, Coriolis and ``-M (alpha x
+  u)``.
+* Loads through the mass matrix (:func:`load_fields`): the weight ``R(theta1)^T (0, -g)``, the
+  tangential ``-M (alpha x r)`` and centripetal ``+M Omega^2 r`` inertia (r: undeformed node
+  positions, ``Omega = theta1'``, ``alpha = theta1''``).
+* The robot starts at rest in static equilibrium at ``theta1(0)``; the lowest k modes are
+  integrated exactly for a load linear between samples
+  (:func:`~flexarm.motion.integrators.integrate_modal`).
 * End of the arm (Eq. 7-8): rigid ``R(theta1) r_tip``, flexible plus ``R(theta1) u_tip``.
 """
 

@@ -1,44 +1,19 @@
 """CalculiX (``ccx`` 2.20) as the stand-in for the paper's "Abaqus Software" column of Table II.
 
-flexarm writes an Abaqus-format deck of its mesh as a 3-D beam model: every flexarm element
-becomes ``refine`` quadratic beam elements (``B32R``: three nodes, mid-nodes added) with the
-rectangular section of the arm, lying in the plane z = 0. CalculiX does not integrate beams
-as beams: it expands every B32(R) element into 20-node brick elements (C3D20(R)) across the
-real cross-section and joins them rigidly ("knots") at the beam nodes, so its answer is that
-of a 3-D elastic body -- shear deformation, rotary inertia and Poisson coupling included -- and
-it has out-of-plane (Z) modes as well as the planar ones flexarm computes.
+The mesh is written as an Abaqus-format deck of 3-D beams: every element becomes ``refine``
+quadratic ``B32R`` elements in the plane z = 0 with the arm's rectangle, ``h = sqrt(12 I / S)``
+in-plane and ``b = S / h`` along Z (the section's 1-axis). ccx expands each beam into C3D20R
+bricks, so its answer is a 3-D elastic body's (shear, rotary inertia, Poisson), with
+out-of-plane modes too.
 
-The rectangle is recovered from the element's area S and in-plane inertia I: in-plane height
-``h = sqrt(12 I / S)`` and out-of-plane width ``b = S / h``; for Table I ``h = 0.03 m``,
-``b = 0.04 m``, so the in-plane inertia is ``b h^3 / 12 = 9e-8`` and the out-of-plane one
-``h b^3 / 12 = 1.6e-7 m^4``. The section's local 1-axis is the global Z axis.
+Supports: "clamped" fixes all six DOF; "pinned" leaves the rotation about Z free; "free" fixes
+nothing. ``planar=True`` also fixes uz at every node (rotations about X and Y stay free: fixing
+them makes ccx tie every section into a rigid knot and stiffens the frame). A mode is
+"in-plane" when Z carries less than ``IN_PLANE_Z_FRACTION`` of its ``sum |u|^2``.
 
-Supports in 3-D: "clamped" fixes all six DOF of the base node; "pinned" fixes the three
-translations and the rotations about X and Y, leaving the rotation about Z free (the robot's
-revolute base joint has its axis along Z); "free" fixes nothing. ``planar=True`` also fixes
-uz at every beam node, which removes the out-of-plane bending modes (torsion of the arms
-remains, with zero mean uz; it is labelled out-of-plane). Fixing the rotations about X and Y
-as well would be the textbook planar restraint, but CalculiX then ties every section into a
-rigid "knot" and the frame stiffens: 43.60 instead of 39.37 rad/s for the first mode (21
-nodes, refine=2), so those rotations are left free. CalculiX 2.20 rejects a boundary
-condition on a beam node that carries a MASS element ("*ERROR in add_bo_st"), so
-``planar=True`` with point masses raises a ValueError.
-
-A mode is labelled "in-plane" when the Z displacements carry less than
-``IN_PLANE_Z_FRACTION`` of its ``sum |u|^2`` over the expanded nodes (in-plane modes of the
-symmetric section move in Z only through the Poisson thickness change: about 1e-5), else
-"out-of-plane" (bending out of the plane about 1, torsion of the 0.03 x 0.04 section 0.36).
-
-Point masses become MASS elements (translational mass only): CalculiX 2.20 has no rotary
-inertia for point masses, so a payload, hub or joint inertia (``Manipulator.joint_masses``' J)
-raises a ValueError. Checked with Debian's ccx 2.20: ``*ROTARY INERTIA`` is not a keyword of
-this version ("Card image cannot be interpreted", the frequencies unchanged), and a small rigid
-body, two MASS elements of m/2 at +-sqrt(J/m) from the joint tied to it by ``*RIGID BODY``,
-left the frequencies unchanged to 7 digits (the beam node's rotation lives in the rigid knot of
-its expanded section, which that rigid body does not share). Joint masses without rotary
-inertia are MASS elements like the payload. Nodal loads and the weight's prestress are not
-modelled (no ``*FREQUENCY, PERTURBATION`` step after a static one): a prestressed model is
-refused by :func:`flexarm.modal`.
+Point masses become MASS elements (translation only). Raises ValueError for rotary inertia
+(ccx 2.20 has none for point masses), for ``planar=True`` with point masses (ccx rejects the
+boundary condition) and, through :func:`flexarm.modal`, for prestress (not modelled).
 """
 
 from __future__ import annotations

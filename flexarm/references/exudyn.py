@@ -93,7 +93,7 @@ def build_robot(
 
     ``servo(ii, mbs, ground, coordinate, offset) -> hub inertia`` replaces the prescribed hub
     angle: it adds the drive between the ground's and the hub's rotation coordinate markers
-    (:mod:`flexarm.study.verification.exudyn_servo`), ``offset(t)`` being the hub command minus its
+    (:mod:`flexarm.references.exudyn_servo`), ``offset(t)`` being the hub command minus its
     initial value (0 while the model is static), and returns the hub's rotary inertia."""
     n, g = _check_robot(robot, gravity, elements_per_arm)  # before the import: no Exudyn needed
     exu = import_exudyn()

@@ -1,23 +1,11 @@
 """OpenSeesPy as a peer finite-element code on flexarm's own mesh.
 
-The mesh (nodes, elements, supports, point masses) is handed to OpenSees unchanged: ``ndm=2,
-ndf=3``, one ``geomTransf Linear`` per element angle, ``elasticBeamColumn`` (Euler-Bernoulli)
-or ``ElasticTimoshenkoBeam`` with ``-mass rho*A -cMass``, ``fix`` at the supports and ``mass``
-for payloads. Both OpenSees elements build the same consistent mass as flexarm (read in
-OpenSees's ``ElasticBeam2d::getMass`` and ``ElasticTimoshenkoBeam2d::setUp``): the axial part
-is the consistent ``rho A L / 6 [[2, 1], [1, 2]]`` (140/70 of Eq. 3), the bending part the
-Hermite cubic one; without ``-cMass`` OpenSees would lump ``rho A L / 2`` on the translations
-only. The frequencies therefore agree with flexarm's to round-off; only the eigen solver
-differs (LAPACK's dense ``dggev`` through ``eigen -fullGenLapack``).
-
-Point masses with rotary inertia (payload, hub, ``Manipulator.joint_masses``) are ``mass m m J``
-on their node. There is no prestress (weight, base rate, nodal loads): a static step with
-``geomTransf PDelta`` or ``Corotational`` before ``eigen`` gives OpenSees's beams the string
-geometric stiffness ``N / L`` of their chord, not the consistent one of flexarm's K_G. Measured
-on a clamped Table I column under half its Euler load (a nodal load at the top): omega1 differs
-from flexarm's prestressed FEM on the same mesh by 6.2e-3 at 4 elements and 1.6e-3 at 8
-(PDelta; Corotational 6.3e-3, 1.7e-3), an O(h^2) discretization difference, not a round-off
-check; so a prestressed model is refused.
+The mesh is handed to OpenSees unchanged (``ndm=2, ndf=3``, ``geomTransf Linear``,
+``elasticBeamColumn`` or ``ElasticTimoshenkoBeam`` with ``-mass rho*A -cMass``, ``fix``,
+``mass m m J``). Both elements build flexarm's consistent mass (``ElasticBeam2d::getMass``), so
+the frequencies agree to round-off; only the eigen solver differs. There is no prestress:
+OpenSees's PDelta gives the chord's ``N / L``, not flexarm's consistent K_G, so a prestressed
+model is refused.
 """
 
 from __future__ import annotations

@@ -1,27 +1,14 @@
 """Exact natural frequencies of a planar frame by the Wittrick-Williams algorithm.
 
-The frequencies are the roots of the exact dynamic stiffness ``K(omega)`` of the frame
-(:mod:`flexarm.references.frame_stiffness`). The Wittrick-Williams algorithm (Wittrick and
-Williams, Q. J. Mech. Appl. Math. 24, 1971, 263-284) counts them: the number of natural
-frequencies below a trial omega is
-
-    J(omega) = J0(omega) + s{K(omega)},
-
-with ``s{K}`` the number of negative eigenvalues of the assembled ``K(omega)`` and ``J0`` the
-number of natural frequencies below omega of the members with both ends clamped (the modes the
-nodal DOF cannot see). Each frequency is bracketed by bisection on J, then converged with
-Brent's method on the eigenvalue of ``K(omega)`` that changes sign there. No root is missed or
-counted twice, multiple roots and roots at clamped-member frequencies included. Rigid-body
-modes (pinned or free base, :func:`flexarm.mesh.rigid_body_count`) come out as ``omega = 0``.
-
-Timoshenko members (``element="timoshenko"``) are solved exactly too, by the transfer matrix
-of their state ``(v, psi, Q, M)``; each member is then cut into pieces short enough that none
-has a clamped-clamped frequency below the trial omega (a rigorous bound), so that ``J0 = 0``
-and no Timoshenko clamped-member count is needed.
-
-Accuracy: the roots are converged to :data:`RTOL`, but the problem itself is conditioned to a
-few 1e-12 on the lowest mode of the paper's robot (the axial entries of K are 1e4 times its
-bending ones): two orientations of the same robot agree to 3e-12.
+The frequencies are the roots of the exact dynamic stiffness ``K(omega)``
+(:mod:`flexarm.references.frame_stiffness`). Wittrick and Williams (Q. J. Mech. Appl. Math.
+24, 1971, 263-284) count those below a trial omega as ``J(omega) = J0(omega) + s{K(omega)}``:
+``s{K}`` the negative eigenvalues of ``K(omega)``, ``J0`` the clamped-clamped member
+frequencies below omega. Each root is bracketed by bisection on J and converged by Brent's
+method on the eigenvalue that changes sign, so none is missed or counted twice; rigid-body
+modes come out as ``omega = 0``. Timoshenko members use the transfer matrix of ``(v, psi, Q,
+M)`` and are cut into pieces with no clamped-clamped frequency below omega (``J0 = 0``).
+Roots are converged to :data:`RTOL`; the problem is conditioned to a few 1e-12 on mode 1.
 
 >>> w = exact_frequencies(paper_manipulator(), n_modes=3)
 >>> w.round(4).tolist()
