@@ -147,29 +147,11 @@ def simulate_exudyn(
 
     Damping, a payload and a pinned or free base are not modelled: such a robot is refused.
     """
-    if not isinstance(manipulator, Manipulator):
-        raise TypeError(f"manipulator must be a Manipulator, got {type(manipulator).__name__}")
-    if manipulator.tip_mass or manipulator.tip_inertia or manipulator.base != "clamped":
-        raise ValueError(
-            "the Exudyn simulation models an undamped robot clamped to the hub, no payload: got "
-            f"base {manipulator.base!r}, tip_mass {manipulator.tip_mass:g} kg, "
-            f"tip_inertia {manipulator.tip_inertia:g} kg m^2"
-        )
-    if any(m or j for m, j in manipulator.joint_masses):
-        raise ValueError(
-            "the Exudyn simulation models no joint masses, got joint_masses "
-            f"{list(manipulator.joint_masses)}"
-        )
-    if any(manipulator.tip_load):
-        raise ValueError(
-            "the Exudyn simulation models no static tip load, got tip_load "
-            f"{list(manipulator.tip_load)}"
-        )
+    n, gravity = fx._check_robot(  # the refusals of Exudyn's model, written once there
+        manipulator, gravity, ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm
+    )
     design_omega = check_design(shaper, design_omega)
     dt = EXUDYN_DT if dt is None else spec.check("dt", dt)
-    gravity = check.non_negative("gravity", gravity, "m/s^2")
-    n = ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm
-    n = check.positive_int("elements_per_arm", n)
     base = command_for(move, move_time, angle_deg, start_deg)
     linear = RotatingArm(manipulator, gravity=gravity)
     if design_omega is not None:

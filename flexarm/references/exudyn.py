@@ -173,7 +173,7 @@ def _check_robot(robot, gravity, elements_per_arm):
         raise TypeError(f"robot must be a Manipulator, got {type(robot).__name__}")
     if robot.base != "clamped" or robot.tip_mass or robot.tip_inertia:
         raise ValueError(
-            "the Exudyn reference models a clamped hub without payload, got "
+            "the Exudyn reference models a robot clamped to the hub, no payload: got "
             f"base={robot.base!r}, tip_mass={robot.tip_mass:g}, tip_inertia={robot.tip_inertia:g}"
         )
     if any(m or j for m, j in robot.joint_masses):
