@@ -22,20 +22,6 @@ from .prestress import BucklingWarning
 from .results import AccuracyWarning, ModalResult, SolverCheckError
 from .sweeping import sweep
 
-#: Submodules imported on first use: they load matplotlib. ``fa.plotting`` works as if
-#: imported. (The study, :mod:`flexarm.study`, is imported by name: the library never does.)
-_LAZY_SUBMODULES = ("plotting",)
-
-
-def __getattr__(name: str):
-    """Import the plotting submodule (matplotlib) only when first used."""
-    if name in _LAZY_SUBMODULES:
-        from importlib import import_module
-
-        return import_module(f".{name}", __name__)
-    raise AttributeError(f"module 'flexarm' has no attribute {name!r}")
-
-
 __all__ = [
     "METHODS",
     "AccuracyWarning",

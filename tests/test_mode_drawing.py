@@ -1,6 +1,6 @@
 """The mode figures' physical scale and the shape comparisons of notebooks 05 and 06
-(flexarm.plotting), and where a mode crosses the robot (flexarm.study.verification.mode_counts),
-against the closed-form cantilever."""
+(flexarm.study.plotting), and where a mode crosses the robot
+(flexarm.study.verification.mode_counts), against the closed-form cantilever."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import flexarm as fa
-from flexarm import plotting
+from flexarm.study import plotting
 from flexarm.study.verification.mode_counts import crossings, transverse_along
 
 #: Nodes of the clamped-free beam's modes 2 and 3, x / L (Blevins, Table 8-1).

@@ -101,7 +101,7 @@ def test_a_figure_has_the_same_bytes_under_a_round_off_perturbation(tmp_path, ki
     which would move thousands of antialiased pixels, leaves the PNG byte-identical."""
     import matplotlib.pyplot as plt
 
-    from flexarm.plotting import save_figure
+    from flexarm.study.plotting import save_figure
 
     x = np.linspace(0.0, 10.0, 2000)
     images = []

@@ -10,10 +10,9 @@ import pytest
 from shared import within_estimates
 
 import flexarm as fa
-from flexarm import plotting
 from flexarm.assembly import element_matrices
 from flexarm.references import frame_stiffness
-from flexarm.study import DOF_LABELS, wide_display
+from flexarm.study import DOF_LABELS, plotting, wide_display
 from flexarm.study import figures as study_figures
 from flexarm.study.paper import figure9, reading_tables, table2
 from flexarm.study.verification import (

@@ -1,16 +1,17 @@
 """The study: this repository's own use of the :mod:`flexarm` library.
 
 Everything here exists for the notebooks, the README and the benchmark, never for a user's
-model: figures (:mod:`.figures`), tables and README blocks (:mod:`.outputs`, :mod:`.readme`),
-the notebooks' prose as assertions (:mod:`.claims`) and their parameter checks
-(:mod:`.parameters`), the paper's readings (:mod:`.paper`), the verification tables
-(:mod:`.verification`), the motion studies (:mod:`.shaping`, :mod:`.model_comparison`,
-:mod:`.payload_tables`), the benchmark (:mod:`.bench`) and the explorer's view
+model: the house style of figures (:mod:`.plotting`, imported on first use as
+``study.plotting``), figures (:mod:`.figures`), tables and README blocks (:mod:`.outputs`,
+:mod:`.readme`), the notebooks' prose as assertions (:mod:`.claims`) and their parameter
+checks (:mod:`.parameters`), the paper's readings (:mod:`.paper`), the verification tables
+(:mod:`.verification`), the motion studies (:mod:`.response_studies`, :mod:`.model_comparison`,
+:mod:`.payload`, :mod:`.payload_tables`), the benchmark (:mod:`.bench`) and the explorer's view
 (:mod:`.explorer`). The study imports the library; the library never imports the study
 (``tests/test_layout.py`` and the import-linter contract check it).
 
 The names a notebook needs most are here: ``from flexarm import study``, then
-``study.claim(...)``, ``study.write_table(...)``, ``study.FIGURES``.
+``study.claim(...)``, ``study.write_table(...)``, ``study.FIGURES``, ``study.plotting``.
 """
 
 from flexarm.study.claims import ClaimError, changed_parameters, claim
@@ -31,6 +32,16 @@ from flexarm.study.outputs import (
 )
 from flexarm.study.parameters import PARAMETER_RULES, check_parameters
 from flexarm.study.readme import paragraph, sci, sync_readme, write_block
+
+
+def __getattr__(name: str):
+    """Import :mod:`.plotting` (matplotlib) on first use: ``study.plotting.use_style()``."""
+    if name == "plotting":
+        from importlib import import_module
+
+        return import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'flexarm.study' has no attribute {name!r}")
+
 
 __all__ = [
     "CSV_DIGITS",

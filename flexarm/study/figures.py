@@ -1,7 +1,7 @@
-"""The study's figures beyond :mod:`flexarm.plotting`'s drawings of a model: convergence, the
+"""The study's figures beyond :mod:`flexarm.study.plotting`'s drawings of a model: convergence, the
 Wittrick-Williams count, the paper's readings, the arm in motion (Figure 9 (c)-(g)), payload and
 servo stiffness. Each function draws results already computed and returns the figure; the
-house style is :func:`flexarm.plotting.use_style`'s (the notebooks apply it first)."""
+house style is :func:`flexarm.study.plotting.use_style`'s (the notebooks apply it first)."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from flexarm import plotting, rounding
 from flexarm.motion.response import SMALL_DEFLECTION
+from flexarm.study import plotting, rounding
 
 
 def wittrick_williams_figure(frame, w: np.ndarray, roots):

@@ -29,7 +29,7 @@ from matplotlib.figure import Figure
 from flexarm import _validate as check
 from flexarm.analysis import modal
 from flexarm.model import paper_manipulator
-from flexarm.plotting import mode_figure
+from flexarm.study.plotting import mode_figure
 
 from .labels import mode_label, paper_column, status_line, table_html
 from .motion import SHAPER_CHOICES, MotionView, Move, run_move, summary_html

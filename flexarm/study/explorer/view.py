@@ -24,8 +24,8 @@ from matplotlib.ticker import MaxNLocator
 from PIL import Image
 
 from flexarm._numerics import rotate
-from flexarm.plotting import DEFORMED, UNDEFORMED, polyline
 from flexarm.shapes import deformed_shape, element_points, mode_scale
+from flexarm.study.plotting import DEFORMED, UNDEFORMED, polyline
 
 from .plane_view import segment_values, segments, w_along
 from .state import (

@@ -1,7 +1,7 @@
 """Figures that round-off cannot change: plotted data and axis limits rounded to steps far
 below a pixel and far above the round-off that differs between BLAS kernels (issue 18), so
 that a figure regenerated on another machine has the same bytes. :func:`stabilize` is applied
-by :func:`flexarm.plotting.save_figure` to every figure of the repository.
+by :func:`flexarm.study.plotting.save_figure` to every figure of the repository.
 """
 
 from __future__ import annotations

@@ -14,8 +14,8 @@ import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .rounding import quantized, quantized_log, stabilize
-from .shapes import deformed_shape, element_displacements, element_points
+from flexarm.shapes import deformed_shape, element_displacements, element_points
+from flexarm.study.rounding import quantized, quantized_log, stabilize
 
 STYLE: dict[Any, Any] = {  # matplotlib types rcParams keys as literals
     "figure.figsize": (6.4, 4.4),
@@ -195,7 +195,7 @@ def shape_difference(fine, coarse, mode: int, step: float):
     Both modes are M-normalised by their own meshes; the coarse one's sign is aligned on the
     fine one's tip (a mode's sign is arbitrary).
     """
-    from .shapes import aligned_sign, tip_displacement
+    from flexarm.shapes import aligned_sign, tip_displacement
 
     q_fine = fine.modes[:, mode]
     q_coarse = aligned_sign(
