@@ -17,11 +17,8 @@ from typing import Any
 
 #: Dense problems up to this many DOF are solved with one BLAS thread (past it, threads pay).
 SINGLE_THREAD_DOF = 1500
-#: ... and up to this many OpenBLAS runs on one thread by itself: its level-3 kernels start a
-#: second thread only past M N K = 65536 x GEMM_MULTITHREAD_THRESHOLD (4), 64^3 (measured:
-#: dsygvx at 60 DOF costs the same CPU time with 2 threads as with 1, at 120 DOF 25 % more),
-#: so there the thread count is not touched (threadpoolctl's calls cost more than the solve's
-#: glue).
+#: ... and up to this many OpenBLAS runs on one thread by itself (its level-3 kernels start a
+#: second thread only past M N K = 64^3), so the thread count is not touched.
 SERIAL_DOF = 64
 
 

@@ -1,11 +1,8 @@
 """Matrices of the 2-D frame element with 3 DOF per node (u, v, theta), local DOF order
-``(u1, v1, theta1, u2, v2, theta2)``.
+``(u1, v1, theta1, u2, v2, theta2)``; scalars give one (6, 6) matrix, arrays an (n, 6, 6) stack.
 
-All functions are vectorized: scalar arguments give one (6, 6) matrix, arrays of n values give
-an (n, 6, 6) stack. The paper's printed Eq. 2, 3 and 9 contain misprints (Ke[5, 1] printed
-``6L`` for ``6aL``; row 6 of Me lost entries; the second row of T is garbled); the functions
-here implement the correct symmetric matrices, which ``tests/test_elements.py`` derives again
-from the shape functions.
+The paper's printed Eq. 2, 3 and 9 contain misprints (Ke[5, 1] ``6L`` for ``6aL``; row 6 of
+Me lost entries; the second row of T is garbled); these are the correct symmetric matrices.
 """
 
 from __future__ import annotations
@@ -124,10 +121,8 @@ def geometric_stiffness(axial_force, length, axial: bool = True):
     (Przemieniecki, *Theory of Matrix Structural Analysis*, 1968, ch. 15; Cook, Malkus, Plesha
     and Witt, *Concepts and Applications of Finite Element Analysis*, 4th ed., 2002, ch. 18),
     and, with ``axial=True`` (default), the string term ``N / L [[1, -1], [-1, 1]]`` of
-    ``u'^2`` on the axial pair (u1, u2). With it K_G is the consistent linearization of the
-    geometrically exact strain, and is isotropic on the translations: in global axes it does
-    not depend on which way the element points. It changes the axial stiffness by only
-    ``N / (E S)``, so bending frequencies hardly feel it. Stacked like :func:`stiffness`.
+    ``u'^2`` on the axial pair (u1, u2), which makes K_G isotropic on the translations.
+    Stacked like :func:`stiffness`.
 
     >>> kg = geometric_stiffness(-100.0, 0.5)
     >>> bool(np.allclose(kg, kg.T)), round(float(kg[1, 1]), 6)
@@ -176,9 +171,8 @@ def geometric_stiffness_profile(profile, length, axial: bool = True):
     distributed axial load linear along the element (constant: the weight, linear: the
     centrifugal load of a turn). K_G is ``integral N(x) (dH/dx)^T (dH/dx) dx`` over the Hermite
     cubics, in closed form (:data:`_PROFILE_BENDING`), and on the axial pair the string term
-    of the mean force. A constant profile gives :func:`geometric_stiffness`. With the force's
-    variation kept the prestressed eigenvalues converge as h^4, like the unstressed ones (the
-    element mean alone commits an O(h^2) error in the energy).
+    of the mean force; the prestressed eigenvalues then converge as h^4. A constant profile
+    gives :func:`geometric_stiffness`.
 
     >>> kg = geometric_stiffness_profile([-100.0, -100.0, -100.0], 0.5)
     >>> bool(np.allclose(kg, geometric_stiffness(-100.0, 0.5)))

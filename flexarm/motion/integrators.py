@@ -168,9 +168,8 @@ def second_order_filter(b1, b2, a1, a2, x: np.ndarray) -> np.ndarray:
     transposed direct form of scipy.signal.lfilter, operation by operation, so the results
     are the same numbers).
 
-    Short runs loop over the samples in numpy, all columns at once, and never import
-    scipy.signal (1.7 s: more than a whole short simulation); once a process has looped
-    :data:`LOOP_BUDGET` samples, lfilter takes over.
+    Short runs loop in numpy (no scipy.signal import); past :data:`LOOP_BUDGET` samples in a
+    process, lfilter takes over.
 
     >>> x = np.ones((4, 1))
     >>> second_order_filter([1.0], [0.0], [-1.0], [0.0], x)[:, 0].tolist()  # y_n = y_{n-1} + x

@@ -30,9 +30,8 @@ from .rotating import SETTLE_PERIODS, RotatingArm
 from .samples import run_samples
 from .shapers import check_design, make_shaper
 
-#: Default time step of the Exudyn integration (s), ~T1/160 for the paper's robot. Measured (90 deg
-#: in 1 s, theta2 = 0): the residual amplitude is 2.7811e-3, 2.8121e-3, 2.8185e-3 m at dt = 2e-3,
-#: 1e-3, 5e-4 s (second order: ~0.3 % below dt -> 0 at 1e-3 s), the peak 2.71607e-2 m to 5e-6.
+#: Default time step of the Exudyn integration (s), ~T1/160 for the paper's robot (its residual
+#: ~0.3 % from the dt -> 0 limit, second order).
 EXUDYN_DT = 1e-3
 
 
@@ -125,28 +124,17 @@ def simulate_exudyn(
 ) -> MultibodyResponse:
     """Rigid vs flexible end of the arm for one base move, computed by Exudyn.
 
-    The hub command is the one of :func:`flexarm.motion.simulate` with the same arguments:
-    :func:`~flexarm.motion.command_for`, shaped by :func:`~flexarm.motion.make_shaper`
-    (undamped) on ``design_omega`` or, by default, as :func:`flexarm.motion.simulate` with the
-    coupled physics: on the first frequency of flexarm's :class:`~flexarm.motion.RotatingArm`
-    (default mesh) prestressed by the weight at the start angle
-    (:meth:`~flexarm.motion.RotatingArm.design_omega`). Exudyn
+    The hub command is :func:`flexarm.motion.simulate`'s for the same arguments (the shaper
+    designed on ``design_omega`` or on :meth:`~flexarm.motion.RotatingArm.design_omega`, the
+    coupled omega_1 at the start angle). Exudyn
     (:func:`~flexarm.references.exudyn.exudyn_response`, ``elements_per_arm`` ANCF cables per
-    arm, default :data:`~flexarm.references.exudyn.ELEMENTS_PER_ARM`) then prescribes
-    ``theta1(t)`` from rest in the static sag at the start angle, for the move and ``settle`` s
-    after it (default four periods of flexarm's mode 1, as :meth:`RotatingArm.simulate`).
-
-    The step ``dt`` (default :data:`EXUDYN_DT`, at most T1 / 8, at most
-    :data:`~flexarm.motion.rotating.MAX_SAMPLES` samples) is shortened so that the end
-    of the move falls on a sample. As in :class:`~flexarm.motion.Response`, the peak error is
-    the largest distance of the tip from the rigid tip (sag included), and the residual
-    amplitude the largest distance of the tip, from the move's end sample to the end of the
-    run, from its *final static position* at the final hub angle, here Exudyn's own
-    (geometrically nonlinear) static tip. ``omega1`` in the summary is Exudyn's first
-    frequency about the sag at the start angle (prestressed by the weight).
-
-    Damping, a payload and a pinned or free base are not modelled: such a robot is refused.
-    """
+    arm) prescribes ``theta1(t)`` from rest in the static sag, for the move and ``settle`` s
+    after it (default four periods of mode 1). ``dt`` (default :data:`EXUDYN_DT`, at most T1 / 8
+    and :data:`~flexarm.motion.rotating.MAX_SAMPLES` samples) is shortened so that the move ends
+    on a sample. The peak error and residual amplitude are as in
+    :class:`~flexarm.motion.Response`, the residual measured from Exudyn's own (nonlinear) static
+    tip at the final angle; ``omega1`` is Exudyn's about the sag at the start angle. Damping, a
+    payload and a pinned or free base are refused."""
     n, gravity = fx._check_robot(  # the refusals of Exudyn's model, written once there
         manipulator, gravity, ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm
     )

@@ -260,21 +260,12 @@ class RotatingArm:
         """Integrate the modal equations for the base command (from rest in static equilibrium)
         until ``settle`` s (default four periods of mode 1) after the end of the move.
 
-        The step is shortened so that the end of the move falls on a sample. The integration
-        is exact for the load interpolated linearly between samples; its difference from the
-        smooth load, ``O(dt^2 f'')``, is what remains, and a mode with ``omega dt`` near a
-        multiple of 2 pi can pick it up (aliasing). The default step resolves mode 1; a ``dt``
-        above T1 / 8 (:meth:`max_dt`) is refused unless ``check_dt=False`` (a quasi-static run
-        whose load is slow and whose samples are read one by one, not for a peak). The run
-        must fit in :data:`MAX_SAMPLES` samples.
-
-        ``physics="coupled"`` (the default) adds the floating-frame coupling terms of
-        :mod:`~flexarm.motion.coupled` (``coupling`` picks them, default all; it is only read
-        with "coupled"), integrated to second order in dt instead of exactly; ``"linear"`` is
-        the small-deflection model without them. Both warn (:class:`SmallDeflectionWarning`)
-        when the end of the arm deflects more than :data:`SMALL_DEFLECTION` of the robot's
-        length.
-        """
+        The step is shortened so that the move ends on a sample; the integration is exact for the
+        load linear between samples. A ``dt`` above T1 / 8 (:meth:`max_dt`) is refused unless
+        ``check_dt=False``; the run must fit in :data:`MAX_SAMPLES` samples.
+        ``physics="coupled"`` (default) adds the terms of :mod:`~flexarm.motion.coupled` picked by
+        ``coupling`` (second order in dt); ``"linear"`` leaves them out. Both warn
+        (:class:`SmallDeflectionWarning`) past :data:`SMALL_DEFLECTION` of the robot's length."""
         check.choice("physics", physics, PHYSICS)
         if coupling is not None and not isinstance(coupling, Coupling):
             raise TypeError(f"coupling must be a Coupling, got {type(coupling).__name__}")

@@ -56,10 +56,8 @@ EQUATIONS_PER_ELEMENT = {"B32R": 36, "B32": 36, "B31": 21}
 #: eigenvalues on: more than equations / MIN_EQUATIONS_PER_EIGENVALUE is refused before ccx
 #: runs.
 MIN_EQUATIONS_PER_EIGENVALUE = 5
-#: Below that it may still break down, with spurious negative eigenvalues (mirror images of
-#: the positive ones) and spurious positive ones among them: measured from equations / 5.2
-#: (3 nodes) to equations / 14.9 (9 nodes, refine=2, free base), never at fewer than
-#: equations / SAFE_EQUATIONS_PER_EIGENVALUE (the limit the error messages state).
+#: Below that it may still break down (spurious eigenvalues of either sign), but never at fewer
+#: than equations / SAFE_EQUATIONS_PER_EIGENVALUE (the limit the error messages state).
 SAFE_EQUATIONS_PER_EIGENVALUE = 16
 #: A negative eigenvalue beyond this fraction of the largest |omega^2| is a breakdown, not
 #: the round-off of a rigid-body mode (about 1e-13 of it).

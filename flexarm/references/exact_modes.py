@@ -28,29 +28,21 @@ MULTIPLE_ROOT_RTOL = 1e-9
 def mode_shapes(mesh: Mesh, omega, element: str = "euler-bernoulli", frame_at=None) -> np.ndarray:
     """Exact mode shapes at the nodes of ``mesh`` for the exact frequencies ``omega`` (rad/s).
 
-    Returns an (n_dof, n_modes) array in global DOF order (u, v, theta per node; theta is the
-    section rotation psi for Timoshenko), zeros at the supports, largest entry of each mode
-    positive. The frame is cut into :func:`~flexarm.references.frame_stiffness.short_pieces`
-    valid at each omega, so K(omega) has no pole there and every mode moves some node: the
-    nodal shape is the null vector of K(omega) (a basis of the null space for a multiple root
-    or the rigid-body modes), and each piece's interior follows from its end motion through
-    the closed-form bar solution and the transfer matrix of the beam
-    (:func:`~flexarm.references.dynamic_stiffness.state_matrix`; Euler-Bernoulli is its limit
-    without shear and rotary inertia). Each mode is normalized to unit modal mass
-    ``-q^T dK/d omega^2 q``: the kinetic-energy integral of the continuous members plus the
-    point masses, the exact counterpart of ``q^T M q = 1`` (a standard property of exact
-    dynamic stiffness matrices; at omega -> 0 it is the consistent mass of Eq. 3).
-
-    ``frame_at`` (omega -> frame without poles up to omega) replaces the short pieces: the
-    prestressed frame (:mod:`~flexarm.references.prestressed_frame`) gives its own.
+    Returns an (n_dof, n_modes) array in global DOF order (theta is the section rotation psi for
+    Timoshenko), zeros at the supports, largest entry of each mode positive. On
+    :func:`~flexarm.references.frame_stiffness.short_pieces` valid at each omega, the nodal shape
+    is the null vector (or null-space basis) of K(omega), and each piece's interior follows from
+    its end motion (:func:`~flexarm.references.dynamic_stiffness.state_matrix`). Modes are
+    normalized to ``-q^T dK/d omega^2 q = 1``, the exact counterpart of ``q^T M q = 1``.
+    ``frame_at`` (omega -> frame without poles up to omega) replaces the short pieces (the
+    prestressed frame gives its own).
 
     >>> from flexarm.references.wittrick_williams import exact_frequencies
     >>> robot = paper_manipulator()
     >>> mesh = fa.mesh_model(robot, elements_per_arm=4)
     >>> q = mode_shapes(mesh, exact_frequencies(robot, 2))
     >>> q.shape, bool(np.abs(q[:3]).max() == 0.0)  # clamped base node
-    ((27, 2), True)
-    """
+    ((27, 2), True)"""
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     frame_at = short_pieces(mesh, element) if frame_at is None else frame_at
     modes = np.zeros((mesh.n_dof, len(omega)))
