@@ -41,10 +41,9 @@ class Manipulator:
         Relative joint angles theta_i in degrees; arm i points along
         ``beta_i = theta_1 + ... + theta_i`` (Eq. 10).
     base : {"clamped", "pinned", "free", "spring"}
-        "clamped" fixes u, v, theta at the base; "pinned" is a free revolute base (u, v fixed);
-        "free" fixes nothing (a floating robot); "spring" fixes u, v and restrains theta by a
-        grounded rotational spring of ``base_stiffness`` (a servo's stiffness), between the
-        pinned (k -> 0) and the clamped (k -> infinity) base.
+        "clamped" fixes u, v, theta at the base; "pinned" u, v (a revolute base); "free"
+        nothing; "spring" fixes u, v and restrains theta by a rotational spring of
+        ``base_stiffness``.
     tip_mass, tip_inertia : float
         Payload at the end of the last arm (kg, kg m^2).
     hub_inertia : float
@@ -57,11 +56,9 @@ class Manipulator:
         at the elbow), from the base outwards: ``n_arms - 1`` pairs, or none (default). They
         enter M and the weight like the tip payload.
     tip_load : (float, float, float)
-        A static load at the tip: forces ``fx``, ``fy`` (N) along the drawing's X, Y and a
-        ``moment`` (N m) about Z, a dead load (it keeps its direction): a payload pushing on
-        a surface, a tool's reaction. Like :meth:`Frame.add_load` it is part of the model:
-        :func:`~flexarm.modal` solves the robot about its static state under it (with the
-        weight if ``gravity`` is given). Default (0, 0, 0): none.
+        A static dead load at the tip: ``fx``, ``fy`` (N) along X, Y and a ``moment`` (N m)
+        about Z. Like :meth:`Frame.add_load` it is part of the model: :func:`~flexarm.modal`
+        solves about the static state under it. Default (0, 0, 0): none.
 
     >>> robot = paper_manipulator()
     >>> [round(b, 1) for b in robot.beta_deg]

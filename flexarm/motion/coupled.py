@@ -1,6 +1,6 @@
 """Coupled floating-frame dynamics of the rotating arm: the linear model of
-:mod:`~flexarm.motion.rotating` plus the terms that couple the elastic motion with the prescribed
-rigid one (``physics="coupled"`` of :meth:`~flexarm.motion.RotatingArm.simulate`).
+:mod:`~flexarm.motion.rotating` plus the terms that couple the elastic motion with the
+prescribed rigid one (``physics="coupled"`` of :meth:`~flexarm.motion.RotatingArm.simulate`).
 
 In the frame turning with the hub at ``theta1(t)`` (rate Omega, acceleration alpha), a point at
 ``r + u`` accelerates as ``u'' + 2 Omega J u' + alpha J (r + u) - Omega^2 (r + u)`` (J the
@@ -9,28 +9,21 @@ loads as prestress, the free-DOF equations are
 
 ``M u'' + C u' + [K + K_G(N(t)) - Omega^2 M_t + alpha G] u + 2 Omega G u' = f(t)``
 
-* ``f(t)``: the linear model's load (weight in the body frame, ``-alpha M J r``,
-  ``+Omega^2 M r``; :func:`~flexarm.motion.loads.load_coefficients`);
+* ``f(t)``: the linear model's load (:func:`~flexarm.motion.loads.load_coefficients`);
 * ``N(t) = sum_k c_k(t) N_k``: the axial forces of the four rigid load fields ``M e_k``
-  (weight along body x and y, tangential and centripetal inertia) solved statically once,
-  ``K u_k = M e_k``, and superposed with the load's own coefficients ``c_k(t)``; each N_k
-  varies along the elements (:func:`~flexarm.assembly.axial_force_profile`) and K_G is linear
-  in it (:func:`~flexarm.elements.geometric_stiffness_profile`), so
-  ``K_G(N(t)) = sum_k c_k K_G(N_k)``;
-* ``M_t``: the mass of the translations (:func:`~flexarm.assembly.translational_mass_matrix`),
-  ``-Omega^2 M_t`` the spin softening of the centrifugal pair;
-* ``G = int rho S N^T J N dx`` (+ ``m J`` of point masses): the skew gyroscopic matrix of the
-  translational mass (:func:`gyroscopic_matrix`), giving Coriolis ``2 Omega G u'`` and the
-  tangential inertia of the deflected position ``alpha G u``.
+  (weight along body x and y, tangential and centripetal inertia), solved once,
+  ``K u_k = M e_k``; K_G is linear in N (:func:`~flexarm.elements.geometric_stiffness_profile`),
+  so ``K_G(N(t)) = sum_k c_k K_G(N_k)``;
+* ``-Omega^2 M_t`` the spin softening (:func:`~flexarm.assembly.translational_mass_matrix`);
+* ``G = int rho S N^T J N dx`` (+ ``m J`` of point masses, :func:`gyroscopic_matrix`):
+  Coriolis ``2 Omega G u'`` and the tangential inertia ``alpha G u``.
 
 Each group switches on and off in :class:`Coupling`. The initial state is the static sag at
-``theta1(0)`` of the same model, ``[K + K_G(N(0))] u = f(0)`` (the command starts at rest).
-
-Integration (:func:`integrate_coupled`): on the k modes, each oscillator ``eta'' + 2 zeta w eta'
-+ w^2 eta = p - h`` is stepped exactly for a load linear between samples
-(:func:`~flexarm.motion.integrators.oscillator_step`), and the coupling force
-``h = D(t) eta + E(t) eta'`` is taken at both ends of the step (trapezoidal, implicit: one
-2k x 2k solve per step). Second order in dt; with every term off it *is* the linear recursion.
+``theta1(0)``, ``[K + K_G(N(0))] u = f(0)``. :func:`integrate_coupled` steps each modal
+oscillator exactly for a load linear between samples
+(:func:`~flexarm.motion.integrators.oscillator_step`) with the coupling force
+``h = D(t) eta + E(t) eta'`` trapezoidal (one 2k x 2k solve per step): second order in dt,
+and with every term off the linear recursion.
 """
 
 from __future__ import annotations
