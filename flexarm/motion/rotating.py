@@ -1,28 +1,19 @@
 """The robot in the frame turning with the base joint (Section VI, Figure 9): its loads, its
 modal reduction, and the one-call :func:`simulate` of a (shaped) base move.
 
-The model, stated once (notebook ``10a_end_of_arm_dynamics`` repeats it with numbers):
-
-* The base joint follows a prescribed angle ``theta1(t)``; every other joint is held rigid at its
-  angle. The elastic deflection ``u`` is measured in the *body frame* that turns with the base
-  joint, in which the robot is the ``base="clamped"`` structure of the modal analysis drawn at
-  ``theta1 = 0`` (Eq. 7-10 with the elastic joint rotations ``psi`` zero).
-* Linear elasticity, small deflection: ``M u'' + C u' + K u = f(t)`` with the consistent M, K of
-  Eq. 1-4 and modal damping ``zeta`` (C = 0 by default). This is ``physics="linear"``. The
-  default, ``physics="coupled"`` (:mod:`~flexarm.motion.coupled`), adds what couples the
-  elastic motion with the rigid one: the geometric stiffness of the weight's and of the turn's
-  axial forces, the spin softening ``-Omega^2 M``, Coriolis ``-2 M (Omega x u')`` and
-  ``-M (alpha x u)`` on the deflected position. The weight's prestress is not small in
-  ``Omega / omega_1``: it moves omega_1 by -0.25 % with the arm up, at rest.
-* Loads, consistent through the mass matrix like :func:`flexarm.assembly.gravity_load`: the
-  weight, whose direction turns in the body frame, ``g_body = R(theta1)^T (0, -g)``; the
-  tangential inertia of the rigid motion, ``-M (alpha x r)``; and the centripetal one,
-  ``+M Omega^2 r`` (r: undeformed node positions, Omega = theta1', alpha = theta1''). Rigid
-  translations and rotations are exact in the element's shape functions, so each load is M times
-  a rigid field (:func:`load_fields`).
-* The robot starts at rest in static equilibrium under its weight at ``theta1(0)``.
-* Modal superposition of the lowest k modes, each integrated exactly for a load linear between
-  samples (:func:`~flexarm.motion.integrators.integrate_modal`; ``newmark`` checks it).
+* The base joint follows ``theta1(t)``; the other joints are rigid. The deflection ``u`` is
+  measured in the body frame turning with the base, where the robot is the clamped structure
+  drawn at ``theta1 = 0`` (Eq. 7-10 with ``psi = 0``).
+* ``physics="linear"``: ``M u'' + C u' + K u = f(t)`` with M, K of Eq. 1-4 and modal damping
+  ``zeta``. The default ``physics="coupled"`` (:mod:`~flexarm.motion.coupled`) adds the
+  geometric stiffness of the weight and the turn, spin softening, Coriolis and ``-M (alpha x
+  u)``.
+* Loads through the mass matrix (:func:`load_fields`): the weight ``R(theta1)^T (0, -g)``, the
+  tangential ``-M (alpha x r)`` and centripetal ``+M Omega^2 r`` inertia (r: undeformed node
+  positions, ``Omega = theta1'``, ``alpha = theta1''``).
+* The robot starts at rest in static equilibrium at ``theta1(0)``; the lowest k modes are
+  integrated exactly for a load linear between samples
+  (:func:`~flexarm.motion.integrators.integrate_modal`).
 * End of the arm (Eq. 7-8): rigid ``R(theta1) r_tip``, flexible plus ``R(theta1) u_tip``.
 """
 
@@ -269,21 +260,12 @@ class RotatingArm:
         """Integrate the modal equations for the base command (from rest in static equilibrium)
         until ``settle`` s (default four periods of mode 1) after the end of the move.
 
-        The step is shortened so that the end of the move falls on a sample. The integration
-        is exact for the load interpolated linearly between samples; its difference from the
-        smooth load, ``O(dt^2 f'')``, is what remains, and a mode with ``omega dt`` near a
-        multiple of 2 pi can pick it up (aliasing). The default step resolves mode 1; a ``dt``
-        above T1 / 8 (:meth:`max_dt`) is refused unless ``check_dt=False`` (a quasi-static run
-        whose load is slow and whose samples are read one by one, not for a peak). The run
-        must fit in :data:`MAX_SAMPLES` samples.
-
-        ``physics="coupled"`` (the default) adds the floating-frame coupling terms of
-        :mod:`~flexarm.motion.coupled` (``coupling`` picks them, default all; it is only read
-        with "coupled"), integrated to second order in dt instead of exactly; ``"linear"`` is
-        the small-deflection model without them. Both warn (:class:`SmallDeflectionWarning`)
-        when the end of the arm deflects more than :data:`SMALL_DEFLECTION` of the robot's
-        length.
-        """
+        The step is shortened so that the move ends on a sample; the integration is exact for the
+        load linear between samples. A ``dt`` above T1 / 8 (:meth:`max_dt`) is refused unless
+        ``check_dt=False``; the run must fit in :data:`MAX_SAMPLES` samples.
+        ``physics="coupled"`` (default) adds the terms of :mod:`~flexarm.motion.coupled` picked by
+        ``coupling`` (second order in dt); ``"linear"`` leaves them out. Both warn
+        (:class:`SmallDeflectionWarning`) past :data:`SMALL_DEFLECTION` of the robot's length."""
         check.choice("physics", physics, PHYSICS)
         if coupling is not None and not isinstance(coupling, Coupling):
             raise TypeError(f"coupling must be a Coupling, got {type(coupling).__name__}")
