@@ -31,7 +31,7 @@ EXEMPT = {
     "15.49", "15.48", "15.47", "15.15", "7.49", "7.07", "14.03", "7.74", "7.10", "7.1",
     # full angles of the sweeps' ranges (deg) and the percent base of a ratio
     "90", "180", "-180", "270", "360", "100",
-    # the 10 % drawing scale of the mode figures (an input of fa.plotting.mode_figure)
+    # the 10 % drawing scale of the mode figures (an input of study.plotting.mode_figure)
     "10",
 }  # fmt: skip
 #: Years (citations): four digits from 1900 to 2099.
