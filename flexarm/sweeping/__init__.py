@@ -52,6 +52,7 @@ from ..model import Manipulator
 from ..results import ACCURACY_RTOL, UNUSABLE_ERROR, AccuracyWarning, SolverCheckError
 from .angles import BYTES_PER_ROW_ENTRY, joint_angles
 from .assembled import both_planes, sweep_assembled, sweep_options
+from .basis import settle_grouped
 from .chain import Chain, Configurations
 from .frames import is_frames, sweep_frames
 from .one_angle import (
@@ -218,7 +219,7 @@ def _warm_started(batch: Configurations, n_cfg: int, n: int, k: int):
     a degree apart and converge in about 5 iterations instead of 8).
     """
     one_angle = batch.cs.shape[1] == 1 and batch.chain.n_rigid == 0
-    ritz = one_angle and n_cfg >= 2 * RITZ_STRIDE
+    ritz = n_cfg >= 2 * RITZ_STRIDE
     stride = RITZ_STRIDE if ritz else WARM_STRIDE
     coarse = np.unique(np.linspace(0, n_cfg - 1, -(-n_cfg // stride) + 1).round().astype(int))
     rest = np.setdiff1d(np.arange(n_cfg), coarse)
@@ -233,6 +234,14 @@ def _warm_started(batch: Configurations, n_cfg: int, n: int, k: int):
         return lam, X, converged
     p = block_size(n, k)
     start = pairs = None
+    if ritz and theta is None:  # any other chain: H applied itself (sweeping.basis)
+        found = settle_grouped(batch, rest, blocks[:, :, : k + 1], p, k, tolerance)
+        if found is not None:
+            ok, rho, Xr, start = found
+            lam[rest[ok]], X[rest[ok]] = rho[ok], Xr[ok]
+            rest, start = rest[~ok], start[~ok]
+            if not len(rest):
+                return lam, X, converged
     if ritz and theta is not None:
         # the basis: the wanted vectors and the first guard (whose Ritz value bounds the gap
         # below the smallest wanted one), not the whole blocks: a smaller eigenproblem

@@ -179,6 +179,7 @@ class Configurations:
 
     def __init__(self, chain: Chain, angles_deg: np.ndarray):
         self.chain = chain
+        self.angles_deg = angles_deg
         theta = np.radians(angles_deg[:, 1:])
         self.cs = np.stack([np.cos(theta), np.sin(theta)], axis=-1)
         self.MD, self.MU = chain.mass_blocks(self.cs)
