@@ -392,7 +392,10 @@ def test_every_configuration_gets_an_error_estimate():
     w2, error = sweeping.omega_squared(chain, np.array(configurations(20)), 6)
     assert error.shape == w2.shape == (25, 6)
     assert np.all(error[:, 0] == 0.0)  # the rigid mode: exact
-    assert np.all(error[:, 1:] < 1e-11) and error[:, 1:].max() > 0.0
+    # at least the error the stopping rule accepts (RTOL / 2 plus 32 ulps of omega1^2 /
+    # omega^2, here up to ~1e-11), and no more than a few times it
+    assert np.all(error[:, 1:] >= (1 - 1e-9) * sweeping.accepted_error(1.0 / w2[:, 1:]))
+    assert np.all(error[:, 1:] < 3e-11)
 
 
 def at_theta1_zero(angles):

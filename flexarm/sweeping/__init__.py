@@ -63,7 +63,21 @@ from .one_angle import (
     ritz_pairs,
     settled,
 )
-from .subspace import block_size, largest_eigenvalues, tolerance
+from .parallel import (
+    PARALLEL_MIN_NODES,
+    progress_bar,
+    show_progress,
+    solve_chunks,
+    worker_count,
+)
+from .subspace import (
+    FLOOR_ULPS,
+    LOCK_RATIO,
+    RTOL,
+    block_size,
+    largest_eigenvalues,
+    tolerance,
+)
 
 #: Configurations times nodes solved together (bounds the memory: ~0.25 kB per node,
 #: configuration and iteration vector).
@@ -86,6 +100,8 @@ def sweep(
     gravity: float = 0.0,
     base_rate: float = 0.0,
     plane: str = "in",
+    workers: int | None = 1,
+    progress: bool | None = None,
 ) -> np.ndarray:
     """Lowest angular frequencies (rad/s) of ``manipulator`` at many joint configurations.
 
@@ -108,6 +124,15 @@ def sweep(
         steady base rate (rad/s), on a clamped base; "out" the out-of-plane problem, "both"
         the two planes' lowest modes merged. These are solved by dense LAPACK per
         configuration (:mod:`~flexarm.sweeping.assembled`), what they share computed once.
+    workers : int or None
+        Processes that solve the configurations' chunks (:mod:`~flexarm.sweeping.parallel`):
+        1 (default) this one; -1 or None every core this process may use. The result is bit
+        for bit the same for any number; a pool (about 1 s to start) is used only for large
+        sweeps (:data:`~flexarm.sweeping.parallel.PARALLEL_MIN_NODES`), and only on the
+        chain path (not with a prestress, out of the plane, or over Frames).
+    progress : bool or None
+        A tqdm progress bar on stderr, one step per chunk: None (default) shows it for long
+        sweeps on a terminal only (never in a notebook), True always, False never.
 
     Returns
     -------
@@ -124,6 +149,8 @@ def sweep(
     >>> sweep(paper_manipulator(), [[45.0, -15.0]]).round(1).tolist()
     [[39.3, 236.5, 683.6]]
     """
+    n_workers = worker_count(workers)
+    show_progress(progress, 0)  # checked before any work
     if is_frames(manipulator):
         args = (manipulator, joint_angles_deg, nodes, elements_per_arm, n_modes, element)
         return sweep_frames(*args, gravity=gravity, base_rate=base_rate, plane=plane)
@@ -154,13 +181,26 @@ def sweep(
     )
     chain = Chain(manipulator, n, element)
     n_modes = check.n_modes(n_modes, chain.n_free)
-    w2 = np.empty((len(unique), n_modes))
-    error = np.empty((len(unique), n_modes))
-    n_chunks = -(-len(unique) * chain.n_nodes // CHUNK_NODES)
-    with single_blas_thread():  # stacks of tiny matrices: BLAS threads only contend
-        for idx in np.array_split(np.arange(len(unique)), max(n_chunks, 1)):
-            if len(idx):
-                w2[idx], error[idx] = omega_squared(chain, unique[idx], n_modes)
+    size = len(unique) * chain.n_nodes
+    n_chunks = max(-(-size // CHUNK_NODES), 1)
+    chunks = [idx for idx in np.array_split(np.arange(len(unique)), n_chunks) if len(idx)]
+    bar = progress_bar(show_progress(progress, size), len(chunks))
+    try:
+        w2, error = solve_chunks(
+            Chain,
+            (manipulator, n, element),
+            omega_squared,
+            chain,
+            unique,
+            n_modes,
+            chunks,
+            n_workers if size >= PARALLEL_MIN_NODES else 1,
+            bar,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    with single_blas_thread():
         _resolve_failed(chain, unique, w2, error, angles, inverse.ravel())
     return np.sqrt(w2)[inverse.ravel()].reshape(len(angles), n_modes)
 
@@ -183,7 +223,9 @@ def _sweep_bytes(n_elements: int, n_nodes: int, n_configs: int, n_modes: int) ->
 
 def omega_squared(chain: Chain, angles_deg: np.ndarray, n_modes: int):
     """omega^2 of the ``n_modes`` lowest modes of each configuration (n_cfg, n_modes) and the
-    estimated relative error of each omega (inf where the iteration did not converge)."""
+    estimated relative error of each omega: the larger of its Rayleigh check
+    (:func:`rayleigh_error`) and the error its stopping rule accepts
+    (:func:`accepted_error`); inf where the iteration did not converge."""
     n_cfg = len(angles_deg)
     w2 = np.zeros((n_cfg, n_modes))
     error = np.zeros((n_cfg, n_modes))
@@ -194,7 +236,8 @@ def omega_squared(chain: Chain, angles_deg: np.ndarray, n_modes: int):
     lam, X, converged = _warm_started(batch, n_cfg, chain.n_dof, n_elastic)
     with np.errstate(divide="ignore", invalid="ignore"):
         w2[:, chain.n_rigid :] = 1.0 / lam
-        error[:, chain.n_rigid :] = rayleigh_error(lam, X, batch.kinetic(X))
+        accepted = accepted_error(lam)
+        error[:, chain.n_rigid :] = np.maximum(rayleigh_error(lam, X, batch.kinetic(X)), accepted)
     error[~converged] = np.inf
     return w2, error
 
@@ -278,6 +321,15 @@ WARM_STRIDE = 8
 WARM_NOISE = 1e-4
 
 
+def accepted_error(lam: np.ndarray) -> np.ndarray:
+    """The relative error of each ``omega = lambda^-1/2`` that the stopping rules accept: an
+    eigenvalue change (subspace iteration) or a residual bound (the Rayleigh-Ritz paths) of
+    :func:`~flexarm.sweeping.subspace.tolerance`, i.e. RTOL relative plus FLOOR_ULPS ulps of
+    the largest eigenvalue of the pass, which locking keeps within LOCK_RATIO of it."""
+    spread = np.minimum(lam[:, :1] / lam, LOCK_RATIO)
+    return 0.5 * (RTOL + FLOOR_ULPS * np.finfo(float).eps * spread)
+
+
 def rayleigh_error(lam: np.ndarray, X: np.ndarray, kinetic: np.ndarray) -> np.ndarray:
     """Relative distance of each ``omega = lambda^-1/2`` to the Rayleigh quotient of its Ritz
     vector x, ``omega_RQ^2 = |x|^2 / (q^T M q)``: its strain energy is ``|x|^2`` exactly in
@@ -348,5 +400,5 @@ def _rows(rows: np.ndarray) -> str:
 
 # fmt: off
 __all__ = ["BYTES_PER_ELEMENT", "BYTES_PER_NODE_VECTOR", "BYTES_PER_ROW_ENTRY", "CHUNK_NODES",
-    "FALLBACK_METHODS", "RITZ_NOISE", "RITZ_STRIDE", "WARM_NOISE", "WARM_STRIDE", "joint_angles",
-    "omega_squared", "rayleigh_error", "sweep"]
+    "FALLBACK_METHODS", "RITZ_NOISE", "RITZ_STRIDE", "WARM_NOISE", "WARM_STRIDE",
+    "accepted_error", "joint_angles", "omega_squared", "rayleigh_error", "sweep"]
