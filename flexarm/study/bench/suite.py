@@ -15,6 +15,7 @@ from flexarm._threads import blas_threads, single_blas_thread
 from flexarm.study.bench.default_method import default_scaling
 from flexarm.study.bench.measurements import formulations, scaling, single_solve, sweep_benchmark
 from flexarm.study.bench.profile import single_solve_profile, sweep_profile
+from flexarm.study.bench.sweeps import grid_2d, sweep_floor
 from flexarm.study.bench.targets import collect_time, targets
 
 #: Sizes of the full run and of ``--quick`` (whole run under ~20 s).
@@ -27,6 +28,9 @@ FULL: dict[str, Any] = dict(
     fine=(10, 20, 40, 80, 160, 320, 640),
     default_nodes=(321, 1281, 5121, 20481, 81921, 100001),
     collect=True,
+    floor_configs=3600,
+    floor_repeats=5,
+    grid_side=316,
 )
 QUICK: dict[str, Any] = dict(
     repeats=30,
@@ -37,6 +41,9 @@ QUICK: dict[str, Any] = dict(
     fine=(10, 20, 40, 80, 160),
     default_nodes=(321, 1281, 5121),
     collect=True,
+    floor_configs=900,
+    floor_repeats=3,
+    grid_side=100,
 )
 TINY: dict[str, Any] = dict(
     repeats=2,
@@ -47,6 +54,9 @@ TINY: dict[str, Any] = dict(
     fine=(4, 8),
     default_nodes=(321, 641),
     collect=False,
+    floor_configs=20,
+    floor_repeats=1,
+    grid_side=6,
 )
 #: The sizes of each ``mode`` of :func:`run` (looked up when it runs).
 MODES: dict[str, dict[str, Any]] = {"full": FULL, "quick": QUICK, "tiny": TINY}
@@ -109,6 +119,8 @@ def run(mode: str = "quick", progress: bool = False) -> dict:
             ),
             "scaling": scaling(sizes["scaling"], progress=bar),
             "default_method": default_scaling(sizes["default_nodes"], progress=bar),
+            "sweep_floor": sweep_floor(sizes["floor_configs"], sizes["floor_repeats"]),
+            "sweep_grid": grid_2d(sizes["grid_side"]),
             "formulations": formulations(sizes["fine"]),
             "collect_only_s": collect_time() if sizes["collect"] else None,
             "profile": {

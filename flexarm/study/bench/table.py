@@ -6,6 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from flexarm.study.bench.sweeps import sweep_floor_lines
+
 
 def format_table(result: dict) -> str:
     """The benchmark's figures (a :func:`flexarm.study.bench.run` dict) as readable text."""
@@ -27,6 +29,8 @@ def format_table(result: dict) -> str:
                 f"{w[f'ratio_vs_{peer}']:.0f}x faster, max rel. difference "
                 f"{w[f'max_rel_difference_vs_{peer}']:.0e}"
             )
+    floor = sweep_floor_lines(result)
+    lines += ["", *floor] if floor else []
     lines += ["", "scaling: lowest 6 modes, time (s) / peak traced memory (MB) / error of omega1"]
     head = f"  {'el/arm':>7} {'DOF':>7}  {'modal sparse':>28}  {'fa.sweep':>28}"
     if sc["slope_opensees"] is not None:

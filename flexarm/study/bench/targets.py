@@ -107,7 +107,9 @@ def targets(result: dict) -> list[dict]:
             "{:.2f} s",
         ),
     ]
-    return rows
+    from flexarm.study.bench.sweeps import sweep_floor_targets  # it uses _row
+
+    return rows + sweep_floor_targets(result)
 
 
 def _default_rows(d: dict | None) -> list[dict]:
