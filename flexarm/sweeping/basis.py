@@ -117,4 +117,49 @@ def _interpolated(chain, angles, last_deg, blocks, p: int, k: int, tol):
     return ok, rho, X, pairs.Z
 
 
-__all__ = ["GROUP_MIN", "Apply", "settle", "settle_grouped"]
+#: Where fewer than this share of the configurations settle (configurations far apart for
+#: the basis, e.g. a coarse 2-D grid), a second round extends the basis ...
+RESETTLE_SHARE = 0.5
+#: ... by one in this many of the unsettled configurations, iterated from their Ritz block.
+RESETTLE_STRIDE = 16
+
+
+def settle_in_rounds(batch, rest: np.ndarray, blocks: np.ndarray, p: int, k: int, tol, iterate):
+    """:func:`settle_grouped` on the configurations ``rest``, and where fewer than
+    :data:`RESETTLE_SHARE` of them settle, once more with the basis extended by the blocks of
+    every :data:`RESETTLE_STRIDE`-th unsettled configuration, solved by ``iterate(idx,
+    start)`` (subspace iteration from ``start``: ``(lam, X, converged, blocks)``).
+
+    Returns ``(solved, rest, start)``: a list of ``(configurations, lam, X, converged)``
+    solved here, the configurations left and their Ritz blocks (start blocks for the
+    iteration), or None if the basis does not serve."""
+    solved = []
+    start = None
+    for round_ in range(2):
+        found = settle_grouped(batch, rest, blocks, p, k, tol)
+        if found is None:
+            break
+        ok, rho, X, start = found
+        solved.append((rest[ok], rho[ok], X[ok], np.ones(int(ok.sum()), dtype=bool)))
+        share = ok.mean() if len(ok) else 1.0
+        rest, start = rest[~ok], start[~ok]
+        if round_ or share >= RESETTLE_SHARE or len(rest) < 2 * RESETTLE_STRIDE:
+            break
+        pick = np.zeros(len(rest), dtype=bool)
+        pick[::RESETTLE_STRIDE] = True
+        lam, Xe, converged, more = iterate(rest[pick], start[pick])
+        solved.append((rest[pick], lam, Xe, converged))
+        blocks = np.concatenate([blocks, more[:, :, : blocks.shape[-1]]])
+        rest, start = rest[~pick], start[~pick]
+    return solved, rest, start
+
+
+__all__ = [
+    "GROUP_MIN",
+    "RESETTLE_SHARE",
+    "RESETTLE_STRIDE",
+    "Apply",
+    "settle",
+    "settle_grouped",
+    "settle_in_rounds",
+]
