@@ -71,6 +71,45 @@ def test_pinned_and_free_bases_equal_modal_with_most_configurations_not_iterated
     assert offered > 0.9 * len(angles) and accepted > 0.9 * offered  # measured: all
 
 
+@pytest.mark.parametrize("stiffness", [1e2, 1e4, 1e6])
+def test_spring_base_equals_modal(stiffness):
+    """A rotational spring at the base (N m/rad; omega1 = 3.5, 26 and 40 rad/s: from near the
+    pinned robot's rigid rotation to near the clamped robot's 39 rad/s) is one more
+    coordinate, z0 = sqrt(k) theta, with K = I in the sweep's coordinates: no condensation,
+    and over one joint angle H is interpolated exactly as for a clamped base."""
+    robot = fa.paper_manipulator(base="spring", base_stiffness=stiffness, hub_inertia=0.05)
+    theta2 = np.linspace(-30.0, 30.0, 3 * sweeping.RITZ_STRIDE)
+    angles = np.column_stack([np.zeros_like(theta2), theta2])
+    assert_equal_within_estimates(robot, angles, 4)
+
+
+def test_spring_base_three_arms_with_a_payload_equal_modal():
+    robot = fa.Manipulator(
+        (ARM, ARM, ARM), (0.0, 0.0, 0.0), base="spring", base_stiffness=1e3, tip_mass=0.3
+    )
+    angles = np.array([[0.0, 10.0, 20.0], [0.0, -50.0, 90.0], [0.0, 180.0, 0.0]])
+    assert_equal_within_estimates(robot, angles, 5)
+
+
+def test_spring_stiffness_spans_the_pinned_and_clamped_bases():
+    """Each omega_i of the spring base lies between the pinned base's (k -> 0) and the
+    clamped base's (k -> infinity) and rises with k (more stiffness raises every eigenvalue:
+    Courant-Fischer); at k = 1e12 N m/rad it is the clamped robot's."""
+    angles = [[0.0, -15.0]]
+    pinned = fa.sweep(fa.paper_manipulator(base="pinned"), angles, n_modes=3)[0]
+    clamped = fa.sweep(fa.paper_manipulator(), angles, n_modes=3)[0]
+    ks = np.logspace(0, 12, 7)
+    w = np.array(
+        [
+            fa.sweep(fa.paper_manipulator(base="spring", base_stiffness=k), angles, n_modes=3)[0]
+            for k in ks
+        ]
+    )
+    assert np.all(np.diff(w, axis=0) >= 0.0)  # monotone in k
+    assert np.all(w[:, 1:] >= pinned[1:]) and np.all(w[:, :] <= clamped)
+    np.testing.assert_allclose(w[-1], clamped, rtol=1e-4)
+
+
 @pytest.mark.parametrize("base, share", [("clamped", 0.9), ("pinned", 0.1)])
 def test_three_arm_grid_equals_modal(monkeypatch, base, share):
     """theta2 x theta3 of a 3-arm chain: clamped, each theta2 row is interpolated exactly in

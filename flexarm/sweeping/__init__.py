@@ -21,6 +21,10 @@ serves only as a start, or where a residual bound proves its Ritz values):
   Over one joint angle of a clamped chain H is a trigonometric polynomial of degree 4, exact
   from 9 samples (:mod:`~flexarm.sweeping.one_angle`): a few configurations' converged blocks
   give Rayleigh-Ritz pairs for all, accepted by a residual bound or iterated from there.
+  Any other chain (a pinned or free base, three or more arms) takes the same pairs from H
+  itself, or interpolated over its last joint angle (:mod:`~flexarm.sweeping.basis`).
+* ``workers=`` solves the chunks of configurations on several processes, with the same
+  result bit for bit (:mod:`~flexarm.sweeping.parallel`); ``progress=`` a tqdm bar.
 * every returned frequency is checked: the element-energy Rayleigh quotient of its Ritz vector
   (strain energy ``|z|^2`` in these coordinates, kinetic energy from the full M, rigid motion
   and payload included, like :func:`flexarm.results.energy_omega_squared`) must agree with

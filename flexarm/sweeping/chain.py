@@ -35,11 +35,12 @@ class Chain:
 
     def __init__(self, manipulator: Manipulator, elements_per_arm: int, element: str):
         mesh = mesh_model(manipulator, elements_per_arm)
-        if mesh.point_springs.any():
-            raise ValueError(
-                "sweep does not model a spring base (base='spring'): use fa.modal for each "
-                "configuration"
-            )
+        springs = mesh.point_springs.copy()
+        #: a spring base's rotational stiffness (N m/rad), or None
+        self.spring = float(springs[0, 2]) if springs[0, 2] > 0.0 else None
+        springs[0, 2] = 0.0
+        if springs.any():  # pragma: no cover - a Manipulator has springs at its base only
+            raise ValueError("sweep models a rotational spring at the base only")
         n_el = mesh.n_elements
         chain = np.column_stack([np.arange(n_el), np.arange(1, n_el + 1)])
         if not np.array_equal(mesh.connectivity, chain):  # pragma: no cover - by construction
@@ -54,7 +55,8 @@ class Chain:
         # the base node's free DOF (none, theta, or u v theta) are the rigid coordinates
         self.n_rigid = rigid_body_count(mesh)
         self.n_free = len(mesh.free_dofs)
-        self.n_dof = 3 * self.n_arms * elements_per_arm  # element coordinates d (or z)
+        # element coordinates d (or z), and a spring base's rotation (z0 = sqrt(k) theta)
+        self.n_dof = 3 * self.n_arms * elements_per_arm + (self.spring is not None)
         k, m = local_element_matrices(mesh, element)
         first = elements_per_arm * np.arange(self.n_arms)
         # one matrix per arm: its elements are equal (their lengths differ by round-off only)
@@ -154,6 +156,27 @@ class Chain:
                 carry = _turn(carry, cs[:, a - 1, 0], -cs[:, a - 1, 1])  # R(theta)^T
         return g, carry + f[:, 0]
 
+    def split(self, Z: np.ndarray):
+        """Element coordinates ``d = C^-T z`` (n_cfg, n_el, 3, p) and the base node's motion
+        r (n_cfg, 3, p) of vectors Z (n_cfg, n_dof, p): a spring base's rotation is
+        ``z0 / sqrt(k)`` (strain energy ``k theta^2 / 2 = z0^2 / 2``), else r is 0."""
+        n_cfg, p = Z.shape[0], Z.shape[-1]
+        r = np.zeros((n_cfg, 3, p))
+        if self.spring is not None:
+            r[:, 2] = Z[:, -1] / np.sqrt(self.spring)
+            Z = Z[:, :-1]
+        d = np.swapaxes(self.Cinv, -1, -2)[None] @ Z.reshape(n_cfg, -1, 3, p)
+        return d, r
+
+    def joined(self, g: np.ndarray, base: np.ndarray) -> np.ndarray:
+        """The transpose of :meth:`split`: ``C^-1 g`` and a spring base's ``theta`` force
+        over ``sqrt(k)``, as vectors (n_cfg, n_dof, p)."""
+        n_cfg, p = g.shape[0], g.shape[-1]
+        out = (self.Cinv[None] @ g).reshape(n_cfg, -1, p)
+        if self.spring is None:
+            return out
+        return np.concatenate([out, base[:, 2:3] / np.sqrt(self.spring)], axis=1)
+
     def rigid_motions(self, cs: np.ndarray) -> np.ndarray:
         """The rigid coordinates' motions R (n_cfg, n_nodes, 3, n_rigid) of the whole chain."""
         n_cfg = len(cs)
@@ -215,9 +238,7 @@ class Configurations:
         """``H Z`` for the configurations ``idx``: Z is (len(idx), n_dof, p)."""
         chain, c = self.chain, self.cs[idx]
         p = Z.shape[-1]
-        z = Z.reshape(len(idx), -1, 3, p)
-        d = np.swapaxes(chain.Cinv, -1, -2)[None] @ z  # d = C^-T z  (K_d = C C^T)
-        q = chain.positions(d, np.zeros((len(idx), 3, p)), c)
+        q = chain.positions(*chain.split(Z), c)
         f = block_matvec(self.MD0[idx], self.MU[idx], q)
         if self.rigid is not None:
             M0R, N_inv, X, W = self.rigid
@@ -231,15 +252,13 @@ class Configurations:
                 sP, dW = W[0][idx], W[1][idx]
                 Wq = sP @ (dW * (np.swapaxes(sP, -1, -2) @ q[:, -1]))
                 f[:, -1] += Wq - np.swapaxes(X[idx], -1, -2) @ M0Rq
-        g, _ = chain.adjoint(f, c)
-        return (chain.Cinv[None] @ g).reshape(len(idx), chain.n_dof, p)  # C^-1 B^T M B C^-T
+        return chain.joined(*chain.adjoint(f, c))  # C^-1 B^T M B C^-T
 
     def kinetic(self, X: np.ndarray) -> np.ndarray:
         """``q^T M q`` of each vector of X (n_cfg, n_dof, p), q the whole motion: the elastic
         one plus the rigid one of the condensation, with the full M (payload included)."""
         chain, n_cfg, p = self.chain, len(self.cs), X.shape[-1]
-        d = np.swapaxes(chain.Cinv, -1, -2)[None] @ X.reshape(n_cfg, -1, 3, p)
-        q = chain.positions(d, np.zeros((n_cfg, 3, p)), self.cs)
+        q = chain.positions(*chain.split(X), self.cs)
         if self.rigid is not None:  # plus the rigid motion that keeps q M-orthogonal to R
             M0R, N_inv, Xc, _ = self.rigid
             coef = N_inv @ (np.swapaxes(M0R, -1, -2) @ q.reshape(n_cfg, -1, p))
