@@ -9,8 +9,8 @@ timed (CPU time, ``time.process_time``). :func:`sweep_floor` times :func:`flexar
 (``workers=1``, median CPU time of ``repeats`` runs) on the very same configurations and
 reports ``ratio`` = floor / sweep (how many times faster than the floor the sweep is) with the
 largest relative difference of the elastic omegas (the floor's own round-off, dsygvx's
-absolute ``eps * |K|`` error, dominates it). A spring base is reported as not swept
-(``fa.sweep`` refuses it).
+absolute ``eps * |K|`` error, dominates it). A case ``fa.sweep`` refuses (a spring base,
+before it was modelled) is reported with the refusal instead.
 
 :func:`grid_2d` times a theta2 x theta3 grid of the 3-arm chain (``side**2``
 configurations) on one worker and on two (wall and CPU time of this process; the workers'
@@ -60,7 +60,7 @@ def grid(side: int) -> np.ndarray:
 def cases(n_configs: int) -> dict[str, tuple[Manipulator, np.ndarray]]:
     """The swept robots and their configurations: clamped and pinned 2-arm (theta2 sweep), a
     3-arm chain over theta3 (theta2 = 30 deg) and over a theta2 x theta3 grid of about
-    ``n_configs`` configurations, and a spring base (not swept)."""
+    ``n_configs`` configurations, and a spring base (k = 1e4 N m/rad)."""
     side = max(int(round(np.sqrt(n_configs))), 2)
     theta3 = theta2_sweep(n_configs)
     theta3 = np.column_stack([theta3[:, 0], np.full(n_configs, 30.0), theta3[:, 1]])
