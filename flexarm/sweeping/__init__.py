@@ -56,7 +56,7 @@ from ..model import Manipulator
 from ..results import ACCURACY_RTOL, UNUSABLE_ERROR, AccuracyWarning, SolverCheckError
 from .angles import BYTES_PER_ROW_ENTRY, joint_angles
 from .assembled import both_planes, sweep_assembled, sweep_options
-from .basis import settle_in_rounds
+from .basis import settle_grouped
 from .chain import Chain, Configurations
 from .frames import is_frames, sweep_frames
 from .one_angle import (
@@ -282,18 +282,13 @@ def _warm_started(batch: Configurations, n_cfg: int, n: int, k: int):
     p = block_size(n, k)
     start = pairs = None
     if ritz and theta is None:  # any other chain: H applied itself (sweeping.basis)
-
-        def iterate(idx, begin):
-            begin = begin + RITZ_NOISE * np.random.default_rng(2).standard_normal((1, n, p))
-            return largest_eigenvalues(operator(batch, idx, None, None), len(idx), n, k, begin)
-
-        solved, rest, start = settle_in_rounds(
-            batch, rest, blocks[:, :, : k + 1], p, k, tolerance, iterate
-        )
-        for idx, *found in solved:
-            lam[idx], X[idx], converged[idx] = found
-        if not len(rest):
-            return lam, X, converged
+        found = settle_grouped(batch, rest, blocks[:, :, : k + 1], p, k, tolerance)
+        if found is not None:
+            ok, rho, Xr, start = found
+            lam[rest[ok]], X[rest[ok]] = rho[ok], Xr[ok]
+            rest, start = rest[~ok], start[~ok]
+            if not len(rest):
+                return lam, X, converged
     if ritz and theta is not None:
         # the basis: the wanted vectors and the first guard (whose Ritz value bounds the gap
         # below the smallest wanted one), not the whole blocks: a smaller eigenproblem
