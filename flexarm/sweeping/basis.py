@@ -26,6 +26,13 @@ from .subspace import LOCK_RATIO
 
 Apply = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
+#: Where two or more joint angles vary within a chunk (a 2-D grid), every BASIS_STRIDE-th
+#: configuration is solved cold (:data:`~flexarm.sweeping.RITZ_STRIDE` where one does): a
+#: 2-D patch needs more of them for its basis. Measured on a 3-arm chain: a 60 x 60 grid
+#: (6 deg apart) 3 900 configs/s at 32 against 2 900 at 64; a theta2 sweep of the pinned
+#: robot 6 000 at 32 against 7 900 at 64 (one CPU under load, medians of 3).
+BASIS_STRIDE = 32
+
 
 def settle(apply: Apply, n_cfg: int, blocks: np.ndarray, p: int, k: int, tol):
     """Rayleigh-Ritz pairs of the ``n_cfg`` configurations on the span of ``blocks``.
@@ -117,4 +124,4 @@ def _interpolated(chain, angles, last_deg, blocks, p: int, k: int, tol):
     return ok, rho, X, pairs.Z
 
 
-__all__ = ["GROUP_MIN", "Apply", "settle", "settle_grouped"]
+__all__ = ["BASIS_STRIDE", "GROUP_MIN", "Apply", "settle", "settle_grouped"]
