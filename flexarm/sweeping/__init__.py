@@ -56,7 +56,7 @@ from ..model import Manipulator
 from ..results import ACCURACY_RTOL, UNUSABLE_ERROR, AccuracyWarning, SolverCheckError
 from .angles import BYTES_PER_ROW_ENTRY, joint_angles
 from .assembled import both_planes, sweep_assembled, sweep_options
-from .basis import BASIS_STRIDE, settle_grouped
+from .basis import basis_stride, settle_grouped
 from .chain import Chain, Configurations
 from .frames import is_frames, sweep_frames
 from .one_angle import (
@@ -267,8 +267,7 @@ def _warm_started(batch: Configurations, n_cfg: int, n: int, k: int):
     """
     one_angle = batch.cs.shape[1] == 1 and batch.chain.n_rigid == 0
     ritz = n_cfg >= 2 * RITZ_STRIDE
-    varying = np.count_nonzero(np.ptp(batch.angles_deg[:, 1:], axis=0))  # joint angles
-    stride = (BASIS_STRIDE if varying > 1 else RITZ_STRIDE) if ritz else WARM_STRIDE
+    stride = (basis_stride(batch.angles_deg) or RITZ_STRIDE) if ritz else WARM_STRIDE
     coarse = np.unique(np.linspace(0, n_cfg - 1, -(-n_cfg // stride) + 1).round().astype(int))
     rest = np.setdiff1d(np.arange(n_cfg), coarse)
     theta = np.arctan2(batch.cs[:, 0, 1], batch.cs[:, 0, 0]) if one_angle else None

@@ -26,12 +26,23 @@ from .subspace import LOCK_RATIO
 
 Apply = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
-#: Where two or more joint angles vary within a chunk (a 2-D grid), every BASIS_STRIDE-th
-#: configuration is solved cold (:data:`~flexarm.sweeping.RITZ_STRIDE` where one does): a
-#: 2-D patch needs more of them for its basis. Measured on a 3-arm chain: a 60 x 60 grid
-#: (6 deg apart) 3 900 configs/s at 32 against 2 900 at 64; a theta2 sweep of the pinned
-#: robot 6 000 at 32 against 7 900 at 64 (one CPU under load, medians of 3).
+#: Where the configurations of a chunk that share every joint angle but the last are fewer
+#: than :data:`ROW_MIN` on average (a coarse 2-D grid), every BASIS_STRIDE-th one is solved
+#: cold for the basis (:data:`~flexarm.sweeping.RITZ_STRIDE` otherwise): a 2-D patch needs
+#: more of them. Measured on a 3-arm chain: a 60 x 60 grid (6 deg apart) 3 900 configs/s
+#: at 32 against 2 900 at 64; a theta2 sweep of the pinned robot 6 000 at 32 against 7 900
+#: at 64 (one CPU under load, medians of 3).
 BASIS_STRIDE = 32
+ROW_MIN = 128
+
+
+def basis_stride(angles_deg: np.ndarray) -> int | None:
+    """:data:`BASIS_STRIDE` for configurations (deg, (n_cfg, n_arms)) whose rows (equal
+    joint angles but the last) hold fewer than :data:`ROW_MIN` on average, else None."""
+    if angles_deg.shape[1] < 3:
+        return None
+    rows = len(np.unique(angles_deg[:, 1:-1], axis=0))
+    return BASIS_STRIDE if rows > 1 and len(angles_deg) < ROW_MIN * rows else None
 
 
 def settle(apply: Apply, n_cfg: int, blocks: np.ndarray, p: int, k: int, tol):
@@ -124,4 +135,12 @@ def _interpolated(chain, angles, last_deg, blocks, p: int, k: int, tol):
     return ok, rho, X, pairs.Z
 
 
-__all__ = ["BASIS_STRIDE", "GROUP_MIN", "Apply", "settle", "settle_grouped"]
+__all__ = [
+    "BASIS_STRIDE",
+    "GROUP_MIN",
+    "ROW_MIN",
+    "Apply",
+    "basis_stride",
+    "settle",
+    "settle_grouped",
+]
