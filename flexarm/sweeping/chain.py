@@ -156,7 +156,7 @@ class Chain:
                 carry = _turn(carry, cs[:, a - 1, 0], -cs[:, a - 1, 1])  # R(theta)^T
         return g, carry + f[:, 0]
 
-    def split(self, Z: np.ndarray):
+    def split(self, Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Element coordinates ``d = C^-T z`` (n_cfg, n_el, 3, p) and the base node's motion
         r (n_cfg, 3, p) of vectors Z (n_cfg, n_dof, p): a spring base's rotation is
         ``z0 / sqrt(k)`` (strain energy ``k theta^2 / 2 = z0^2 / 2``), else r is 0."""
