@@ -150,3 +150,34 @@ def test_the_last_joint_angle_interpolation_is_exact_for_three_arms():
     interpolated = (weights(theta) @ HQ).reshape(exact.shape)
     scale = np.abs(exact).max()
     assert np.abs(interpolated - exact).max() <= 1e3 * np.finfo(float).eps * scale
+
+
+def test_the_direct_residual_bound_accepts_converged_pairs_only():
+    """basis.settle on a symmetric matrix of known spectrum: a basis of its exact
+    eigenvectors gives its eigenvalues, accepted; one 1e-4 off (eigenvalue error ~1e-8, above
+    the 1e-12 tolerance) is refused, and so is a spectrum that needs locking."""
+    from flexarm.sweeping.subspace import tolerance
+
+    rng = np.random.default_rng(4)
+    n, p, k = 30, 6, 3
+    Q = np.linalg.qr(rng.standard_normal((n, n)))[0]
+    for lam, basis_off, passes in (
+        (np.geomspace(1.0, 1e-3, n), 0.0, True),
+        (np.geomspace(1.0, 1e-3, n), 1e-4, False),
+        (np.r_[1.0, np.geomspace(1e-5, 1e-8, n - 1)], 0.0, False),  # needs locking
+    ):
+        H = (Q * lam) @ Q.T
+        blocks = Q[None, :, :p] + basis_off * rng.standard_normal((1, n, p))
+        ok, rho, X, Z = basis.settle(lambda W, idx, H=H: H @ W, 3, blocks, p, k, tolerance)
+        assert ok.tolist() == [passes] * 3
+        if passes:
+            np.testing.assert_allclose(rho, np.broadcast_to(lam[:k], (3, k)), rtol=1e-13)
+
+
+def test_the_denser_cold_stride_is_for_coarse_2d_grids_only():
+    row = np.column_stack([np.zeros(300), np.full(300, 10.0), np.linspace(-180, 180, 300)])
+    coarse = np.column_stack([np.zeros(300), np.repeat([1.0, 2.0, 3.0, 4.0, 5.0], 60),
+                              np.tile(np.linspace(-180, 180, 60), 5)])  # fmt: skip
+    assert basis.basis_stride(row) is None  # one row: a 1-D sweep
+    assert basis.basis_stride(coarse) == basis.BASIS_STRIDE
+    assert basis.basis_stride(np.zeros((300, 2))) is None  # two arms: one angle
