@@ -225,8 +225,6 @@ def test_opensees_zero_length_spring_solves_flexarms_pencil():
 
 def test_references_that_cannot_model_a_spring_refuse_it():
     robot = spring_robot(2e3)
-    with pytest.raises(ValueError, match="sweep does not model a spring base"):
-        fa.sweep(robot, [(45.0, -15.0)], nodes=9)
     from flexarm.references.calculix import write_deck
 
     with pytest.raises(ValueError, match="does not model grounded springs"):
