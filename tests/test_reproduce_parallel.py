@@ -42,3 +42,19 @@ def test_parallel_main_job_publishes_all_and_refuses_a_shared_output(
     err = capsys.readouterr().err
     assert "both write data/results/s.csv: run them with --jobs 1" in err
     assert err.count("\n") == 1
+
+
+def test_parallel_job_starts_the_longest_notebook_first(tmp_path, monkeypatch):
+    """Without a record, the LONGEST notebooks lead, the others follow in run order; with the
+    last job's times, by decreasing time (an unrecorded notebook last, run order kept)."""
+    module = _reproduce()
+    monkeypatch.setattr(module, "RUNS", tmp_path / "runs")
+    paths = module.notebooks()
+    first = [p.stem for p in module.longest_first(paths)]
+    assert first[: len(module.LONGEST)] == list(module.LONGEST)
+    rest = [p for p in paths if p.stem not in module.LONGEST]
+    assert first[len(module.LONGEST) :] == [p.stem for p in rest]
+    a, b, c = (tmp_path / f"0{k}_nb.ipynb" for k in (1, 2, 3))
+    assert module.longest_first([a, b, c], {"01_nb": 2.0, "03_nb": 9.5}) == [c, a, b]
+    module._save_durations({"02_nb": 4.0})
+    assert module.longest_first([a, b, c]) == [b, a, c]

@@ -2,7 +2,8 @@
 with other parameters into a run folder.
 
     python tools/reproduce.py                 # all notebooks/NN_*.ipynb (and NNa_*.ipynb), sorted
-    python tools/reproduce.py --jobs 1        # the same, one notebook at a time (default: 2)
+    python tools/reproduce.py --jobs 1        # the same, one notebook at a time (default: 2,
+                                              # the longest first)
     python tools/reproduce.py notebooks/04_table2_eigenfrequencies.ipynb -p theta2 0
 
 ``-p NAME VALUE`` must name a variable that the notebook's ``parameters`` cell assigns (else
@@ -38,6 +39,7 @@ import shutil
 import signal
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import nbformat
@@ -60,6 +62,12 @@ WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 JOBS = min(2, os.cpu_count() or 1)
 #: Worker processes are forked: they inherit the environment set by main().
 _CONTEXT = multiprocessing.get_context("fork")
+#: Seconds each notebook took in the last main job, in RUNS (git-ignored): the parallel job
+#: starts the longest first, so that the last notebook to finish is a short one.
+DURATIONS = ".durations.json"
+#: The order of a fresh clone (no DURATIONS yet): the notebooks that took over 15 s of wall
+#: time each in the main job (2026-12, 2 cores), longest first; the others follow in run order.
+LONGEST = ("12_payload_and_hub", "10a_end_of_arm_dynamics", "13_closing_the_loop")
 
 
 class ParameterError(ValueError):
@@ -73,6 +81,25 @@ class Interrupted(Exception):
 def notebooks(folder: Path = NOTEBOOKS) -> list[Path]:
     """The notebooks of ``folder`` in run order (``08a_`` after ``08_``, before ``09_``)."""
     return sorted(p for p in folder.iterdir() if NOTEBOOK_NAME.fullmatch(p.name))
+
+
+def longest_first(paths: list[Path], durations: dict | None = None) -> list[Path]:
+    """``paths`` in the order the parallel job starts them: by decreasing ``durations``
+    (seconds by notebook stem; default: :data:`DURATIONS` of the last main job, else
+    :data:`LONGEST`'s order ahead of the others), run order among equals."""
+    if durations is None:
+        durations = _last_durations()
+    if not durations:
+        durations = {name: len(LONGEST) - k for k, name in enumerate(LONGEST)}
+    return sorted(paths, key=lambda p: -float(durations.get(p.stem, 0.0)))
+
+
+def _last_durations() -> dict:
+    try:
+        saved = json.loads((RUNS / DURATIONS).read_text())
+    except (OSError, ValueError):
+        return {}
+    return saved if isinstance(saved, dict) else {}
 
 
 def parameter_defaults(path: Path) -> dict:
@@ -352,27 +379,33 @@ def _run_one(path: Path, parameters: dict, machine_outputs: bool):
 
 
 def _worker(path: Path, machine_outputs: bool):
-    """One notebook of the main job in a worker process (its own interrupt handlers)."""
+    """One notebook of the main job in a worker process (its own interrupt handlers), with
+    its wall time in seconds."""
     signal.signal(signal.SIGINT, _on_signal)
     signal.signal(signal.SIGTERM, _on_signal)
-    return _run_one(path, {}, machine_outputs)
+    start = time.perf_counter()
+    code, folder, published = _run_one(path, {}, machine_outputs)
+    return code, folder, published, time.perf_counter() - start
 
 
 def _run_parallel(paths: list[Path], machine_outputs: bool, jobs: int) -> int:
     """The main job on ``jobs`` worker processes: the notebooks are independent (none reads
     what another writes: each writes its own figures and tables, read back only by the README
     sync at the end), which is checked: a file written by two notebooks is an error, since
-    its content would depend on the order. The first failure stops the job (notebooks
+    its content would depend on the order. They start longest first (:func:`longest_first`;
+    each one's time is saved for the next job). The first failure stops the job (notebooks
     already published stay published, as in a serial run)."""
     writers: dict[Path, str] = {}
+    durations = _last_durations()
     with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=_CONTEXT) as pool:
         futures = {}
-        for path in paths:
+        for path in longest_first(paths, durations):
             print(f"running {_shown(path)}", flush=True)
             futures[pool.submit(_worker, path, machine_outputs)] = path
         try:
             for future in concurrent.futures.as_completed(futures):
-                code, _, published = future.result()
+                code, _, published, seconds = future.result()
+                durations[futures[future].stem] = round(seconds, 1)
                 if code:
                     pool.shutdown(cancel_futures=True)
                     return code
@@ -390,7 +423,16 @@ def _run_parallel(paths: list[Path], machine_outputs: bool, jobs: int) -> int:
             pool.shutdown(cancel_futures=True)
             print("reproduce.py: interrupted: nothing more written", file=sys.stderr)
             return 130
+    _save_durations(durations)
     return 0
+
+
+def _save_durations(durations: dict) -> None:
+    try:
+        RUNS.mkdir(parents=True, exist_ok=True)
+        (RUNS / DURATIONS).write_text(json.dumps(durations, indent=1, sort_keys=True) + "\n")
+    except OSError:  # a read-only checkout still runs; the next job uses LONGEST's order
+        pass
 
 
 def _notebook(path: Path) -> Path:
