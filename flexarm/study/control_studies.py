@@ -8,6 +8,7 @@ torque limit. The library computes (:func:`flexarm.closed_loop_modes`,
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 import pandas as pd
@@ -154,9 +155,19 @@ def best_kd(robot, kp: float, nodes: int, bounds=(1.0, 1e4), grid: int = 25) -> 
 
 
 def run(robot, control: dict, move, move_time, angle, **kwargs):
-    """One closed-loop run's figures of merit (``control``: kp, kd, shaper, design_omega)."""
+    """One closed-loop run's figures of merit (``control``: kp, kd, shaper, design_omega).
+
+    A run with the same arguments is made once per process (the moves table, the payload
+    table at 0 kg and the torque study share 12 of notebook 13's 52 runs; ``simulate_pd`` is
+    deterministic): each call returns a new dict of the same numbers."""
+    key = (robot, move, move_time, angle, *(tuple(sorted(d.items())) for d in (control, kwargs)))
+    return dict(_run(*key))
+
+
+@functools.cache
+def _run(robot, move, move_time, angle, control: tuple, kwargs: tuple) -> dict:
     s = simulate_pd(
-        robot, move=move, move_time=move_time, angle_deg=angle, **control, **kwargs
+        robot, move=move, move_time=move_time, angle_deg=angle, **dict(control), **dict(kwargs)
     ).summary()
     return {
         "settling_time_s": np.nan if s["settling_time_s"] is None else s["settling_time_s"],
