@@ -17,6 +17,7 @@ frequency tolerates.
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 import pandas as pd
@@ -128,6 +129,16 @@ def _arm(robot, mass, nodes, n_modes, damping) -> RotatingArm:
     )  # fmt: skip
 
 
+@functools.lru_cache(maxsize=256)
+def _unshaped(robot, mass, command, nodes, n_modes, damping, physics):
+    """``(arm, design frequency, unshaped residual)`` of ``robot`` carrying ``mass`` for
+    ``command``: computed once per process for the same arguments (notebook 12 tabulates the
+    same payloads and move at two design frequencies; the run is deterministic)."""
+    arm = _arm(robot, mass, nodes, n_modes, damping)
+    w1 = arm.design_omega(command, physics)
+    return arm, w1, arm.simulate(command, physics=physics).residual_amplitude
+
+
 def design_frequency(
     robot: Manipulator,
     mass: float,
@@ -166,9 +177,7 @@ def payload_robustness(
         check.choice("shaper", s, SHAPERS[1:])
     rows = []
     for m in np.atleast_1d(np.asarray(masses, dtype=float)):
-        arm = _arm(robot, m, nodes, n_modes, damping)
-        w1 = arm.design_omega(command, physics)
-        plain = arm.simulate(command, physics=physics).residual_amplitude
+        arm, w1, plain = _unshaped(robot, float(m), command, nodes, n_modes, damping, physics)
         row = {
             "tip_mass_kg": float(m),
             "omega1_rad_s": w1,
