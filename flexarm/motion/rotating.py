@@ -177,11 +177,20 @@ class RotatingArm:
         mu = float(np.linalg.eigvalsh(0.5 * (scaled + scaled.T))[-1])
         return 1.0 / mu if mu > ROUND_OFF_MU * np.abs(scaled).max(initial=0.0) else np.inf
 
+    def _buckling_factors(self, theta: np.ndarray) -> np.ndarray:
+        """:meth:`buckling_factor` at the base angles ``theta`` (rad), all in one pass."""
+        c = -self.gravity * np.array([np.sin(theta), np.cos(theta)])[:, :, None, None]
+        geometric = self.coupled.geometric  # D of _weight_stiffness, for every angle at once
+        scaled = -(c[0] * geometric[0] + c[1] * geometric[1]) / np.outer(self.omega, self.omega)
+        mu = np.linalg.eigvalsh(0.5 * (scaled + scaled.transpose(0, 2, 1)))[:, -1]
+        floor = ROUND_OFF_MU * np.abs(scaled).max(axis=(1, 2), initial=0.0)
+        return np.divide(1.0, mu, out=np.full_like(mu, np.inf), where=mu > floor)
+
     def check_buckling(self, command: Command) -> None:
         """Refuse in one line a move through an angle where the weight buckles the robot
         (lambda_cr <= 1 at one of :data:`BUCKLING_SAMPLES` angles of the move)."""
         angles = np.degrees(command.theta(np.linspace(0.0, command.end_time, BUCKLING_SAMPLES)))
-        factors = [self.buckling_factor(float(a)) for a in angles]
+        factors = self._buckling_factors(np.radians(angles))
         worst = int(np.argmin(factors))
         if factors[worst] <= 1.0:
             raise ValueError(
