@@ -180,6 +180,28 @@ class CoupledModel:
             E += 2 * rate * self.gyro
         return D, E
 
+    def stacked(
+        self, coefficients: np.ndarray, rate: np.ndarray, coupling: Coupling
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`matrices` at n instants at once: ``coefficients`` (n, 4), ``rate`` (n,);
+        ``D, E`` (n, k, k), the same numbers (the same elementwise operations)."""
+        k, n = len(self.mass_t), len(rate)
+        D, E = np.zeros((n, k, k)), np.zeros((n, k, k))
+        c = np.asarray(coefficients).T[:, :, None, None]
+        if coupling.weight_stiffness:
+            D += c[0] * self.geometric[0] + c[1] * self.geometric[1]
+        if coupling.tangential:
+            D += c[2] * self.geometric[2] - c[2] * self.gyro
+        if coupling.centrifugal:
+            D += c[3] * (self.geometric[3] - self.mass_t)
+        if coupling.coriolis:
+            E += 2 * np.asarray(rate)[:, None, None] * self.gyro
+        return D, E
+
+
+#: Entries of the step matrices integrate_coupled stacks at once (16 MB of float64).
+STACKED_ENTRIES = 2**21
+
 
 def integrate_coupled(
     arm: RotatingArm, command: Command, t: np.ndarray, coupling: Coupling
@@ -205,17 +227,25 @@ def integrate_coupled(
     x = np.empty((len(t), 2 * k))
     x[0] = np.concatenate([_static(model, w, coef[0], p[0], coupling), np.zeros(k)])
     h = _force(model, coef[0], rate[0], coupling, x[0], k)
-    eye = np.eye(2 * k)
-    for n in range(len(t) - 1):
-        D, E = model.matrices(coef[n + 1], rate[n + 1], coupling)
-        rhs = A @ x[n] + C0 * np.tile(p[n] - h, 2) + C1 * np.tile(p[n + 1], 2)
+    eye, twice = np.eye(2 * k), np.empty(2 * k)
+    steps = len(t) - 1
+    block = max(1, min(steps, STACKED_ENTRIES // (4 * k * k)))
+    for start in range(0, steps, block):
+        # the step matrices of a block of steps at once; the recursion stays step by step
+        new = slice(start + 1, min(start + block, steps) + 1)
+        later = C1 * np.tile(p[new], 2)  # C1 (p_{n+1}, p_{n+1})
         if coupling.any:
-            H = np.hstack([D, E])  # h_{n+1} = H x_{n+1}
-            # numpy's LAPACK gesv: scipy.linalg.solve's checks cost 5 times the 2k x 2k solve
-            x[n + 1] = np.linalg.solve(eye + C1[:, None] * np.vstack([H, H]), rhs)
-            h = H @ x[n + 1]
-        else:
-            x[n + 1], h = rhs, np.zeros(k)
+            H = np.concatenate(model.stacked(coef[new], rate[new], coupling), axis=2)
+            system = eye + C1[:, None] * np.concatenate([H, H], axis=1)  # h_{n+1} = H x_{n+1}
+        for j, n in enumerate(range(new.start - 1, new.stop - 1)):
+            twice[:k] = twice[k:] = p[n] - h
+            rhs = A @ x[n] + C0 * twice + later[j]
+            if coupling.any:
+                # numpy's LAPACK gesv: scipy.linalg.solve's checks cost 5 times the solve
+                x[n + 1] = np.linalg.solve(system[j], rhs)
+                h = H[j] @ x[n + 1]
+            else:
+                x[n + 1], h = rhs, np.zeros(k)
     weight = np.array([coef[-1, 0], coef[-1, 1], 0.0, 0.0])
     eta_final = _static(model, w, weight, weight @ arm.modal_fields.T, coupling)
     return x[:, :k], x[:, k:], eta_final
