@@ -65,9 +65,9 @@ _CONTEXT = multiprocessing.get_context("fork")
 #: Seconds each notebook took in the last main job, in RUNS (git-ignored): the parallel job
 #: starts the longest first, so that the last notebook to finish is a short one.
 DURATIONS = ".durations.json"
-#: The order of a fresh clone (no DURATIONS yet): the notebooks that took over 15 s of wall
-#: time each in the main job (2026-12, 2 cores), longest first; the others follow in run order.
-LONGEST = ("12_payload_and_hub", "10a_end_of_arm_dynamics", "13_closing_the_loop")
+#: The order of a fresh clone (no DURATIONS yet): the three longest notebooks, longest first
+#: (about 24, 16 and 11 s of CPU in 2026-12; the next one 6 s); the others follow in run order.
+LONGEST = ("10a_end_of_arm_dynamics", "13_closing_the_loop", "12_payload_and_hub")
 
 
 class ParameterError(ValueError):
