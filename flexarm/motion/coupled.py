@@ -199,8 +199,9 @@ class CoupledModel:
         return D, E
 
 
-#: Entries of the step matrices integrate_coupled stacks at once (16 MB of float64).
-STACKED_ENTRIES = 2**21
+#: Entries of the step matrices integrate_coupled stacks at once (512 kB of float64: in cache;
+#: 16 MB made the 60-mode model no faster than one step at a time).
+STACKED_ENTRIES = 2**16
 
 
 def integrate_coupled(
