@@ -26,6 +26,8 @@ Cases (dimensionless):
 
 from __future__ import annotations
 
+import functools
+
 import mpmath as mp
 
 DIGITS = 40
@@ -78,6 +80,7 @@ def _first_root(f, lo, hi, steps=40):
     raise ValueError("no root on the bracket")
 
 
+@functools.cache  # the same constants are asked for on every mesh of a convergence test
 def standing_column_mu(gamma) -> float:
     """Lowest ``mu = rho S omega^2 L^4 / (E I)`` of the clamped-free column under its own
     weight ``gamma = q L^3 / (E I)`` (compression growing to the clamped base)."""
@@ -86,12 +89,14 @@ def standing_column_mu(gamma) -> float:
         return float(_first_root(lambda mu: _determinant([-g, g], mu), mp.mpf(0), mp.mpf(20)))
 
 
+@functools.cache  # the same constants are asked for on every mesh of a convergence test
 def greenhill_gamma() -> float:
     """The critical self-weight ``q L^3 / (E I)`` of the standing column (mu = 0)."""
     with mp.workdps(DIGITS):
         return float(_first_root(lambda g: _determinant([-g, g], 0), mp.mpf(1), mp.mpf(10)))
 
 
+@functools.cache  # the same constants are asked for on every mesh of a convergence test
 def rotating_cantilever_mu(lam, in_plane: bool = True) -> float:
     """Lowest ``mu`` of the cantilever turning about its root at ``lam = Omega sqrt(rho S L^4
     / (E I))``: flapwise (Wright et al. 1982), or in the plane of the turn (``- lam^2``)."""

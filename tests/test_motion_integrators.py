@@ -7,13 +7,14 @@ import sys
 
 import numpy as np
 import pytest
-from scipy.signal import lfilter
 
 from flexarm.motion import integrators
 
 
 @pytest.mark.parametrize("seed", [0, 1])
 def test_the_loop_gives_lfilters_numbers(seed, monkeypatch):
+    from scipy.signal import lfilter  # here, not at collection (a second of import per worker)
+
     rng = np.random.default_rng(seed)
     k, n = 7, 500
     x = rng.standard_normal((n, k))
