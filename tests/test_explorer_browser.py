@@ -39,6 +39,7 @@ VOILA = Path(sys.executable).with_name("voila")
 PRESSES = 5  # theta2 from -15 to +10 deg in 5-deg steps
 
 pytestmark = [
+    pytest.mark.long_running,  # tens of seconds of wall (a Voila kernel, a browser): started first
     pytest.mark.skipif(not CHROMIUM.exists(), reason="needs Debian's chromium (apt chromium)"),
     pytest.mark.skipif(not VOILA.exists(), reason="needs voila in the venv (environment.txt)"),
     pytest.mark.skipif(

@@ -10,14 +10,17 @@ from __future__ import annotations
 
 import os
 import shlex
+import signal
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from test_reproduce import _reproduce
 
 ROOT = Path(__file__).resolve().parent.parent
-#: Minutes of CPU: the last step of `make test` (`make test-reruns` runs them alone).
+#: Minutes of CPU: the last step of `make test` (`make test-reruns` runs them alone): not
+#: beside nbval, which rewrites committed figures while this file checks `git status`.
 pytestmark = pytest.mark.reruns
 
 #: One non-default parameter set per notebook (theta2 = 0, a pinned base, 41 nodes, ...).
@@ -73,16 +76,40 @@ def test_every_numbered_notebook_has_a_rerun():
     assert sorted(RERUNS) == numbered
 
 
+def rerun_here(arguments: list[str], runs: Path, monkeypatch, capfd) -> tuple[int, str, str]:
+    """tools/reproduce.py's ``main(arguments)`` in this process, its run folders under ``runs``:
+    (exit status, stdout, stderr). The same code path as the command line (argument parsing,
+    parameter checks, papermill and its own kernel) without a new interpreter that imports
+    papermill and the study again (2-3 s of CPU a re-run); the command itself runs as a
+    process in :func:`test_the_readme_examples_run_as_written` and tests/test_reproduce.py.
+    Whatever ``main`` changes in the process (its environment variables, signal handlers) is
+    put back."""
+    reproduce = _reproduce()
+    monkeypatch.setattr(reproduce, "RUNS", runs)
+    for name in ("MPLBACKEND", "OPENBLAS_NUM_THREADS"):  # main sets them: undone at teardown
+        monkeypatch.setenv(name, os.environ.get(name, ""))
+    handlers = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        code = reproduce.main(arguments)
+    finally:
+        for s, h in handlers.items():
+            signal.signal(s, h)
+    out, err = capfd.readouterr()
+    return code, out, err
+
+
 @pytest.mark.parametrize("notebook", sorted(RERUNS))
-def test_a_rerun_with_other_parameters_completes_and_touches_nothing(notebook, tmp_path):
+def test_a_rerun_with_other_parameters_completes_and_touches_nothing(
+    notebook, tmp_path, monkeypatch, capfd
+):
     before = git_status()
-    arguments = [f"notebooks/{notebook}"]
+    arguments = [str(ROOT / "notebooks" / notebook)]
     for name, value in RERUNS[notebook]:
         arguments += ["-p", name, value]
-    done = rerun(arguments, tmp_path)
-    assert done.returncode == 0, done.stderr[-2000:]
+    code, out, err = rerun_here(arguments, tmp_path, monkeypatch, capfd)
+    assert code == 0, err[-2000:]
     (folder,) = tmp_path.iterdir()
-    assert f"outputs of this run (notebook, figures, tables): {folder}" in done.stdout
+    assert f"outputs of this run (notebook, figures, tables): {folder}" in out
     assert (folder / "notebooks" / notebook).is_file()
     assert git_status() == before
 
