@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 
 import flexarm as fa
-from flexarm.motion import RotatingArm, command_for, coupled, payload
+from flexarm.motion import RotatingArm, command_for, coupled
 from flexarm.motion.coupled import Coupling
 from flexarm.study import control_studies as cs
+from flexarm.study import payload
 
 ROBOT = fa.paper_manipulator(joint_angles_deg=(0.0, -15.0), tip_mass=0.5)
 
