@@ -206,7 +206,9 @@ def test_every_control_redraws_with_flexarms_numbers(server, record_property):
         before = page.locator(".flexarm-mode-image").get_attribute("src")
         press(page, "phase")
         page.wait_for_function(
-            "s => document.querySelector('.flexarm-mode-image').src !== s", arg=before
+            "s => document.querySelector('.flexarm-mode-image').src !== s",
+            arg=before,
+            timeout=120_000,  # a wait, not a speed test: a loaded machine may take long
         )
 
         # theta1, payload and mode: one step each, stated in the status and the label
