@@ -182,6 +182,29 @@ def sweep_floor_lines(result: dict) -> list[str]:
     return lines
 
 
+def sweep_floor_readme_rows(result: dict, target) -> list[str]:
+    """The README table's rows of :func:`sweep_floor` and :func:`grid_2d`; ``target(fragment)``
+    is the verdict of the target whose name holds ``fragment``."""
+    rows = []
+    for r in (result.get("sweep_floor") or {}).get("rows", []):
+        if r["ratio"] is not None:
+            verdict = target(f"dsygvx alone), {r['case']},")
+            rows.append(
+                f"| `fa.sweep`, {r['case']} ({r['n_configs']:,} configurations), CPU time "
+                f"| {r['configs_per_s']:,.0f}/s | floor loop (dsygvx alone) "
+                f"{r['floor_configs_per_s']:,.0f}/s | {r['ratio']:.1f}× "
+                f"| {verdict} |"
+            )
+    g = result.get("sweep_grid")
+    for r in (g or {}).get("rows", []):
+        rows.append(
+            f"| `fa.sweep`, 3-arm θ2 × θ3 grid ({g['n_configs']:,} configurations), "
+            f"`workers={r['workers']}` | {r['wall_s']:.2g} s wall | | "
+            f"| {target('2 workers') if r['workers'] == 2 else ''} |"
+        )
+    return rows
+
+
 def sweep_floor_targets(result: dict) -> list[dict]:
     """The sweep targets of issue 25: >= FLOOR_TARGET x the floor loop for each swept case,
     and the 2-D grid on two workers in < GRID_TARGET_S s (wall)."""
@@ -225,6 +248,7 @@ __all__ = [
     "sweep_cpu",
     "sweep_floor",
     "sweep_floor_lines",
+    "sweep_floor_readme_rows",
     "sweep_floor_targets",
     "theta2_sweep",
     "three_arms",

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from flexarm.study.bench.sweeps import sweep_floor_lines
+from flexarm.study.bench.sweeps import sweep_floor_lines, sweep_floor_readme_rows
 
 
 def format_table(result: dict) -> str:
@@ -272,7 +272,7 @@ def readme_block(result: dict) -> str:
             f"| the 21-node solve against LAPACK dsygvx alone on its K and M, CPU time (a new "
             f"model) | {_ms(s['flexarm_s'])} ({_ms(s['flexarm_cold_s'])}) | dsygvx "
             f"{_ms(s['floor_s'])} | {s['floor_ratio']:.2f}× ({s['floor_ratio_cold']:.2f}×) "
-            f"| {target('cached model, / dsygvx')} |"
+            f"| {target('cached model, / dsygvx')} ({target('new model, / dsygvx')}) |"
         )
     for r in result.get("default_method", {}).get("rows", []):
         if r["nodes"] in (5121, 81921):
@@ -303,6 +303,7 @@ def readme_block(result: dict) -> str:
             "| the same, largest relative difference to `fa.modal` "
             f"| {w['max_rel_difference_vs_modal']:.0e} | | | {target('equals fa.modal')} |"
         )
+    lines += sweep_floor_readme_rows(result, target)
     big = sc["rows"][-1]
     if "opensees_s" in big:
         lines.append(
