@@ -6,6 +6,10 @@ PY     := $(VENV)/bin/python
 # its speed does not depend on this variable; it stays as belt and braces for the rest (scipy
 # and numpy calls in notebooks, whose displayed round-off depends on the thread count).
 export OPENBLAS_NUM_THREADS := 1
+# Python writes its bytecode caches (__pycache__/, git-ignored) even where the shell says not to:
+# every pytest worker, notebook kernel and CLI subprocess of `make test` would otherwise compile
+# flexarm and rewrite the tests' assertions again (2.3 s per pytest collection, measured).
+unexport PYTHONDONTWRITEBYTECODE
 # Notebooks show their figures inline, as when they were executed (whatever MPLBACKEND says)
 INLINE := module://matplotlib_inline.backend_inline
 
