@@ -195,8 +195,8 @@ def sweep_floor_readme_rows(result: dict, target) -> list[str]:
                 f"{r['floor_configs_per_s']:,.0f}/s | {r['ratio']:.1f}× "
                 f"| {verdict} |"
             )
-    g = result.get("sweep_grid")
-    for r in (g or {}).get("rows", []):
+    g = result.get("sweep_grid") or {"rows": []}
+    for r in g["rows"]:
         rows.append(
             f"| `fa.sweep`, 3-arm θ2 × θ3 grid ({g['n_configs']:,} configurations), "
             f"`workers={r['workers']}` | {r['wall_s']:.2g} s wall | | "
