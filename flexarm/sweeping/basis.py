@@ -21,7 +21,7 @@ from collections.abc import Callable
 import numpy as np
 
 from .chain import Configurations
-from .one_angle import BASIS_RTOL, SETTLE_MARGIN, ritz_pairs, settled
+from .one_angle import SETTLE_MARGIN, ritz_pairs, settled, span
 from .subspace import LOCK_RATIO
 
 Apply = Callable[[np.ndarray, np.ndarray], np.ndarray]
@@ -57,12 +57,10 @@ def settle(apply: Apply, n_cfg: int, blocks: np.ndarray, p: int, k: int, tol):
     largest Ritz vectors (n_cfg, n, p), a start for the others. None if the basis has fewer
     than p directions.
     """
-    n = blocks.shape[1]
-    U, s, _ = np.linalg.svd(np.swapaxes(blocks, 0, 1).reshape(n, -1), full_matrices=False)
-    r = int(np.sum(s > BASIS_RTOL * s[0]))
-    if r < p:
+    Q = span(blocks, p)
+    if Q is None:
         return None
-    Q = U[:, :r]
+    n, r = Q.shape
     HQ = apply(np.broadcast_to(Q, (n_cfg, n, r)).copy(), np.arange(n_cfg))
     G = Q.T[None] @ HQ
     mu, V = np.linalg.eigh(0.5 * (G + np.swapaxes(G, -1, -2)))

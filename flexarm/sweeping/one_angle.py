@@ -88,17 +88,24 @@ class Ritz:
     HQ: np.ndarray
 
 
+def span(blocks: np.ndarray, p: int) -> np.ndarray | None:
+    """An orthonormal basis (n, r) of the columns of ``blocks`` (m, n, q), singular values
+    below :data:`BASIS_RTOL` times the largest dropped; None if it has fewer than p."""
+    n = blocks.shape[1]
+    U, s, _ = np.linalg.svd(np.swapaxes(blocks, 0, 1).reshape(n, -1), full_matrices=False)
+    r = int(np.sum(s > BASIS_RTOL * s[0]))
+    return U[:, :r] if r >= p else None
+
+
 def ritz_pairs(apply_at: Operator, theta: np.ndarray, blocks: np.ndarray, p: int):
     """The p largest Ritz pairs (:class:`Ritz`) of H at the angles ``theta`` (rad,
     (n_cfg,)) on the span Q of ``blocks`` (m, n, q), converged Ritz blocks of some
     configurations (they span the wanted eigenvectors of the whole range to ~1e-9); None if
     Q or the interpolation does not serve."""
-    n = blocks.shape[1]
-    U, s, _ = np.linalg.svd(np.swapaxes(blocks, 0, 1).reshape(n, -1), full_matrices=False)
-    r = int(np.sum(s > BASIS_RTOL * s[0]))
-    if r < p:
+    Q = span(blocks, p)
+    if Q is None:
         return None
-    Q = U[:, :r]
+    n, r = Q.shape
     both = sampled(apply_at, Q)
     if both is None:
         return None
@@ -191,5 +198,6 @@ __all__ = [
     "ritz_pairs",
     "sampled",
     "settled",
+    "span",
     "weights",
 ]
