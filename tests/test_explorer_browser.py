@@ -127,7 +127,7 @@ def press_and_time(page, label: str, presses: int) -> list[float]:
     return latency
 
 
-def wait_text(page, selector: str, text: str, timeout: float = 60_000) -> None:
+def wait_text(page, selector: str, text: str, timeout: float = 120_000) -> None:
     page.wait_for_function(
         "([s, t]) => (document.querySelector(s) || {innerText: ''}).innerText.includes(t)",
         arg=[selector, text],
@@ -164,6 +164,8 @@ def test_every_control_redraws_with_flexarms_numbers(server, record_property):
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=str(CHROMIUM), headless=True)
         page = browser.new_page(viewport={"width": 1300, "height": 1100})
+        # waits, not speed tests (the speed is recorded below): a loaded machine may take long
+        page.set_default_timeout(120_000)
         # Voila's template links Font Awesome on a CDN (its bundle has the fonts too): answer
         # off-site requests with an empty stylesheet so the test does not need the network.
         page.route(
