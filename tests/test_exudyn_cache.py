@@ -63,3 +63,50 @@ def test_one_case_rerun_live_reproduces_the_cache():
     # ~1e-9 m: flexarm.references.exudyn._settings), so 10 times that is allowed
     err = np.abs(live.deflection("hub") - cached.deflection("hub")).max()
     assert err <= 10 * TIP_ERROR
+
+
+#: One of notebook 10a's cached runs (Section VI's straight robot, the 1 s 90 deg move).
+NOTEBOOK_CASE = "10a theta2=0 rest-to-rest 1s none dt=0.001"
+
+
+def test_the_notebook_cases_are_the_runs_that_simulate_exudyn_hands_exudyn():
+    """A notebook case is cached under the very inputs that simulate_exudyn (as
+    model_comparison.exudyn_run calls it) gives Exudyn: its runner reads the case and counts it
+    as stored. (Exudyn still computes the static tip and omega1, 25 ms.)"""
+    pytest.importorskip("exudyn", reason="Exudyn is not installed (see environment.txt)")
+    from flexarm.motion.multibody import simulate_exudyn
+    from flexarm.study import model_comparison as cmp
+
+    robot = cache.CASES[NOTEBOOK_CASE]().robot
+    before = cache.SOURCES["stored"]
+    move, time, angle = cmp.MOVES_COMPARED[0]
+    response = simulate_exudyn(
+        robot, move, time, angle, "none", gravity=9.81, runner=cache.stored_or_live
+    )
+    assert cache.SOURCES["stored"] == before + 1
+    stored = cache.history(NOTEBOOK_CASE)
+    np.testing.assert_array_equal(response.history.tip, stored.tip)
+    np.testing.assert_array_equal(response.history.theta, stored.theta)
+
+
+def test_a_run_the_cache_does_not_hold_is_not_matched_and_a_stale_one_fails_loudly(
+    monkeypatch,
+):
+    run = cache.CASES[NOTEBOOK_CASE]()
+    assert cache.matching(run) == NOTEBOOK_CASE
+    other = cache.notebook_run(-30.0, "rest-to-rest", 1.0, 90.0, "none")  # not cached
+    assert cache.matching(other) is None
+    assert "10a theta2=-30" not in " ".join(cache.CASES)
+    stored = cache.stored_keys()
+    changed = {name: {**k, "source": "0" * 16} for name, k in stored.items()}
+    monkeypatch.setattr(cache, "stored_keys", lambda: changed)
+    with pytest.raises(cache.StaleCacheError, match=r"stale \(source changed\): run make"):
+        cache.matching(run)
+    assert cache.matching(other) is None  # another run: made live, not refused
+
+
+def test_provenance_counts_the_runs_of_each_kind(monkeypatch):
+    monkeypatch.setattr(cache, "SOURCES", cache.Counter(stored=13, live=0))
+    line = cache.provenance()
+    assert line.startswith(f"Exudyn {cache.fx.EXUDYN_VERSION}: 13 runs read from ")
+    assert line.endswith(", 0 run live")

@@ -256,6 +256,7 @@ def _execute(path: Path, executed: Path, parameters: dict, stage: Path, changed:
             cwd=str(path.parent),
             kernel_name="python3",
             progress_bar=False,
+            request_save_on_cell_execute=False,  # staged and written once, at the end
         )
     finally:
         for s, h in handlers.items():

@@ -10,7 +10,9 @@ payload, a clamped hub.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -109,7 +111,24 @@ class MultibodyResponse:
         }
 
 
-def simulate_exudyn(
+class ExudynInputs(NamedTuple):
+    """What :func:`simulate_exudyn` hands Exudyn for one base move: the (shaped) hub command,
+    the step ``dt`` (s), the samples up to the move's end and in all, the gravity (m/s^2) and
+    the cables per arm."""
+
+    command: Command
+    dt: float
+    n_move: int
+    n_total: int
+    gravity: float
+    elements_per_arm: int
+
+    def theta(self, t: float) -> float:
+        """The hub angle at ``t`` (rad)."""
+        return float(self.command.theta(t))
+
+
+def exudyn_inputs(
     manipulator: Manipulator,
     move: str = "rest-to-rest",
     move_time: float = 1.0,
@@ -121,20 +140,9 @@ def simulate_exudyn(
     dt: float | None = None,
     settle: float | None = None,
     elements_per_arm: int | None = None,
-) -> MultibodyResponse:
-    """Rigid vs flexible end of the arm for one base move, computed by Exudyn.
-
-    The hub command is :func:`flexarm.motion.simulate`'s for the same arguments (the shaper
-    designed on ``design_omega`` or on :meth:`~flexarm.motion.RotatingArm.design_omega`, the
-    coupled omega_1 at the start angle). Exudyn
-    (:func:`~flexarm.references.exudyn.exudyn_response`, ``elements_per_arm`` ANCF cables per
-    arm) prescribes ``theta1(t)`` from rest in the static sag, for the move and ``settle`` s
-    after it (default four periods of mode 1). ``dt`` (default :data:`EXUDYN_DT`, at most T1 / 8
-    and :data:`~flexarm.motion.rotating.MAX_SAMPLES` samples) is shortened so that the move ends
-    on a sample. The peak error and residual amplitude are as in
-    :class:`~flexarm.motion.Response`, the residual measured from Exudyn's own (nonlinear) static
-    tip at the final angle; ``omega1`` is Exudyn's about the sag at the start angle. Damping, a
-    payload and a pinned or free base are refused."""
+) -> ExudynInputs:
+    """The inputs of :func:`simulate_exudyn`'s run for these arguments (its parameters), checked
+    as it checks them; nothing is integrated."""
     n, gravity = fx._check_robot(  # the refusals of Exudyn's model, written once there
         manipulator, gravity, ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm
     )
@@ -157,8 +165,46 @@ def simulate_exudyn(
         else check.non_negative("settle", settle, "s")
     )
     dt, n_move, n_total = run_samples(command.end_time, dt, settle)
-    history = exudyn_response(
-        manipulator, lambda t: float(command.theta(t)), n_total * dt, dt, gravity, n
+    return ExudynInputs(command, dt, n_move, n_total, gravity, n)
+
+
+def simulate_exudyn(
+    manipulator: Manipulator,
+    move: str = "rest-to-rest",
+    move_time: float = 1.0,
+    angle_deg: float | None = None,
+    shaper: str = "none",
+    design_omega: float | None = None,
+    start_deg: float = 0.0,
+    gravity: float = STANDARD_GRAVITY,
+    dt: float | None = None,
+    settle: float | None = None,
+    elements_per_arm: int | None = None,
+    runner: Callable[..., ExudynResponse] | None = None,
+) -> MultibodyResponse:
+    """Rigid vs flexible end of the arm for one base move, computed by Exudyn.
+
+    The hub command is :func:`flexarm.motion.simulate`'s for the same arguments (the shaper
+    designed on ``design_omega`` or on :meth:`~flexarm.motion.RotatingArm.design_omega`, the
+    coupled omega_1 at the start angle). Exudyn
+    (:func:`~flexarm.references.exudyn.exudyn_response`, ``elements_per_arm`` ANCF cables per
+    arm) prescribes ``theta1(t)`` from rest in the static sag, for the move and ``settle`` s
+    after it (default four periods of mode 1). ``dt`` (default :data:`EXUDYN_DT`, at most T1 / 8
+    and :data:`~flexarm.motion.rotating.MAX_SAMPLES` samples) is shortened so that the move ends
+    on a sample. The peak error and residual amplitude are as in
+    :class:`~flexarm.motion.Response`, the residual measured from Exudyn's own (nonlinear) static
+    tip at the final angle; ``omega1`` is Exudyn's about the sag at the start angle. Damping, a
+    payload and a pinned or free base are refused. ``runner`` integrates:
+    :func:`~flexarm.references.exudyn.exudyn_response` (default) or a function of its first six
+    arguments with its result (such as a store of earlier runs).
+    """
+    inputs = exudyn_inputs(
+        manipulator, move, move_time, angle_deg, shaper, design_omega, start_deg, gravity, dt,
+        settle, elements_per_arm,
+    )  # fmt: skip
+    command, dt, _, n_total, gravity, n = inputs
+    history = (exudyn_response if runner is None else runner)(
+        manipulator, inputs.theta, n_total * dt, dt, gravity, n
     )
     final = np.degrees(float(command.theta(command.end_time)))
     start = np.degrees(float(command.theta(0.0)))
@@ -172,6 +218,8 @@ def simulate_exudyn(
 
 __all__ = [
     "EXUDYN_DT",
+    "ExudynInputs",
     "MultibodyResponse",
+    "exudyn_inputs",
     "simulate_exudyn",
 ]

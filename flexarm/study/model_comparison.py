@@ -2,10 +2,12 @@
 ``10a_end_of_arm_dynamics``): the table of peak, residual and ZV reduction, the attribution of
 the difference to each coupling term, and the move times where large deflection matters.
 
-Every function runs the models it compares, except that an Exudyn run with the same arguments
-is made once per process (:func:`exudyn_run`: the attribution and the deflection range repeat 5
-of notebook 10a's 18 Exudyn runs). flexarm runs at its default step
-(T1/64, :meth:`~flexarm.motion.RotatingArm.simulate`), Exudyn at
+Every function runs flexarm's models. Exudyn's run of the same arguments is made once per process
+(:func:`exudyn_run`: the attribution and the deflection range repeat 5 of notebook 10a's 18
+Exudyn runs), and read from the cache of Exudyn's histories when it holds that very run
+(:func:`~flexarm.study.verification.exudyn_cache.stored_or_live`, as CalculiX's runs are read
+from theirs). flexarm runs at its default step (T1/64,
+:meth:`~flexarm.motion.RotatingArm.simulate`), Exudyn at
 :data:`~flexarm.motion.multibody.EXUDYN_DT`, both as ``python -m flexarm simulate`` does.
 """
 
@@ -24,9 +26,14 @@ from flexarm.motion.multibody import MultibodyResponse, simulate_exudyn
 from flexarm.motion.response import Response
 from flexarm.motion.rotating import RotatingArm
 from flexarm.motion.shapers import make_shaper
+from flexarm.study.dynamics_moves import (
+    DEFLECTION_TIMES,
+    FINE_DT,
+    MOVES_COMPARED,
+    SHAPERS_COMPARED,
+)
+from flexarm.study.verification.exudyn_cache import stored_or_live
 
-#: The three moves of the comparison: (move, move time in s, angle in deg or None for a turn).
-MOVES_COMPARED = (("rest-to-rest", 1.0, 90.0), ("rest-to-rest", 0.37, 90.0), ("turn", 2.0, None))
 #: The models side by side: flexarm's two physics and Exudyn's geometrically exact cables.
 MODELS = ("linear", "coupled", "exudyn")
 #: One coupling group at a time on top of the linear model (:class:`Coupling`'s fields).
@@ -57,9 +64,11 @@ def exudyn_run(
     angle_deg: float | None,
     shaper: str,
     gravity: float,
+    dt: float | None = None,
 ) -> MultibodyResponse:
-    """:func:`~flexarm.motion.multibody.simulate_exudyn` of these arguments, computed once (the
-    same response object for the same arguments: Exudyn's run is deterministic)."""
+    """:func:`~flexarm.motion.multibody.simulate_exudyn` of these arguments (at its default step
+    or ``dt``), computed once (the same response object for the same arguments: Exudyn's run
+    is deterministic), its history read from the cache if the cache holds this run."""
     return simulate_exudyn(
         manipulator,
         move=move,
@@ -67,6 +76,8 @@ def exudyn_run(
         angle_deg=angle_deg,
         shaper=shaper,
         gravity=gravity,
+        dt=dt,
+        runner=stored_or_live,
     )
 
 
@@ -91,7 +102,7 @@ def _run_models(
 def compare_models(
     manipulator: Manipulator,
     moves: Iterable[tuple[str, float, float | None]] = MOVES_COMPARED,
-    shapers: Iterable[str] = ("none", "zv"),
+    shapers: Iterable[str] = SHAPERS_COMPARED,
     nodes: int | None = None,
 ) -> tuple[pd.DataFrame, dict]:
     """Peak error, residual vibration, u/L and ZV reduction of each model for each move.
@@ -162,7 +173,7 @@ def attribution(arm: RotatingArm, move: str, move_time: float, angle_deg: float 
 
 
 def deflection_range(
-    arm: RotatingArm, move_times: Iterable[float], angle_deg: float = 90.0
+    arm: RotatingArm, move_times: Iterable[float] = DEFLECTION_TIMES, angle_deg: float = 90.0
 ) -> pd.DataFrame:
     """Unshaped rest-to-rest moves of each duration by the three models: residual, u/L (of the
     coupled model) and each flexarm model's residual relative to Exudyn's (DataFrame indexed
@@ -222,8 +233,11 @@ def readme_summary(
 
 
 __all__ = [
+    "DEFLECTION_TIMES",
+    "FINE_DT",
     "MODELS",
     "MOVES_COMPARED",
+    "SHAPERS_COMPARED",
     "TERMS",
     "attribution",
     "compare_models",

@@ -18,12 +18,14 @@ case live.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import inspect
 import io
 import json
 import warnings
 import zipfile
+from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -31,7 +33,10 @@ import numpy as np
 
 from flexarm.model import Manipulator, paper_manipulator
 from flexarm.motion import RotatingArm, SmallDeflectionWarning, command_for, make_shaper, shape
+from flexarm.motion.multibody import EXUDYN_DT, exudyn_inputs
 from flexarm.references import exudyn as fx
+from flexarm.spec import STANDARD_GRAVITY
+from flexarm.study import dynamics_moves as moves
 from flexarm.study.outputs import REFERENCE
 
 #: The index (keys, JSON) and the histories (tip x, y per sample, compressed npz).
@@ -72,6 +77,7 @@ class Run:
         )
 
 
+@functools.cache
 def _source_hash() -> str:
     """SHA-256 (16 hex digits) of the source of what builds and integrates Exudyn's model."""
     parts = (fx.build_robot, fx._settings, fx._solve_static, fx.exudyn_response, fx.integrate)
@@ -151,8 +157,45 @@ def coupled_name(theta2: float, move: str, move_time: float, shaper: str, div: i
 
 #: The base moves of tests/test_motion_coupled.py (ZV on the rest-to-rest ones).
 COUPLED_MOVES = (("rest-to-rest", 1.0), ("rest-to-rest", 0.37), ("turn", 2.0))
+
+
+def notebook_run(
+    theta2: float,
+    move: str,
+    move_time: float,
+    angle_deg: float | None,
+    shaper: str,
+    dt: float | None = None,
+) -> Run:
+    """Notebook 10a's Exudyn run (:func:`flexarm.study.model_comparison.exudyn_run`): the
+    paper's arms at ``theta2`` (deg) under 9.81 m/s^2, the move as
+    :func:`~flexarm.motion.multibody.simulate_exudyn` makes it, at its default step or ``dt``."""
+    robot = paper_manipulator(joint_angles_deg=(0.0, theta2))
+    inputs = exudyn_inputs(
+        robot, move, move_time, angle_deg, shaper, gravity=STANDARD_GRAVITY, dt=dt
+    )
+    steps = inputs.n_total
+    return Run(robot, inputs.theta, steps, inputs.dt, inputs.gravity, inputs.elements_per_arm)
+
+
+def _notebook_cases() -> dict[str, Callable[[], Run]]:
+    """Notebook 10a's runs, at its theta2 = 0 (Section VI) and at -15 deg (Table I, its re-run
+    in tests/test_reruns.py): each compared move with each shaper, the ZV turn at the finer
+    step, the unshaped moves of the deflection range."""
+    calls = [(*m, s, None) for m in moves.MOVES_COMPARED for s in moves.SHAPERS_COMPARED]
+    calls.append(("turn", 2.0, None, "zv", moves.FINE_DT))
+    calls += [("rest-to-rest", t, 90.0, "none", None) for t in moves.DEFLECTION_TIMES]
+    cases = {}
+    for theta2 in (0.0, -15.0):
+        for move, time, angle, shaper, dt in calls:
+            step = EXUDYN_DT if dt is None else dt
+            name = f"10a theta2={theta2:g} {move} {time:g}s {shaper} dt={step:g}"
+            cases[name] = _bind(notebook_run, theta2, move, time, angle, shaper, dt)
+    return cases
+
+
 #: Every cached run, by name: a function that builds it from the current code.
-CASES: dict[str, Callable[[], Run]] = _coupled_cases()
+CASES: dict[str, Callable[[], Run]] = {**_coupled_cases(), **_notebook_cases()}
 
 
 # ------------------------------------------------------------------ reading and writing
@@ -179,6 +222,57 @@ def history(name: str, run: Run | None = None) -> fx.ExudynResponse:
         t, tip = data[name][:, 0], data[name][:, 1:]
     theta = np.array([run.theta(float(s)) for s in t])
     return fx.ExudynResponse(t, theta, tip, fx._rigid_tip(run.robot, theta), float("nan"))
+
+
+#: The entries of a key that come from the code rather than the run (a change means a stale
+#: cache, not another run).
+CODE_ENTRIES = frozenset({"exudyn", "source", "newton_tolerance"})
+#: How this process's runs of :func:`stored_or_live` were obtained: "stored" or "live".
+SOURCES: Counter = Counter()
+
+
+def matching(run: Run) -> str | None:
+    """The name of the cached run whose key equals ``run``'s (to :data:`KEY_RTOL`), or None.
+
+    Raises StaleCacheError if a cached run differs from it only in entries of the code
+    (:data:`CODE_ENTRIES`): the cache predates the code."""
+    current = key(run)
+    for name, stored in stored_keys().items():
+        changed = differences(stored, current)
+        if not changed:
+            return name
+        if set(changed) <= CODE_ENTRIES:
+            raise StaleCacheError(
+                f"cached Exudyn run {name!r} is stale ({', '.join(changed)} changed): "
+                f"run {REGENERATE}"
+            )
+    return None
+
+
+def stored_or_live(
+    robot: Manipulator,
+    theta1_of_t: Callable[[float], float],
+    t_end: float,
+    dt: float,
+    gravity: float = 0.0,
+    elements_per_arm: int = fx.ELEMENTS_PER_ARM,
+) -> fx.ExudynResponse:
+    """:func:`~flexarm.references.exudyn.exudyn_response` of these arguments: the cached history
+    if the cache holds this very run (:func:`matching`), else Exudyn run now. Counted in
+    :data:`SOURCES`."""
+    run = Run(robot, theta1_of_t, max(1, round(t_end / dt)), dt, gravity, elements_per_arm)
+    name = matching(run)
+    SOURCES["live" if name is None else "stored"] += 1
+    return run.live() if name is None else history(name, run)
+
+
+def provenance() -> str:
+    """Where this process's Exudyn runs came from, in one line (:data:`SOURCES`)."""
+    stored, live = SOURCES["stored"], SOURCES["live"]
+    return (
+        f"Exudyn {fx.EXUDYN_VERSION}: {stored} runs read from {HISTORIES.name} (each run's "
+        f"inputs equal to its stored key, numbers to {KEY_RTOL:g}), {live} run live"
+    )
 
 
 def write_cache(names=None) -> dict[str, dict]:
@@ -222,6 +316,7 @@ if __name__ == "__main__":
 
 __all__ = [
     "CASES",
+    "CODE_ENTRIES",
     "COUPLED_MOVES",
     "HISTORIES",
     "INDEX",
@@ -233,6 +328,11 @@ __all__ = [
     "differences",
     "history",
     "key",
+    "matching",
+    "notebook_run",
+    "provenance",
+    "SOURCES",
     "stored_keys",
+    "stored_or_live",
     "write_cache",
 ]
