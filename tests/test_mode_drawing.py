@@ -66,3 +66,24 @@ def test_shape_difference_vanishes_for_the_same_mesh_and_shrinks_with_refinement
     coarse = [fa.modal(robot, nodes=n, n_modes=3) for n in (9, 21)]
     worst = [plotting.shape_difference(fine, c, 2, 0.025)[1].max() for c in coarse]
     assert worst[1] < worst[0] / 8  # h^2 or better in the shape
+
+
+def test_the_animated_mode_is_the_gif_matplotlibs_own_writer_makes(tmp_path):
+    """animate_mode draws only the moving line and what lies above it per frame: its GIF has
+    the bytes that FuncAnimation + PillowWriter make by redrawing the whole figure per frame."""
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    plotting.use_style()
+    result = fa.modal(fa.paper_manipulator(), nodes=9, n_modes=2)
+    ours = plotting.animate_mode(result, 1, tmp_path / "ours.gif", frames=5, fps=5)
+    fig, _, line, shapes = plotting.mode_animation(result, 1, frames=5)
+
+    def draw(k):
+        line.set_data(*shapes[k])
+        return (line,)
+
+    theirs = tmp_path / "theirs.gif"
+    FuncAnimation(fig, draw, frames=5, blit=True).save(theirs, writer=PillowWriter(fps=5))
+    plt.close(fig)
+    assert ours.read_bytes() == theirs.read_bytes()

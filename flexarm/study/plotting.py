@@ -211,8 +211,19 @@ def animate_mode(
     result, mode: int, path, frames: int = 24, fps: int = 12, scale=None, color=DEFORMED
 ):
     """Write an animated GIF of mode ``mode`` oscillating over the undeformed robot."""
-    from matplotlib.animation import FuncAnimation, PillowWriter
+    fig, ax, line, shapes = mode_animation(result, mode, frames, scale, color)
+    images = [frame.convert("RGB") for frame in _frames(fig, ax, line, shapes)]
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    images[0].save(  # PillowWriter's arguments
+        path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0
+    )
+    plt.close(fig)
+    return Path(path)
 
+
+def mode_animation(result, mode: int, frames: int = 24, scale=None, color=DEFORMED):
+    """The figure of :func:`animate_mode` with its moving line, and the line's (x, y) in each
+    frame: ``(fig, ax, line, shapes)``."""
     mesh, q = result.mesh, result.modes[:, mode]
     scale = mode_scale(mesh, q) if scale is None else scale
     fig, ax = plt.subplots(figsize=(5.6, 4.6))
@@ -230,19 +241,43 @@ def animate_mode(
         f"Mode {mode + 1}: ω = {result.omega[mode]:.2f} rad/s\n{scale_note(mesh)}", fontsize=8
     )
     ax.legend(loc="lower right", fontsize=8)
-    fig.tight_layout()  # the animation writer saves the figure as it is: no bbox="tight"
+    fig.tight_layout()  # frames are the figure as it is: no bbox="tight"
+    shapes = [
+        polyline(deformed_shape(mesh, q, scale * np.sin(2 * np.pi * k / frames), 21))
+        for k in range(frames)
+    ]
+    return fig, ax, line, shapes
 
-    def draw(k):
-        line.set_data(
-            *polyline(deformed_shape(mesh, q, scale * np.sin(2 * np.pi * k / frames), 21))
-        )
-        return (line,)
 
-    anim = FuncAnimation(fig, draw, frames=frames, blit=True)
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    anim.save(path, writer=PillowWriter(fps=fps))
-    plt.close(fig)
-    return Path(path)
+def _frames(fig, ax, line, shapes):
+    """The figure drawn at ``savefig.dpi`` with ``line`` on each (x, y) of ``shapes``, as
+    opaque PIL images: the pixels of ``fig.savefig(format="rgba")`` per frame (what
+    matplotlib's PillowWriter grabs), but the artists drawn before ``line`` are drawn once and
+    restored, and only ``line`` and those after it (spines, title, legend) are redrawn."""
+    from PIL import Image
+
+    dpi = mpl.rcParams["savefig.dpi"]
+    fig.set_dpi(fig.dpi if dpi == "figure" else dpi)
+    artists = sorted((a for a in ax.get_children() if a is not ax.patch), key=lambda a: a.zorder)
+    ahead = [a for a in artists[artists.index(line) :] if a.get_visible()]  # Axes.draw's order
+    canvas = fig.canvas
+    canvas.draw()  # places the titles, which a draw without them would move
+    placed = [(a, a.get_position()) for a in ahead if isinstance(a, mpl.text.Text)]
+    for a in ahead:
+        a.set_visible(False)
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    for a in ahead:
+        a.set_visible(True)
+    for a, position in placed:
+        a.set_position(position)
+    for x, y in shapes:
+        line.set_data(x, y)
+        canvas.restore_region(background)
+        for a in ahead:
+            ax.draw_artist(a)
+        rgba = canvas.buffer_rgba()
+        yield Image.frombuffer("RGBA", (rgba.shape[1], rgba.shape[0]), bytes(rgba), "raw")
 
 
 #: The bottom of a shape-difference plot: differences below it are round-off or nodes where
@@ -346,6 +381,7 @@ __all__ = [
     "STYLE",
     "UNDEFORMED",
     "animate_mode",
+    "mode_animation",
     "arm_length",
     "difference_figure",
     "displacement_along",
