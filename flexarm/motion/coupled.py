@@ -45,6 +45,7 @@ from ..assembly import (
 from ..mesh import Mesh
 from .integrators import oscillator_step
 from .loads import load_coefficients
+from .small_solve import solve_vector, solving
 
 if TYPE_CHECKING:
     from .commands import Command
@@ -221,25 +222,29 @@ def integrate_coupled(
     x = np.empty((len(t), 2 * k))
     x[0] = np.concatenate([_static(model, w, coef[0], p[0], coupling), np.zeros(k)])
     h = _force(model, coef[0], rate[0], coupling, x[0], k)
-    eye, twice = np.eye(2 * k), np.empty(2 * k)
-    steps = len(t) - 1
+    eye, twice, rhs = np.eye(2 * k), np.empty(2 * k), np.empty(2 * k)
+    steps, coupled = len(t) - 1, coupling.any
     block = max(1, min(steps, STACKED_ENTRIES // (4 * k * k)))
-    for start in range(0, steps, block):
-        # the step matrices of a block of steps at once; the recursion stays step by step
-        new = slice(start + 1, min(start + block, steps) + 1)
-        later = C1 * np.tile(p[new], 2)  # C1 (p_{n+1}, p_{n+1})
-        if coupling.any:
-            H = np.concatenate(model.stacked(coef[new], rate[new], coupling), axis=2)
-            system = eye + C1[:, None] * np.concatenate([H, H], axis=1)  # h_{n+1} = H x_{n+1}
-        for j, n in enumerate(range(new.start - 1, new.stop - 1)):
-            twice[:k] = twice[k:] = p[n] - h
-            rhs = A @ x[n] + C0 * twice + later[j]
-            if coupling.any:
-                # numpy's LAPACK gesv: scipy.linalg.solve's checks cost 5 times the solve
-                x[n + 1] = np.linalg.solve(system[j], rhs)
-                h = H[j] @ x[n + 1]
-            else:
-                x[n + 1], h = rhs, np.zeros(k)
+    with solving():  # numpy.linalg.solve's checks once, not per step (the same gesv)
+        for start in range(0, steps, block):
+            # the step matrices of a block of steps at once; the recursion stays step by step
+            new = slice(start + 1, min(start + block, steps) + 1)
+            later = C1 * np.tile(p[new], 2)  # C1 (p_{n+1}, p_{n+1})
+            if coupled:
+                H = np.concatenate(model.stacked(coef[new], rate[new], coupling), axis=2)
+                system = eye + C1[:, None] * np.concatenate([H, H], axis=1)  # h = H x_{n+1}
+            for j, n in enumerate(range(new.start - 1, new.stop - 1)):
+                np.subtract(p[n], h, out=twice[:k])
+                twice[k:] = twice[:k]
+                np.matmul(A, x[n], out=rhs)
+                twice *= C0
+                rhs += twice
+                rhs += later[j]  # A x_n + C0 (p_n - h, p_n - h) + C1 (p_{n+1}, p_{n+1})
+                if coupled:
+                    x[n + 1] = solve_vector(system[j], rhs)
+                    h = H[j] @ x[n + 1]
+                else:
+                    x[n + 1], h = rhs, np.zeros(k)
     weight = np.array([coef[-1, 0], coef[-1, 1], 0.0, 0.0])
     eta_final = _static(model, w, weight, weight @ arm.modal_fields.T, coupling)
     return x[:, :k], x[:, k:], eta_final

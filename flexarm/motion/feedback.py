@@ -111,33 +111,33 @@ class ServoArm:
             [self._gx, self._gy, self._gc, self._gyro_t, self._geo_t, self.fx, self.fy, self.fc]
         )
         self._on_rate = np.vstack([self._gyro, self.fc])
+        # accelerations' stacked fields (f_x, f_y, f_c) and their scale (c_x, c_y, Omega^2)
+        self._fields3 = np.vstack([self.fx, self.fy, self.fc])
+        self._scale = np.empty((3, 1))
 
-    def accelerations(self, y: np.ndarray, tau: float) -> np.ndarray:
+    def accelerations(
+        self, y: np.ndarray, tau: float, out: np.ndarray | None = None
+    ) -> np.ndarray:
         """``(alpha, eta'')`` at the state ``y = (theta, eta, Omega, eta')``: the mass matrix
-        ``[[J + 2 c^T u, (b + G u)^T], [b + G u - K_G(N_a) u, I]]``, eliminated by blocks."""
+        ``[[J + 2 c^T u, (b + G u)^T], [b + G u - K_G(N_a) u, I]]``, eliminated by blocks
+        (written into ``out``, k + 1 values, if given)."""
         k = self.k
         eta, rate, eta_dot = y[1 : 1 + k], y[1 + k], y[2 + k :]
         s, c = math.sin(y[0]), math.cos(y[0])
-        cx, cy, r2 = -self.gravity * s, -self.gravity * c, rate * rate
         # every product with eta, then with eta', in one matrix-vector product each
         e = self._on_eta @ eta
-        gx, gy, gc, gyro_t, geo_t = (
-            e[:k],
-            e[k : 2 * k],
-            e[2 * k : 3 * k],
-            e[3 * k : 4 * k],
-            e[4 * k : 5 * k],
-        )
-        fx, fy, fc = e[5 * k], e[5 * k + 1], e[5 * k + 2]
         on_rate = self._on_rate @ eta_dot
-        rhs_e = (
-            cx * (self.fx - gx)
-            + cy * (self.fy - gy)
-            + r2 * (self.fc - gc)
-            - self._w2 * eta
-            - self._d * eta_dot
-            - (2 * rate) * on_rate[:k]
-        )
+        # (f_x - G_x eta, f_y - G_y eta, f_c - G_c eta) times (c_x, c_y, Omega^2), row by row
+        scale = self._scale
+        scale[0], scale[1], scale[2] = -self.gravity * s, -self.gravity * c, rate * rate
+        fields = self._fields3 - e[: 3 * k].reshape(3, k)
+        fields *= scale
+        rhs_e = fields[0] + fields[1]
+        rhs_e += fields[2]
+        rhs_e -= self._w2 * eta
+        rhs_e -= self._d * eta_dot
+        rhs_e -= (2 * rate) * on_rate[:k]
+        fx, fy, fc = e[5 * k], e[5 * k + 1], e[5 * k + 2]
         q_g = -self.gravity * (c * (self.S[0] + fx) - s * (self.S[1] + fy))
         inertia, rhs_h = self.J, tau + q_g
         if self.radial:
@@ -145,11 +145,14 @@ class ServoArm:
             rhs_h -= 2 * rate * on_rate[k]
         # the mass matrix of the Lagrangian is symmetric, b + G u in both off-diagonal blocks;
         # the tangential prestress -alpha K_G(N_a) u acts on the arms' row only
-        row = self.fb + gyro_t
-        coupling = row - geo_t
+        row = self.fb + e[3 * k : 4 * k]
+        coupling = row - e[4 * k : 5 * k]
         alpha = (rhs_h - row @ rhs_e) / (inertia - row @ coupling)
-        out = np.empty(k + 1)
-        out[0], out[1:] = alpha, rhs_e - alpha * coupling
+        if out is None:
+            out = np.empty(k + 1)
+        out[0] = alpha
+        coupling *= alpha
+        np.subtract(rhs_e, coupling, out=out[1:])
         return out
 
     def rate_of(self, theta_ref: float, y: np.ndarray) -> tuple[np.ndarray, float, bool]:
@@ -157,7 +160,8 @@ class ServoArm:
         k = self.k
         tau, sat = self.motor.torque(theta_ref, y[0], y[1 + k])
         out = np.empty_like(y)
-        out[: k + 1], out[k + 1 :] = y[1 + k :], self.accelerations(y, tau)
+        out[: k + 1] = y[1 + k :]
+        self.accelerations(y, tau, out[k + 1 :])
         return out, tau, sat
 
     def mass_matrix(self, y: np.ndarray) -> np.ndarray:
@@ -270,12 +274,14 @@ def _steps(servo, t, ref, y, torque, cache, dt):
     """The steps of :func:`_integrate_servo`, each by Newton's iteration with (P, Q) of
     :func:`_newton_matrices` kept until an iteration converges slowly."""
     h, n_q = 0.5 * dt, servo.k + 1
-    f, torque[0], sat = servo.rate_of(ref[0], y[0])
+    largest, rate_of = np.maximum.reduce, servo.rate_of  # ndarray.max's wrapper, skipped
+    f, torque[0], sat = rate_of(ref[0], y[0])
     for n in range(len(t) - 1):
-        x = y[n].copy() if n == 0 else 2 * y[n] - y[n - 1]  # extrapolated: O(dt^2) off
+        y_n, ref_next = y[n], ref[n + 1]
+        x = y_n.copy() if n == 0 else 2 * y_n - y[n - 1]  # extrapolated: O(dt^2) off
         last = None
         for i in range(NEWTON_ITERATIONS):
-            f_new, tau, sat = servo.rate_of(ref[n + 1], x)
+            f_new, tau, sat = rate_of(ref_next, x)
             side = 0 if not sat else (1 if tau > 0 else -1)
             # the saturated Jacobian (no servo) only if the torque stayed on the same limit:
             # across a switch it cycles between +-limit, the servo's sees the band between
@@ -283,19 +289,25 @@ def _steps(servo, t, ref, y, torque, cache, dt):
             if key not in cache or i == REFRESH:  # refreshed at this state if the step is slow
                 cache[key] = _newton_matrices(servo, key, x, f_new, h)
             (P, Q), last = cache[key], side
-            r = x - y[n] - h * (f + f_new)
-            delta_v = P @ r[n_q:] - Q @ r[:n_q]
-            x[:n_q] -= r[:n_q] + h * delta_v
+            f_new += f
+            f_new *= h
+            r = x - y_n
+            r -= f_new  # x - y_n - h (f + f_new)
+            r_q = r[:n_q]
+            delta_v = P @ r[n_q:]
+            delta_v -= Q @ r_q
+            delta_q = h * delta_v
+            delta_q += r_q
+            x[:n_q] -= delta_q
             x[n_q:] -= delta_v
-            if max(np.abs(delta_v).max(), np.abs(r[:n_q] + h * delta_v).max()) <= NEWTON_RTOL * (
-                np.abs(x).max() + 1.0
-            ):
+            change = max(largest(np.abs(delta_v)), largest(np.abs(delta_q)))
+            if change <= NEWTON_RTOL * (largest(np.abs(x)) + 1.0):
                 break
         else:
             raise ValueError(
                 f"the closed-loop step at t = {t[n + 1]:.4g} s did not converge: give a smaller dt"
             )
-        f, torque[n + 1], _ = servo.rate_of(ref[n + 1], x)
+        f, torque[n + 1], _ = rate_of(ref_next, x)
         y[n + 1] = x
     return y, torque
 
