@@ -113,6 +113,7 @@ class ServoArm:
         self._on_rate = np.vstack([self._gyro, self.fc])
         # accelerations' stacked fields (f_x, f_y, f_c) and their scale (c_x, c_y, Omega^2)
         self._fields3 = np.vstack([self.fx, self.fy, self.fc])
+        self._moment = (float(self.S[0]), float(self.S[1]))
         self._scale = np.empty((3, 1))
 
     def accelerations(
@@ -121,15 +122,16 @@ class ServoArm:
         """``(alpha, eta'')`` at the state ``y = (theta, eta, Omega, eta')``: the mass matrix
         ``[[J + 2 c^T u, (b + G u)^T], [b + G u - K_G(N_a) u, I]]``, eliminated by blocks
         (written into ``out``, k + 1 values, if given)."""
-        k = self.k
-        eta, rate, eta_dot = y[1 : 1 + k], y[1 + k], y[2 + k :]
-        s, c = math.sin(y[0]), math.cos(y[0])
+        k, g = self.k, self.gravity
+        eta, eta_dot = y[1 : 1 + k], y[2 + k :]
+        theta, rate = y[0].item(), y[1 + k].item()  # Python floats: the same IEEE arithmetic
+        s, c = math.sin(theta), math.cos(theta)
         # every product with eta, then with eta', in one matrix-vector product each
-        e = self._on_eta @ eta
-        on_rate = self._on_rate @ eta_dot
+        e = np.dot(self._on_eta, eta)
+        on_rate = np.dot(self._on_rate, eta_dot)
         # (f_x - G_x eta, f_y - G_y eta, f_c - G_c eta) times (c_x, c_y, Omega^2), row by row
         scale = self._scale
-        scale[0], scale[1], scale[2] = -self.gravity * s, -self.gravity * c, rate * rate
+        scale[0], scale[1], scale[2] = -g * s, -g * c, rate * rate
         fields = self._fields3 - e[: 3 * k].reshape(3, k)
         fields *= scale
         rhs_e = fields[0] + fields[1]
@@ -137,17 +139,18 @@ class ServoArm:
         rhs_e -= self._w2 * eta
         rhs_e -= self._d * eta_dot
         rhs_e -= (2 * rate) * on_rate[:k]
-        fx, fy, fc = e[5 * k], e[5 * k + 1], e[5 * k + 2]
-        q_g = -self.gravity * (c * (self.S[0] + fx) - s * (self.S[1] + fy))
+        fx, fy, fc = e[5 * k :].tolist()
+        s_x, s_y = self._moment
+        q_g = -g * (c * (s_x + fx) - s * (s_y + fy))
         inertia, rhs_h = self.J, tau + q_g
         if self.radial:
             inertia += 2 * fc
-            rhs_h -= 2 * rate * on_rate[k]
+            rhs_h -= 2 * rate * on_rate[k].item()
         # the mass matrix of the Lagrangian is symmetric, b + G u in both off-diagonal blocks;
         # the tangential prestress -alpha K_G(N_a) u acts on the arms' row only
         row = self.fb + e[3 * k : 4 * k]
         coupling = row - e[4 * k : 5 * k]
-        alpha = (rhs_h - row @ rhs_e) / (inertia - row @ coupling)
+        alpha = (rhs_h - np.dot(row, rhs_e)) / (inertia - np.dot(row, coupling))
         if out is None:
             out = np.empty(k + 1)
         out[0] = alpha
@@ -276,6 +279,8 @@ def _steps(servo, t, ref, y, torque, cache, dt):
     h, n_q = 0.5 * dt, servo.k + 1
     largest, rate_of = np.maximum.reduce, servo.rate_of  # ndarray.max's wrapper, skipped
     f, torque[0], sat = rate_of(ref[0], y[0])
+    step = np.empty_like(y[0])  # Newton's correction (delta_q, delta_v)
+    delta_q, delta_v = step[:n_q], step[n_q:]
     for n in range(len(t) - 1):
         y_n, ref_next = y[n], ref[n + 1]
         x = y_n.copy() if n == 0 else 2 * y_n - y[n - 1]  # extrapolated: O(dt^2) off
@@ -294,14 +299,12 @@ def _steps(servo, t, ref, y, torque, cache, dt):
             r = x - y_n
             r -= f_new  # x - y_n - h (f + f_new)
             r_q = r[:n_q]
-            delta_v = P @ r[n_q:]
-            delta_v -= Q @ r_q
-            delta_q = h * delta_v
+            np.dot(P, r[n_q:], out=delta_v)
+            delta_v -= np.dot(Q, r_q)
+            np.multiply(h, delta_v, out=delta_q)
             delta_q += r_q
-            x[:n_q] -= delta_q
-            x[n_q:] -= delta_v
-            change = max(largest(np.abs(delta_v)), largest(np.abs(delta_q)))
-            if change <= NEWTON_RTOL * (largest(np.abs(x)) + 1.0):
+            x -= step
+            if largest(np.abs(step)) <= NEWTON_RTOL * (largest(np.abs(x)) + 1.0):
                 break
         else:
             raise ValueError(
