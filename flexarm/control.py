@@ -16,6 +16,7 @@ A mode is one pole per conjugate pair (Im lambda > 0) or a real pole: natural fr
 from __future__ import annotations
 
 import dataclasses
+import functools
 import warnings
 from dataclasses import dataclass
 
@@ -29,7 +30,7 @@ from .analysis import modal
 from .assembly import apply_boundary_conditions
 from .mesh import Mesh, mesh_model
 from .model import Manipulator
-from .results import ACCURACY_RTOL, UNUSABLE_ERROR, AccuracyWarning, SolverCheckError
+from .results import ACCURACY_RTOL, UNUSABLE_ERROR, AccuracyWarning, ModalResult, SolverCheckError
 
 #: A pole the rigid rotation explains (kp = 0) must be below this fraction of the next one.
 ZERO_RTOL = 1e-2
@@ -162,15 +163,11 @@ def closed_loop_modes(
     kp, kd = spec.check("kp", kp), spec.check("kd", kd)
     ks = spec.check("strain_rate_gain", strain_rate_gain)
     robot = _motor_model(model, hub_inertia)
-    mesh = mesh_model(robot, elements_per_arm, nodes)
-    free = mesh.free_dofs
+    basis = _pinned_basis(robot, elements_per_arm, nodes)
+    mesh, free, pinned = basis.mesh, basis.mesh.free_dofs, basis.pinned
     n_modes = check.n_modes(n_modes, len(free))
     with single_blas_thread(len(free) <= SINGLE_THREAD_DOF):  # 2n x 2n eig: 1 thread wins
-        pinned = modal(mesh, n_modes=len(free))
-        assert pinned.modes is not None  # the default solver returns the vectors
-        Phi = pinned.modes[free]
-        hub = int(np.flatnonzero(free == 2)[0])  # the base node's rotation among the free DOF
-        kappa = _root_curvature(mesh)[free]
+        Phi, hub, kappa = basis.Phi, basis.hub, basis.kappa
         poles, eta, estimate = _solve(Phi, pinned.omega, Phi[hub], kappa @ Phi, kp, kd, ks)
         if pinned.error_estimate is not None:  # the modal basis's own error, at its largest
             estimate = estimate + float(np.max(pinned.error_estimate))
@@ -182,19 +179,66 @@ def closed_loop_modes(
         n_rigid_modes = min(1 if n_rigid else 0, n_modes)  # a double pole at 0 is one mode
         poles[:n_rigid_modes] = 0.0
         estimate[:n_rigid_modes] = 0.0
-        reduced = apply_boundary_conditions(pinned.K, pinned.M, mesh)
-        K, M = (np.asarray(a.toarray()) for a in reduced)
+        K, M = basis.K, basis.M
         e = np.zeros(len(free))
         e[hub] = 1.0
         C = kd * np.outer(e, e) + ks * np.outer(e, kappa)
-        backward = _fe_backward_error(K + kp * np.outer(e, e), C, M, poles, vectors)
+        backward = _fe_backward_error(K + kp * np.outer(e, e), C, M, poles, vectors, basis.norm_m)
         _check_accuracy(poles, estimate, backward, n_rigid_modes)
-        spin = _rigid_rotation(mesh)
-        total_inertia = float(spin @ (pinned.M @ spin))
+        total_inertia = basis.total_inertia
         return ClosedLoopModes(
             poles, vectors, n_rigid_modes, backward, estimate, kp, kd, ks,
             robot.hub_inertia, total_inertia, mesh,
         )  # fmt: skip
+
+
+@dataclass(frozen=True, eq=False)
+class _Basis:
+    """What every closed-loop solve of one motor-driven robot and mesh shares: the pinned
+    robot's modes, the hub's free DOF, the root curvature row, the reduced dense K and M, the
+    2-norm of M and the rigid rotary inertia (deterministic: reused, the same numbers)."""
+
+    mesh: Mesh
+    pinned: ModalResult
+    Phi: np.ndarray
+    hub: int
+    kappa: np.ndarray
+    K: np.ndarray
+    M: np.ndarray
+    norm_m: float
+    total_inertia: float
+
+
+def _make_basis(robot: Manipulator, elements_per_arm, nodes) -> _Basis:
+    mesh = mesh_model(robot, elements_per_arm, nodes)
+    free = mesh.free_dofs
+    with single_blas_thread(len(free) <= SINGLE_THREAD_DOF):  # as the solve that uses it
+        pinned = modal(mesh, n_modes=len(free))
+        assert pinned.modes is not None  # the default solver returns the vectors
+        reduced = apply_boundary_conditions(pinned.K, pinned.M, mesh)
+        K, M = (np.asarray(a.toarray()) for a in reduced)
+        spin = _rigid_rotation(mesh)
+        return _Basis(
+            mesh, pinned, pinned.modes[free], int(np.flatnonzero(free == 2)[0]),
+            _root_curvature(mesh)[free], K, M, float(np.linalg.norm(M, 2)),
+            float(spin @ (pinned.M @ spin)),
+        )  # fmt: skip
+
+
+@functools.lru_cache(maxsize=16)
+def _basis_kept(key: tuple) -> _Basis:
+    return _make_basis(*(value for _, value in key))
+
+
+def _pinned_basis(robot: Manipulator, elements_per_arm, nodes) -> _Basis:
+    """:class:`_Basis` of ``robot`` (on the motor) and the mesh, once per process for the same
+    (hashable) arguments: a root locus or a kd search solves one robot for many gains."""
+    key = tuple((type(v), v) for v in (robot, elements_per_arm, nodes))
+    try:
+        hash(key)
+    except TypeError:
+        return _make_basis(robot, elements_per_arm, nodes)
+    return _basis_kept(key)
 
 
 def _solve(modes, w, h, kappa, kp, kd, ks):
@@ -227,9 +271,11 @@ def _solve(modes, w, h, kappa, kp, kd, ks):
     return lam[order], eta[:, order], estimate[order]
 
 
-def _fe_backward_error(K, C, M, lam, x):
-    """Tisseur's backward error of each ``(lambda, x)`` of the FE matrices."""
-    nk, nc, nm = (np.linalg.norm(a, 2) for a in (K, C, M))
+def _fe_backward_error(K, C, M, lam, x, norm_m=None):
+    """Tisseur's backward error of each ``(lambda, x)`` of the FE matrices (``norm_m``: the
+    2-norm of M if known)."""
+    nk, nc = (np.linalg.norm(a, 2) for a in (K, C))
+    nm = np.linalg.norm(M, 2) if norm_m is None else norm_m
     r = (M @ x) * lam**2 + (C @ x) * lam + K @ x
     scale = (np.abs(lam) ** 2 * nm + np.abs(lam) * nc + nk) * np.linalg.norm(x, axis=0)
     return np.linalg.norm(r, axis=0) / scale

@@ -34,6 +34,7 @@ from .. import spec
 from .._threads import single_blas_thread
 from ..model import Manipulator
 from ..spec import STANDARD_GRAVITY
+from .arm_reuse import check_buckling, rotating_arm
 from .closed_loop import ClosedLoopResponse
 from .commands import Command, command_for, shape
 from .coupled import DEFAULT_PHYSICS, PHYSICS, Coupling
@@ -358,8 +359,8 @@ def simulate_pd(
             f"{manipulator.base!r}"
         )
     base = command_for(move, move_time, angle_deg, start_deg)
-    arm = RotatingArm(manipulator, elements_per_arm, nodes, n_modes, damping, gravity)
-    arm.check_buckling(base)
+    arm = rotating_arm(manipulator, elements_per_arm, nodes, n_modes, damping, gravity)
+    check_buckling(arm, base)  # the arm and its check are reused across runs (arm_reuse)
     w = arm.design_omega(base, physics) if design_omega is None else design_omega
     command = shape(base, make_shaper(shaper, w, arm.zeta))
     if dt is None:

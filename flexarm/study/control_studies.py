@@ -62,10 +62,24 @@ CONTROL_RULES = {
 
 
 def _modes(robot, kp, kd, nodes, n_modes=4):
+    """The closed-loop modes, once per process for the same arguments (notebook 13 asks for
+    some twice or three times: the ZV design frequency, the kd search's last point)."""
+    key = (robot, kp, kd, nodes, n_modes)
+    try:
+        hash(key)
+    except TypeError:  # an unhashable argument: no reuse
+        return _closed_loop(*key)
+    return _modes_kept(*key)
+
+
+def _closed_loop(robot, kp, kd, nodes, n_modes):
     # one BLAS thread: the eigenproblem is small (2 x 120), threads only contend (measured
     # 0.05 s instead of 0.4-1.2 s per call on two cores)
     with single_blas_thread():
         return fa.closed_loop_modes(robot, kp=kp, kd=kd, nodes=nodes, n_modes=n_modes)
+
+
+_modes_kept = functools.lru_cache(maxsize=512)(_closed_loop)
 
 
 def first_oscillation(result) -> int:
