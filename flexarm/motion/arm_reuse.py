@@ -4,7 +4,9 @@ A run's modal reduction, coupling matrices and buckling check depend only on the
 mesh, the modes kept, the damping, gravity (and for the check, the move), and are computed
 the same way every time: :func:`flexarm.motion.feedback.simulate_pd` takes them from here, so
 notebook 13's 40 closed-loop runs of five robots build five arms, not 40 (each 10 ms, and the
-check of each move 16 ms). The arm handed out is shared: read it, never modify it.
+check of each move 16 ms); notebook 12's payload studies (:mod:`flexarm.study.payload`) take
+one arm per payload for both of their moves. The arm handed out is shared: read it, never
+modify it.
 """
 
 from __future__ import annotations
@@ -15,8 +17,8 @@ from ..spec import STANDARD_GRAVITY
 from .commands import Command
 from .rotating import RotatingArm
 
-#: Arms kept (least recently used first out).
-ARMS_KEPT = 16
+#: Arms kept (least recently used first out): notebook 12's 41 payloads, each for two moves.
+ARMS_KEPT = 64
 
 
 @functools.lru_cache(maxsize=ARMS_KEPT)

@@ -29,6 +29,7 @@ from flexarm.analysis import modal
 from flexarm.assembly import global_matrices
 from flexarm.mesh import mesh_model
 from flexarm.model import Manipulator
+from flexarm.motion.arm_reuse import rotating_arm
 from flexarm.motion.commands import Cycloidal, shape
 from flexarm.motion.coupled import DEFAULT_PHYSICS, PHYSICS
 from flexarm.motion.rotating import RotatingArm
@@ -123,7 +124,8 @@ def stiffness_for(
 
 
 def _arm(robot, mass, nodes, n_modes, damping) -> RotatingArm:
-    return RotatingArm(
+    # one arm per payload for every move (notebook 12 runs the 0.1 s and the 1 s moves)
+    return rotating_arm(
         dataclasses.replace(robot, tip_mass=float(mass)), nodes=nodes, n_modes=n_modes,
         damping=damping,
     )  # fmt: skip
