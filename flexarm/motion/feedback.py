@@ -125,7 +125,7 @@ class ServoArm:
         (written into ``out``, k + 1 values, if given)."""
         k, g = self.k, self.gravity
         eta, eta_dot = y[1 : 1 + k], y[2 + k :]
-        theta, rate = y[0].item(), y[1 + k].item()  # Python floats: the same IEEE arithmetic
+        theta, rate = float(y[0]), float(y[1 + k])  # Python floats: the same IEEE arithmetic
         s, c = math.sin(theta), math.cos(theta)
         # every product with eta, then with eta', in one matrix-vector product each
         e = np.dot(self._on_eta, eta)
