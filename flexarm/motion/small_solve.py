@@ -6,7 +6,11 @@ per step (which cost half of a 20 x 20 solve)."""
 from __future__ import annotations
 
 import numpy as np
-from numpy.linalg import _umath_linalg  # the gufuncs behind numpy.linalg.solve
+
+try:  # the gufuncs behind numpy.linalg.solve (private: numpy 1.26 to 2.x have it)
+    from numpy.linalg import _umath_linalg
+except ImportError:  # pragma: no cover - another numpy: numpy.linalg.solve itself
+    _umath_linalg = None  # type: ignore[assignment]
 
 
 def _singular(err: str, flag: int) -> None:
@@ -34,6 +38,8 @@ def solve_vector(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     ...     bool(np.array_equal(solve_vector(a, b), np.linalg.solve(a, b)))
     True
     """
+    if _umath_linalg is None:  # pragma: no cover
+        return np.linalg.solve(a, b)
     return _umath_linalg.solve1(a, b, signature="dd->d")
 
 
