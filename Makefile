@@ -45,8 +45,13 @@ references: venv
 ## core (pytest-xdist), the notebooks under nbval, one notebook per core (loadscope keeps a
 ## notebook's cells in order on one worker), then the re-runs of notebooks with other
 ## parameters (tests/test_reruns.py, minutes of CPU; `make test-reruns` runs them alone).
-test: venv lint
-	$(PY) -m pytest -q -n auto -m "not reruns"
+## Lint runs beside the unit tests (mypy's first run is ~20 s of one core); its output
+## follows theirs, and either failing fails the target.
+test: venv
+	@$(MAKE) --no-print-directory lint > .lint.log 2>&1 & lint=$$!; \
+	$(PY) -m pytest -q -n auto -m "not reruns"; unit=$$?; \
+	wait $$lint; linted=$$?; cat .lint.log; rm -f .lint.log; \
+	[ $$linted -eq 0 ] || echo "make lint failed" >&2; [ $$linted -eq 0 ] && [ $$unit -eq 0 ]
 	MPLBACKEND=$(INLINE) $(PY) -m pytest -q -n auto --dist loadscope -p nbval --nbval \
 		--nbval-current-env --nbval-sanitize-with tests/nbval_sanitize.cfg notebooks
 	$(MAKE) --no-print-directory test-reruns
