@@ -98,7 +98,14 @@ def rerun_here(arguments: list[str], runs: Path, monkeypatch, capfd) -> tuple[in
     return code, out, err
 
 
-@pytest.mark.parametrize("notebook", sorted(RERUNS))
+#: The re-runs, the longest first (tools/reproduce.py's fresh-clone order, the same in every
+#: xdist worker), so that the workers end on short ones.
+IN_ORDER = [
+    p.name for p in _reproduce().longest_first([ROOT / "notebooks" / n for n in RERUNS], {})
+]
+
+
+@pytest.mark.parametrize("notebook", IN_ORDER)
 def test_a_rerun_with_other_parameters_completes_and_touches_nothing(
     notebook, tmp_path, monkeypatch, capfd
 ):
