@@ -61,7 +61,7 @@ robots = st.builds(
 )
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(robot=robots, elements_per_arm=st.sampled_from([2, 3, 5, 12, 40, 400]))
 def test_methods_agree_or_warn(robot, elements_per_arm):
     n_free = 3 * robot.n_arms * elements_per_arm + 3

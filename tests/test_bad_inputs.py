@@ -635,9 +635,11 @@ def test_a_near_zero_spring_is_named_as_the_cause(capsys, k):
 
 def test_a_prestressed_warning_does_not_offer_the_sweep():
     """fa.sweep has no prestress: the advice of a prestressed solve must not point at it (its
-    elements converge as h^4 like the unstressed ones: tests/test_prestress.py)."""
+    elements converge as h^4 like the unstressed ones: tests/test_prestress.py). 100 elements
+    per arm already fail eigh's check (estimate 6e-6 prestressed; unstressed 1.1e-5, and that
+    advice does offer fa.sweep), at 1/25 of the CPU time of 400."""
     with pytest.warns(fa.AccuracyWarning) as info:
-        fa.modal(R, elements_per_arm=400, n_modes=3, method="eigh", gravity=9.81)
+        fa.modal(R, elements_per_arm=100, n_modes=3, method="eigh", gravity=9.81)
     message = str(info[0].message)
     assert "prestressed too" in message and "fa.sweep" not in message
 
@@ -657,22 +659,84 @@ def test_the_table_holds_at_least_100_bad_inputs():
     assert n_cli >= 100 and len(API) >= 100
 
 
-@pytest.mark.parametrize(
-    "argv",
-    [["-m", "flexarm", *argv] for argv, _ in PROBES] + [["tools/reproduce.py", "README.md"]],
-    ids=lambda argv: " ".join(argv)[:60],
-)
-def test_each_probe_of_issue_19_ends_in_one_line_within_10_s(argv):
+#: One fresh interpreter imports what ``python -m flexarm`` imports (flexarm.cli), then forks
+#: one child per probe; a child's CPU time starts at 0 (fork resets it), so the parent's CPU up
+#: to the fork (start-up and imports) plus the child's is what a fresh ``python -m flexarm``
+#: spends on that probe, the probe's own lazy imports included (they happen in the child). The
+#: imports are paid once instead of once per probe.
+FORKED_PROBES = r"""
+import json, os, resource, runpy, sys, tempfile
+import flexarm.cli
+
+def cpu(who):
+    r = resource.getrusage(who)
+    return r.ru_utime + r.ru_stime
+
+imports = cpu(resource.RUSAGE_SELF)
+records = []
+for argv in json.loads(sys.argv[1]):
+    out, err, used = (tempfile.TemporaryFile() for _ in range(3))
+    pid = os.fork()
+    if pid == 0:
+        os.dup2(out.fileno(), 1)
+        os.dup2(err.fileno(), 2)
+        sys.argv = ["flexarm", *argv]
+        try:
+            runpy.run_module("flexarm", run_name="__main__", alter_sys=True)
+            code = 0
+        except SystemExit as stop:
+            code = stop.code if isinstance(stop.code, int) else 1
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os.write(used.fileno(), repr(cpu(resource.RUSAGE_SELF)).encode())
+        os._exit(code)
+    _, status = os.waitpid(pid, 0)
+    texts = []
+    for f in (out, err, used):
+        f.seek(0)
+        texts.append(f.read().decode())
+    records.append({"code": os.waitstatus_to_exitcode(status), "stdout": texts[0],
+                    "stderr": texts[1], "cpu": imports + float(texts[2])})
+print(json.dumps(records))
+"""
+
+
+@pytest.fixture(scope="module")
+def forked_probes():
+    """The records of :data:`FORKED_PROBES` for every probe of issue 19, by argv."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    argvs = [argv for argv, _ in PROBES]
+    done = subprocess.run(
+        [sys.executable, "-c", FORKED_PROBES, json.dumps(argvs)],
+        cwd=root, capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    assert done.returncode == 0 and done.stderr == "", done.stderr
+    return dict(zip(map(tuple, argvs), json.loads(done.stdout), strict=True))
+
+
+@pytest.mark.parametrize("argv", [argv for argv, _ in PROBES], ids=lambda argv: " ".join(argv)[:60])
+def test_each_probe_of_issue_19_ends_in_one_line_within_10_s(argv, forked_probes):
     """A fresh interpreter (imports included) answers each probe in one line, exit 2, within
     10 s of CPU time (the child's, which machine load does not inflate as it does the wall
-    time; the wall-clock timeout only catches a hang)."""
+    time); one interpreter's imports are shared by forked children (:data:`FORKED_PROBES`)."""
+    done = forked_probes[tuple(argv)]
+    assert done["code"] == 2, done["stderr"]
+    assert done["stdout"] == ""
+    assert done["stderr"].count("\n") == 1 and "error: " in done["stderr"], done["stderr"]
+    assert done["cpu"] < 10.0, done["cpu"]
+
+
+def test_reproduce_probe_of_issue_19_ends_in_one_line_within_10_s():
+    """``tools/reproduce.py README.md`` in its own fresh interpreter: one line, exit 2, within
+    10 s of the child's CPU time (the wall-clock timeout only catches a hang)."""
     import resource
 
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     done = subprocess.run(
-        [sys.executable, *argv], cwd=root, capture_output=True, text=True, timeout=120
-    )
+        [sys.executable, "tools/reproduce.py", "README.md"],
+        cwd=root, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     assert done.returncode == 2, done.stderr
