@@ -180,19 +180,16 @@ def test_python_dash_m_entry_point():
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
 
 
-def test_python_dash_m_simulate_with_the_modal_robot_json(tmp_path):
+def test_simulate_with_the_modal_robot_json(capsys, tmp_path):
+    """One robot file in both subcommands (in process: ``python -m flexarm`` itself is
+    test_python_dash_m_entry_point)."""
     path = tmp_path / "robot.json"
     path.write_text(json.dumps(ROBOT))
     outputs = []
     for argv in (["modal", "--json"], ["simulate", "--time", "1", "--nodes", "9", "--json"]):
-        proc = subprocess.run(
-            [sys.executable, "-m", "flexarm", *argv, "--config", str(path)],
-            capture_output=True,
-            text=True,
-            check=False,
-        )
-        assert proc.returncode == 0 and proc.stderr == ""
-        outputs.append(json.loads(proc.stdout))
+        code, out, err = run(capsys, *argv, "--config", str(path))
+        assert code == 0 and err == ""
+        outputs.append(json.loads(out))
     assert outputs[0]["n_nodes"] == 21  # the file's elements_per_arm
     # the same clamped robot turned to theta1 = 0: the same omega1 up to the 9-node mesh error
     assert outputs[1]["omega1_rad_s"] == pytest.approx(outputs[0]["omega_rad_s"][0], rel=1e-3)

@@ -47,18 +47,17 @@ needs_opensees = pytest.mark.skipif(
 )
 
 
-def cli(*args, timeout=120):
-    """Run ``python -m flexarm`` in a subprocess: (exit code, stdout, stderr, seconds)."""
-    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+def cli(capfd, *args):
+    """Run ``python -m flexarm`` in process, every file descriptor captured (ccx's and
+    OpenSees's chatter included): (exit code, stdout, stderr, seconds). A traceback would
+    escape ``main`` and fail the test; ``python -m flexarm`` itself is tests/test_cli.py's."""
+    from flexarm.cli import main
+
+    capfd.readouterr()
     start = time.monotonic()
-    proc = subprocess.run(
-        [sys.executable, "-m", "flexarm", *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=env,
-    )
-    return proc.returncode, proc.stdout, proc.stderr, time.monotonic() - start
+    code = main(list(args))
+    out, err = capfd.readouterr()
+    return code, out, err, time.monotonic() - start
 
 
 def pinned_tip_limit(n_modes):
@@ -114,15 +113,15 @@ def test_a_payload_whose_inertia_overflows_is_refused_at_once():
     assert time.monotonic() - start < 5.0
 
 
-def test_cli_exact_reproducers_end_in_a_result_or_one_line():
+def test_cli_exact_reproducers_end_in_a_result_or_one_line(capfd):
     """--tip-mass 1e50: frequencies (exit 0; a warning of the FEM comparison is allowed);
     --tip-mass 1e308: one line, exit 2, within seconds (was: a hang past 2 minutes)."""
-    code, out, err, _ = cli("modal", "--method", "exact", "--tip-mass", "1e50", "--json")
+    code, out, err, _ = cli(capfd, "modal", "--method", "exact", "--tip-mass", "1e50", "--json")
     assert "Traceback" not in err
     assert code in (0, 2)
     if code == 0:
         assert "496.757" in out
-    code, out, err, seconds = cli("modal", "--method", "exact", "--tip-mass", "1e308")
+    code, out, err, seconds = cli(capfd, "modal", "--method", "exact", "--tip-mass", "1e308")
     assert code == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and "too ill-conditioned" in err
     assert seconds < 60
@@ -269,8 +268,8 @@ def test_calculix_failures_and_timeouts_are_one_line(capfd):
     ("args", "match"),
     [(("--nodes", "9", "--modes", "24"), "at most 7"), (("--nodes", "3"), "too coarse")],
 )
-def test_cli_calculix_reproducers_are_one_line_exit_2(args, match):
-    code, out, err, _ = cli("modal", "--method", "calculix", *args)
+def test_cli_calculix_reproducers_are_one_line_exit_2(capfd, args, match):
+    code, out, err, _ = cli(capfd, "modal", "--method", "calculix", *args)
     assert code == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and match in err
 
