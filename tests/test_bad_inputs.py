@@ -714,7 +714,9 @@ def forked_probes():
     return dict(zip(map(tuple, argvs), json.loads(done.stdout), strict=True))
 
 
-@pytest.mark.parametrize("argv", [argv for argv, _ in PROBES], ids=lambda argv: " ".join(argv)[:60])
+@pytest.mark.parametrize(
+    "argv", [argv for argv, _ in PROBES], ids=lambda argv: " ".join(argv)[:60]
+)
 def test_each_probe_of_issue_19_ends_in_one_line_within_10_s(argv, forked_probes):
     """A fresh interpreter (imports included) answers each probe in one line, exit 2, within
     10 s of CPU time (the child's, which machine load does not inflate as it does the wall

@@ -159,6 +159,8 @@ def cells(page, selector: str) -> list[float]:
 def test_every_control_redraws_with_flexarms_numbers(server, record_property):
     from playwright.sync_api import sync_playwright
 
+    from flexarm.study.explorer.state import FRAMES
+
     port, proc = server
     errors: list[str] = []
     with sync_playwright() as p:
@@ -206,7 +208,10 @@ def test_every_control_redraws_with_flexarms_numbers(server, record_property):
         page.locator(".widget-play button").first.click()  # pause
         # the phase slider moves the picture by hand
         before = page.locator(".flexarm-mode-image").get_attribute("src")
-        press(page, "phase")
+        # paused on the last frame (1 in FRAMES), ArrowRight would not move the slider: the
+        # wait below then timed out (seen under load); step back from the end instead
+        last = readout(page, "phase") == FRAMES - 1
+        press(page, "phase", "ArrowLeft" if last else "ArrowRight")
         page.wait_for_function(
             "s => document.querySelector('.flexarm-mode-image').src !== s",
             arg=before,
