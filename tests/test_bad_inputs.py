@@ -42,6 +42,12 @@ def robot_with(**fields):
     return json.dumps({**ROBOT, **fields})
 
 
+def robot_with_zeros(n):
+    """``robot_with(joint_angles_deg=[0] * n)``, the same text, without json.dumps walking the
+    list (0.6 s at collection for the 4-million and 300 000 entry files)."""
+    return robot_with(joint_angles_deg="ZEROS").replace('"ZEROS"', "[" + "0, " * (n - 1) + "0]")
+
+
 def arm_with(**fields):
     return json.dumps({**ROBOT, "arms": [{**ARM, **fields}, ARM]})
 
@@ -212,8 +218,8 @@ CONFIG_FILES = [
     ("[" * 100_000 + "]" * 100_000, "nested too deep"),
     ("[" * 40 + "]" * 40, "nested too deep (at most 32 levels)"),
     (" " * (MAX_CONFIG_BYTES + 1), f"larger than {MAX_CONFIG_BYTES}"),
-    (robot_with(joint_angles_deg=[0] * 4_000_000), f"larger than {MAX_CONFIG_BYTES}"),
-    (robot_with(joint_angles_deg=[0] * 300_000), "one angle per arm (2), got a list of 300000"),
+    (robot_with_zeros(4_000_000), f"larger than {MAX_CONFIG_BYTES}"),
+    (robot_with_zeros(300_000), "one angle per arm (2), got a list of 300000"),
     (arm_with(E=float("nan")), "NaN is not a JSON number"),
     (arm_with(E=float("inf")), "Infinity is not a JSON number"),
     (arm_with(E=BIG), "arms[0]': Arm.E must be a positive finite number"),
