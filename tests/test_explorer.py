@@ -7,6 +7,7 @@ flexarm.simulate's coupled model.
 
 from __future__ import annotations
 
+import importlib.util
 import re
 import statistics
 import time
@@ -20,7 +21,11 @@ from flexarm.study import explorer
 from flexarm.study.explorer import FRAMES, App, State
 from flexarm.sweeping.assembled import sweep_assembled
 
-pytest.importorskip("ipywidgets")
+# find_spec, not importorskip: ipywidgets (and IPython, 0.2 s) is imported by the tests that
+# build the live page, not when tests/ is collected
+pytestmark = pytest.mark.skipif(
+    importlib.util.find_spec("ipywidgets") is None, reason="needs ipywidgets (environment.txt)"
+)
 
 
 @pytest.fixture(scope="module")

@@ -6,6 +6,7 @@ fa.closed_loop_modes' and its motor-off column the pinned robot's fa.modal."""
 
 from __future__ import annotations
 
+import importlib.util
 import re
 
 import numpy as np
@@ -18,7 +19,11 @@ from flexarm.study.explorer import App, Gains, State
 from flexarm.study.explorer.plane_view import segment_values, w_along
 from flexarm.study.explorer.view import POINTS
 
-pytest.importorskip("ipywidgets")
+# find_spec, not importorskip: ipywidgets (and IPython, 0.2 s) is imported by the tests that
+# build the live page, not when tests/ is collected
+pytestmark = pytest.mark.skipif(
+    importlib.util.find_spec("ipywidgets") is None, reason="needs ipywidgets (environment.txt)"
+)
 
 
 def column(html: str, name: str) -> np.ndarray:
