@@ -80,6 +80,13 @@ def wait_listening(port: int, server: subprocess.Popen, timeout: float = 60.0) -
     raise AssertionError(f"voila did not listen on port {port} within {timeout:.0f} s")
 
 
+def _default_sigint() -> None:
+    """SIGINT back to its default in Voila: a shell starts a background job (``make test &``)
+    with SIGINT ignored, Python keeps an inherited SIG_IGN (no KeyboardInterrupt), and Voila
+    then never stopped on the test's Ctrl-C (proc.wait timed out after 180 s)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.fixture
 def server(tmp_path):
     """Voila serving the explorer on a free port, as `make explore` does; stopped by SIGINT."""
@@ -90,6 +97,7 @@ def server(tmp_path):
         [str(VOILA), "--no-browser", f"--port={port}", "--Voila.ip=127.0.0.1",
          "--Voila.port_retries=0", "--strip_sources=True", str(NOTEBOOK)],
         cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+        preexec_fn=_default_sigint,
     )  # fmt: skip
     try:
         wait_listening(port, proc)
