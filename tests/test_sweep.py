@@ -193,9 +193,10 @@ def test_bad_angle_arrays_are_refused_in_one_short_line(angles, match):
 
 
 def test_a_long_list_is_not_echoed():
-    """The first bad entry of two million is named by its row, and the list is not echoed."""
-    angles = [[45.0, -15.0]] * 1_000_000 + [[45.0, "-15"]]
-    with pytest.raises(ValueError, match=ENTRY.format("1000000, 1", "'-15'")) as info:
+    """The first bad entry of 200 000 is named by its row, and the list is not echoed (its
+    text would be 1.5 MB; a million rows checked the same in 12 times the CPU)."""
+    angles = [[45.0, -15.0]] * 100_000 + [[45.0, "-15"]]
+    with pytest.raises(ValueError, match=ENTRY.format("100000, 1", "'-15'")) as info:
         sweep(fa.paper_manipulator(), angles)
     assert len(str(info.value)) < 100
 
