@@ -275,7 +275,11 @@ def test_cli_exact_with_gravity_and_base_rate(capsys):
     assert main(["modal", "--method", "exact", "--gravity", "9.81"]) == 0
     text = capsys.readouterr().out
     assert "method exact" in text and f"{api.omega[0]:.4f}" in text
-    assert main(["modal", "--method", "exact", "--base-rate", "3", "--json"]) == 0
+    # exact is mesh-independent; on 161 nodes its spin-buckling bracket starts from a tight FEM
+    # bound (2.0e6 against 6.7e6 at 21 nodes, exact 1.98e6): 2 s instead of 7 s of CPU
+    assert (
+        main(["modal", "--method", "exact", "--base-rate", "3", "--nodes", "161", "--json"]) == 0
+    )
     turning = json.loads(capsys.readouterr().out)
     assert turning["omega_rad_s"][0] > _exact(fa.paper_manipulator()).omega[0]  # stiffened
     code = main(["modal", "--method", "exact", "--gravity", "9.81", "--element", "timoshenko"])
