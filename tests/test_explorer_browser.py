@@ -80,6 +80,13 @@ def wait_listening(port: int, server: subprocess.Popen, timeout: float = 60.0) -
     raise AssertionError(f"voila did not listen on port {port} within {timeout:.0f} s")
 
 
+def _default_sigint() -> None:
+    """SIGINT back to its default in Voila: a shell starts a background job (``make test &``)
+    with SIGINT ignored, Python keeps an inherited SIG_IGN (no KeyboardInterrupt), and Voila
+    then never stopped on the test's Ctrl-C (proc.wait timed out after 180 s)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.fixture
 def server(tmp_path):
     """Voila serving the explorer on a free port, as `make explore` does; stopped by SIGINT."""
@@ -90,6 +97,7 @@ def server(tmp_path):
         [str(VOILA), "--no-browser", f"--port={port}", "--Voila.ip=127.0.0.1",
          "--Voila.port_retries=0", "--strip_sources=True", str(NOTEBOOK)],
         cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+        preexec_fn=_default_sigint,
     )  # fmt: skip
     try:
         wait_listening(port, proc)
@@ -159,6 +167,8 @@ def cells(page, selector: str) -> list[float]:
 def test_every_control_redraws_with_flexarms_numbers(server, record_property):
     from playwright.sync_api import sync_playwright
 
+    from flexarm.study.explorer.state import FRAMES
+
     port, proc = server
     errors: list[str] = []
     with sync_playwright() as p:
@@ -206,7 +216,10 @@ def test_every_control_redraws_with_flexarms_numbers(server, record_property):
         page.locator(".widget-play button").first.click()  # pause
         # the phase slider moves the picture by hand
         before = page.locator(".flexarm-mode-image").get_attribute("src")
-        press(page, "phase")
+        # paused on the last frame (1 in FRAMES), ArrowRight would not move the slider: the
+        # wait below then timed out (seen under load); step back from the end instead
+        last = readout(page, "phase") == FRAMES - 1
+        press(page, "phase", "ArrowLeft" if last else "ArrowRight")
         page.wait_for_function(
             "s => document.querySelector('.flexarm-mode-image').src !== s",
             arg=before,
