@@ -65,9 +65,16 @@ _CONTEXT = multiprocessing.get_context("fork")
 #: Seconds each notebook took in the last main job, in RUNS (git-ignored): the parallel job
 #: starts the longest first, so that the last notebook to finish is a short one.
 DURATIONS = ".durations.json"
-#: The order of a fresh clone (no DURATIONS yet): the three longest notebooks, longest first
-#: (about 24, 16 and 11 s of CPU in 2026-12; the next one 6 s); the others follow in run order.
-LONGEST = ("10a_end_of_arm_dynamics", "13_closing_the_loop", "12_payload_and_hub")
+#: The order of a fresh clone (no DURATIONS yet): the five longest notebooks, longest first
+#: (26, 20, 17, 12 and 12 s of wall in a two-job main job, 2026-12-22; the next one 9 s); the
+#: others follow in run order. tests/test_reruns.py starts its re-runs in this order too.
+LONGEST = (
+    "13_closing_the_loop",
+    "10a_end_of_arm_dynamics",
+    "12_payload_and_hub",
+    "08b_independent_codes",
+    "09_paper_errata",
+)
 
 
 class ParameterError(ValueError):
