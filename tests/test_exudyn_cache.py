@@ -4,11 +4,13 @@ uncached case fails loudly with the command that regenerates the cache, and one 
 live and must reproduce the stored history."""
 
 import dataclasses
+from collections import Counter
 
 import numpy as np
 import pytest
 
 from flexarm.study.verification import exudyn_cache as cache
+from flexarm.study.verification import exudyn_runs as runs
 
 #: The live case: the shortest run (the 0.37 s move, 1615 samples at T1/256).
 LIVE = cache.coupled_name(0.0, "rest-to-rest", 0.37, "none", 4)
@@ -29,7 +31,8 @@ def test_every_stored_key_is_the_current_inputs_of_its_case(name):
     assert cache.differences(stored, current) == [], f"stale: {cache.REGENERATE}"
     with np.load(cache.HISTORIES) as data:
         samples = data[name]
-    assert samples.shape == (stored["steps"] + 1, 3)
+    columns = 5 if "kp" in stored else 3  # t, tip (x, y) and, on the PD motor, hub angle, rate
+    assert samples.shape == (stored["steps"] + 1, columns)
     np.testing.assert_allclose(samples[:, 0], stored["dt"] * np.arange(stored["steps"] + 1))
 
 
@@ -78,12 +81,12 @@ def test_the_notebook_cases_are_the_runs_that_simulate_exudyn_hands_exudyn():
     from flexarm.study import model_comparison as cmp
 
     robot = cache.CASES[NOTEBOOK_CASE]().robot
-    before = cache.SOURCES["stored"]
+    before = runs.SOURCES["stored"]
     move, time, angle = cmp.MOVES_COMPARED[0]
     response = simulate_exudyn(
-        robot, move, time, angle, "none", gravity=9.81, runner=cache.stored_or_live
+        robot, move, time, angle, "none", gravity=9.81, runner=runs.stored_or_live
     )
-    assert cache.SOURCES["stored"] == before + 1
+    assert runs.SOURCES["stored"] == before + 1
     stored = cache.history(NOTEBOOK_CASE)
     np.testing.assert_array_equal(response.history.tip, stored.tip)
     np.testing.assert_array_equal(response.history.theta, stored.theta)
@@ -93,20 +96,34 @@ def test_a_run_the_cache_does_not_hold_is_not_matched_and_a_stale_one_fails_loud
     monkeypatch,
 ):
     run = cache.CASES[NOTEBOOK_CASE]()
-    assert cache.matching(run) == NOTEBOOK_CASE
+    assert runs.matching(run) == NOTEBOOK_CASE
     other = cache.notebook_run(-30.0, "rest-to-rest", 1.0, 90.0, "none")  # not cached
-    assert cache.matching(other) is None
+    assert runs.matching(other) is None
     assert "10a theta2=-30" not in " ".join(cache.CASES)
     stored = cache.stored_keys()
     changed = {name: {**k, "source": "0" * 16} for name, k in stored.items()}
-    monkeypatch.setattr(cache, "stored_keys", lambda: changed)
+    monkeypatch.setattr(runs, "stored_keys", lambda: changed)
     with pytest.raises(cache.StaleCacheError, match=r"stale \(source changed\): run make"):
-        cache.matching(run)
-    assert cache.matching(other) is None  # another run: made live, not refused
+        runs.matching(run)
+    assert runs.matching(other) is None  # another run: made live, not refused
 
 
 def test_provenance_counts_the_runs_of_each_kind(monkeypatch):
-    monkeypatch.setattr(cache, "SOURCES", cache.Counter(stored=13, live=0))
-    line = cache.provenance()
+    monkeypatch.setattr(runs, "SOURCES", Counter(stored=13, live=0))
+    line = runs.provenance()
     assert line.startswith(f"Exudyn {cache.fx.EXUDYN_VERSION}: 13 runs read from ")
     assert line.endswith(", 0 run live")
+
+
+def test_a_closed_loop_case_rerun_live_reproduces_the_cache():
+    """The shortest run on the PD motor (the weight held arm down, 371 samples): its tip and
+    hub angle as stored, the torque as the motor makes it."""
+    pytest.importorskip("exudyn", reason="Exudyn is not installed (see environment.txt)")
+    name = next(n for n in cache.CASES if n.startswith("servo") and n.endswith("settle 0s"))
+    run = cache.CASES[name]()
+    live, cached = run.live(), cache.history(name, run)
+    np.testing.assert_array_equal(live.t, cached.t)
+    assert np.abs(live.tip - cached.tip).max() <= 10 * TIP_ERROR
+    reach = sum(a.length for a in run.robot.arms)
+    assert np.abs(live.theta - cached.theta).max() <= 10 * TIP_ERROR / reach
+    np.testing.assert_allclose(cached.torque, live.torque, rtol=0, atol=run.gains.kp * 1e-8)

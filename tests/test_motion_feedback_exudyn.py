@@ -13,26 +13,35 @@ the three moves (settling time <= 0.008 %).
 
 import pytest
 
-import flexarm as fa
-
 pytest.importorskip(
     "exudyn", reason="Exudyn is not installed (pip install exudyn==1.13.6, see environment.txt)"
 )
 from flexarm.motion.feedback import simulate_pd  # noqa: E402
+from flexarm.study.verification import exudyn_cache as cache  # noqa: E402
+from flexarm.study.verification import exudyn_runs  # noqa: E402
 from flexarm.study.verification.exudyn_servo import simulate_pd_exudyn  # noqa: E402
 
-ROBOT = fa.paper_manipulator(joint_angles_deg=(0.0, 0.0), hub_inertia=0.1)
 #: A stiff, well-damped motor (rigid pole ~47 rad/s above omega_1 = 39 rad/s, zeta ~0.5 of
-#: the rigid robot's 8.9 kg m^2): the tip settles within 2 s after each move.
-KP, KD = 2e4, 300.0
-MOVES = [("rest-to-rest", 1.0, 90.0), ("rest-to-rest", 0.37, 90.0), ("turn", 2.0, None)]
+#: the rigid robot's 8.9 kg m^2) on Section VI's robot with a 0.1 kg m^2 hub: the tip settles
+#: within 2 s after each move. Exudyn's runs are read from its cache of histories, each run's
+#: inputs checked against its stored key (tests/test_exudyn_cache.py reruns one case live).
+ROBOT, KP, KD = cache.SERVO_ROBOT, cache.SERVO_KP, cache.SERVO_KD
+MOVES = [m[:3] for m in cache.SERVO_MOVES if m[4] > 0]
+
+
+def exudyn(**kwargs):
+    """Exudyn's closed-loop run of these arguments, read from the cache (none is made live)."""
+    live = exudyn_runs.SOURCES["live"]
+    run = simulate_pd_exudyn(ROBOT, KP, KD, runner=exudyn_runs.stored_or_live_servo, **kwargs)
+    assert exudyn_runs.SOURCES["live"] == live, f"not cached: run {cache.REGENERATE}"
+    return run
 
 
 @pytest.mark.parametrize(("move", "move_time", "angle"), MOVES)
 def test_simulate_pd_agrees_with_exudyn_within_one_percent(move, move_time, angle):
     kwargs = dict(move=move, move_time=move_time, angle_deg=angle, settle=2.0)
     ours = simulate_pd(ROBOT, KP, KD, **kwargs)
-    theirs = simulate_pd_exudyn(ROBOT, KP, KD, **kwargs)
+    theirs = exudyn(**kwargs)
     assert ours.settling_time is not None and theirs.settling_time is not None
     assert ours.settling_time > move_time  # the tip is still moving at the move's end
     assert ours.residual_amplitude == pytest.approx(theirs.residual_amplitude, rel=0.01)
@@ -45,6 +54,6 @@ def test_exudyn_holds_the_sagging_robot_where_flexarm_does():
     equilibria."""
     kwargs = dict(move_time=0.37, angle_deg=-90.0, start_deg=90.0, settle=0.0)
     ours = simulate_pd(ROBOT, KP, KD, **kwargs)
-    theirs = simulate_pd_exudyn(ROBOT, KP, KD, **kwargs)
+    theirs = exudyn(**kwargs)
     assert ours.theta_final < -1e-4
     assert ours.theta_final == pytest.approx(theirs.theta_final, rel=0.01)

@@ -32,7 +32,7 @@ from flexarm.study.dynamics_moves import (
     MOVES_COMPARED,
     SHAPERS_COMPARED,
 )
-from flexarm.study.verification.exudyn_cache import stored_or_live
+from flexarm.study.verification.exudyn_runs import stored_or_live
 
 #: The models side by side: flexarm's two physics and Exudyn's geometrically exact cables.
 MODELS = ("linear", "coupled", "exudyn")

@@ -18,6 +18,7 @@ case live.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import hashlib
 import inspect
@@ -25,7 +26,6 @@ import io
 import json
 import warnings
 import zipfile
-from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -38,6 +38,7 @@ from flexarm.references import exudyn as fx
 from flexarm.spec import STANDARD_GRAVITY
 from flexarm.study import dynamics_moves as moves
 from flexarm.study.outputs import REFERENCE
+from flexarm.study.verification import exudyn_servo as servo
 
 #: The index (keys, JSON) and the histories (tip x, y per sample, compressed npz).
 INDEX = REFERENCE / "exudyn_histories.json"
@@ -55,8 +56,9 @@ class StaleCacheError(RuntimeError):
 
 @dataclass(frozen=True)
 class Run:
-    """One prescribed-hub Exudyn integration: ``theta(t)`` (rad) for ``steps`` steps of ``dt``
-    (s), from the static sag under ``gravity`` (m/s^2)."""
+    """One Exudyn integration for ``steps`` steps of ``dt`` (s) from the static sag under
+    ``gravity`` (m/s^2): the hub angle ``theta(t)`` (rad) prescribed, or with ``gains`` the
+    hub driven by the PD motor tracking it (:mod:`~flexarm.study.verification.exudyn_servo`)."""
 
     robot: Manipulator
     theta: Callable[[float], float]
@@ -64,23 +66,34 @@ class Run:
     dt: float
     gravity: float
     elements_per_arm: int = fx.ELEMENTS_PER_ARM
+    gains: servo.ServoGains | None = None
 
     @property
     def t_end(self) -> float:
         """End time of the run (s)."""
         return self.steps * self.dt
 
-    def live(self) -> fx.ExudynResponse:
+    def live(self) -> fx.ExudynResponse | servo.ServoHistory:
         """Run Exudyn now."""
-        return fx.exudyn_response(
-            self.robot, self.theta, self.t_end, self.dt, self.gravity, self.elements_per_arm
-        )
+        if self.gains is None:
+            return fx.exudyn_response(
+                self.robot, self.theta, self.t_end, self.dt, self.gravity, self.elements_per_arm
+            )
+        return servo.exudyn_servo_response(
+            self.robot, self.theta, self.gains, self.t_end, self.dt, self.gravity,
+            self.elements_per_arm,
+        )  # fmt: skip
 
 
 @functools.cache
-def _source_hash() -> str:
-    """SHA-256 (16 hex digits) of the source of what builds and integrates Exudyn's model."""
-    parts = (fx.build_robot, fx._settings, fx._solve_static, fx.exudyn_response, fx.integrate)
+def _source_hash(driven: bool = False) -> str:
+    """SHA-256 (16 hex digits) of the source of what builds and integrates Exudyn's model (and
+    its PD motor if ``driven``)."""
+    parts: tuple[Callable | type, ...] = (
+        fx.build_robot, fx._settings, fx._solve_static, fx.exudyn_response, fx.integrate
+    )  # fmt: skip
+    if driven:
+        parts += (servo.ServoGains, servo._drive, servo.exudyn_servo_response)
     text = "".join(inspect.getsource(f) for f in parts)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -89,9 +102,11 @@ def key(run: Run) -> dict:
     """Every input of ``run`` that Exudyn sees, as JSON-ready values."""
     times = np.linspace(0.0, run.t_end, COMMAND_SAMPLES)
     arms = [[a.length, a.E, a.rho, a.area, a.inertia] for a in run.robot.arms]
+    motor = {} if run.gains is None else dataclasses.asdict(run.gains)
     return {
+        **motor,
         "exudyn": fx.EXUDYN_VERSION,
-        "source": _source_hash(),
+        "source": _source_hash(run.gains is not None),
         "newton_tolerance": fx.NEWTON_TOLERANCE,
         "elements_per_arm": int(run.elements_per_arm),
         "steps": int(run.steps),
@@ -194,8 +209,46 @@ def _notebook_cases() -> dict[str, Callable[[], Run]]:
     return cases
 
 
+#: tests/test_motion_feedback_exudyn.py's robot on its PD motor: Section VI's straight arms,
+#: a 0.1 kg m^2 hub, a stiff well-damped motor (kp in N m/rad, kd in N m s/rad).
+SERVO_ROBOT = paper_manipulator(joint_angles_deg=(0.0, 0.0), hub_inertia=0.1)
+SERVO_KP, SERVO_KD = 2e4, 300.0
+#: Its closed-loop runs: (move, move time in s, angle, start angle in deg, settle in s), the
+#: three moves of the comparison with 2 s to settle and the weight held arm down.
+SERVO_MOVES = (
+    *((move, time, angle, 0.0, 2.0) for move, time, angle in moves.MOVES_COMPARED),
+    ("rest-to-rest", 0.37, -90.0, 90.0, 0.0),
+)
+
+
+def servo_run(
+    move: str, move_time: float, angle_deg: float | None, start_deg: float, settle: float
+) -> Run:
+    """The closed-loop Exudyn run of
+    :func:`~flexarm.study.verification.exudyn_servo.simulate_pd_exudyn` for
+    :data:`SERVO_ROBOT` and these arguments."""
+    i = servo.pd_exudyn_inputs(
+        SERVO_ROBOT, SERVO_KP, SERVO_KD, move, move_time, angle_deg, start_deg=start_deg,
+        settle=settle,
+    )  # fmt: skip
+    return Run(i.arms, i.theta, i.n_total, i.dt, i.gravity, i.elements_per_arm, i.gains)
+
+
+def _servo_cases() -> dict[str, Callable[[], Run]]:
+    return {
+        f"servo {move} {time:g}s to {angle} from {start:g} settle {settle:g}s": _bind(
+            servo_run, move, time, angle, start, settle
+        )
+        for move, time, angle, start, settle in SERVO_MOVES
+    }
+
+
 #: Every cached run, by name: a function that builds it from the current code.
-CASES: dict[str, Callable[[], Run]] = {**_coupled_cases(), **_notebook_cases()}
+CASES: dict[str, Callable[[], Run]] = {
+    **_coupled_cases(),
+    **_notebook_cases(),
+    **_servo_cases(),
+}
 
 
 # ------------------------------------------------------------------ reading and writing
@@ -204,7 +257,7 @@ def stored_keys() -> dict[str, dict]:
     return json.loads(INDEX.read_text()) if INDEX.is_file() else {}
 
 
-def history(name: str, run: Run | None = None) -> fx.ExudynResponse:
+def history(name: str, run: Run | None = None) -> fx.ExudynResponse | servo.ServoHistory:
     """The cached Exudyn response of case ``name`` (built by :data:`CASES`, or ``run``): the
     stored tip history, with the hub angle and the rigid tip of the current command.
 
@@ -219,60 +272,21 @@ def history(name: str, run: Run | None = None) -> fx.ExudynResponse:
             f"cached Exudyn run {name!r} is stale ({', '.join(changed)} changed): run {REGENERATE}"
         )
     with np.load(HISTORIES) as data:
-        t, tip = data[name][:, 0], data[name][:, 1:]
-    theta = np.array([run.theta(float(s)) for s in t])
-    return fx.ExudynResponse(t, theta, tip, fx._rigid_tip(run.robot, theta), float("nan"))
+        t, tip, hub = data[name][:, 0], data[name][:, 1:3], data[name][:, 3:]
+    ref = np.array([run.theta(float(s)) for s in t])
+    if run.gains is None:
+        return fx.ExudynResponse(t, ref, tip, fx._rigid_tip(run.robot, ref), float("nan"))
+    theta, rate = hub[:, 0], hub[:, 1]  # as exudyn_servo_response makes the torque
+    torque = np.array([run.gains.torque(e, r) for e, r in zip(ref - theta, rate, strict=True)])
+    return servo.ServoHistory(t, theta, rate, tip, torque, float("nan"))
 
 
-#: The entries of a key that come from the code rather than the run (a change means a stale
-#: cache, not another run).
-CODE_ENTRIES = frozenset({"exudyn", "source", "newton_tolerance"})
-#: How this process's runs of :func:`stored_or_live` were obtained: "stored" or "live".
-SOURCES: Counter = Counter()
-
-
-def matching(run: Run) -> str | None:
-    """The name of the cached run whose key equals ``run``'s (to :data:`KEY_RTOL`), or None.
-
-    Raises StaleCacheError if a cached run differs from it only in entries of the code
-    (:data:`CODE_ENTRIES`): the cache predates the code."""
-    current = key(run)
-    for name, stored in stored_keys().items():
-        changed = differences(stored, current)
-        if not changed:
-            return name
-        if set(changed) <= CODE_ENTRIES:
-            raise StaleCacheError(
-                f"cached Exudyn run {name!r} is stale ({', '.join(changed)} changed): "
-                f"run {REGENERATE}"
-            )
-    return None
-
-
-def stored_or_live(
-    robot: Manipulator,
-    theta1_of_t: Callable[[float], float],
-    t_end: float,
-    dt: float,
-    gravity: float = 0.0,
-    elements_per_arm: int = fx.ELEMENTS_PER_ARM,
-) -> fx.ExudynResponse:
-    """:func:`~flexarm.references.exudyn.exudyn_response` of these arguments: the cached history
-    if the cache holds this very run (:func:`matching`), else Exudyn run now. Counted in
-    :data:`SOURCES`."""
-    run = Run(robot, theta1_of_t, max(1, round(t_end / dt)), dt, gravity, elements_per_arm)
-    name = matching(run)
-    SOURCES["live" if name is None else "stored"] += 1
-    return run.live() if name is None else history(name, run)
-
-
-def provenance() -> str:
-    """Where this process's Exudyn runs came from, in one line (:data:`SOURCES`)."""
-    stored, live = SOURCES["stored"], SOURCES["live"]
-    return (
-        f"Exudyn {fx.EXUDYN_VERSION}: {stored} runs read from {HISTORIES.name} (each run's "
-        f"inputs equal to its stored key, numbers to {KEY_RTOL:g}), {live} run live"
-    )
+def _columns(response: fx.ExudynResponse | servo.ServoHistory) -> np.ndarray:
+    """What the cache keeps of a response: t, the tip (x, y) and, driven, the hub's angle and
+    rate."""
+    if isinstance(response, servo.ServoHistory):
+        return np.column_stack([response.t, response.tip, response.theta, response.rate])
+    return np.column_stack([response.t, response.tip])
 
 
 def write_cache(names=None) -> dict[str, dict]:
@@ -285,7 +299,7 @@ def write_cache(names=None) -> dict[str, dict]:
         response = run.live()
         if len(response.t) != run.steps + 1:
             raise RuntimeError(f"{name}: Exudyn returned {len(response.t)} samples")
-        arrays[name] = np.column_stack([response.t, response.tip])
+        arrays[name] = _columns(response)
         keys[name] = key(run)
         print(f"{name}: {len(response.t)} samples, {response.wall_time:.1f} s", flush=True)
     arrays = {k: arrays[k] for k in CASES if k in arrays}
@@ -316,7 +330,6 @@ if __name__ == "__main__":
 
 __all__ = [
     "CASES",
-    "CODE_ENTRIES",
     "COUPLED_MOVES",
     "HISTORIES",
     "INDEX",
@@ -328,11 +341,12 @@ __all__ = [
     "differences",
     "history",
     "key",
-    "matching",
     "notebook_run",
-    "provenance",
-    "SOURCES",
     "stored_keys",
-    "stored_or_live",
+    "servo_run",
+    "SERVO_KD",
+    "SERVO_KP",
+    "SERVO_MOVES",
+    "SERVO_ROBOT",
     "write_cache",
 ]

@@ -175,7 +175,27 @@ class ExudynClosedLoop(ServoMetrics):
         return np.linalg.norm(self.history.tip - self.tip_final, axis=1)
 
 
-def simulate_pd_exudyn(
+@dataclass(frozen=True)
+class ServoInputs:
+    """What :func:`simulate_pd_exudyn` hands Exudyn: the robot without its hub inertia (Exudyn's
+    hub body carries it), the command, the gains, the step (s), the samples up to the move's
+    end and in all, the gravity (m/s^2) and the cables per arm."""
+
+    arms: Manipulator
+    command: Command
+    gains: ServoGains
+    dt: float
+    n_move: int
+    n_total: int
+    gravity: float
+    elements_per_arm: int
+
+    def theta(self, t: float) -> float:
+        """The hub command at ``t`` (rad)."""
+        return float(self.command.theta(t))
+
+
+def pd_exudyn_inputs(
     manipulator: Manipulator,
     kp: float,
     kd: float = 0.0,
@@ -191,11 +211,9 @@ def simulate_pd_exudyn(
     dt: float | None = None,
     settle: float | None = None,
     elements_per_arm: int | None = None,
-) -> ExudynClosedLoop:
-    """:func:`flexarm.motion.feedback.simulate_pd`'s move (same command, shaper designed on the
-    same coupled omega_1 of flexarm's default mesh, same default observation time) on Exudyn's
-    robot, step ``dt`` (default :data:`~flexarm.motion.multibody.EXUDYN_DT`), shortened so
-    that the move ends on a sample. Undamped, no payload (Exudyn's model)."""
+) -> ServoInputs:
+    """The inputs of :func:`simulate_pd_exudyn`'s run for these arguments (its parameters),
+    checked as it checks them; nothing is integrated."""
     motor = Motor(kp, kd, torque_limit)
     design_omega = check_design(shaper, design_omega)
     if not isinstance(manipulator, Manipulator):
@@ -215,10 +233,29 @@ def simulate_pd_exudyn(
     dt, n_move, n_total = run_samples(command.end_time, dt, settle)
     gains = ServoGains(motor.kp, motor.kd, j, motor.torque_limit)
     n = ELEMENTS_PER_ARM if elements_per_arm is None else elements_per_arm
-    # the robot without its hub inertia: Exudyn's hub body carries it (build_robot)
     arms = dataclasses.replace(manipulator, hub_inertia=0.0)
-    history = exudyn_servo_response(
-        arms, lambda t: float(command.theta(t)), gains, n_total * dt, dt, gravity, n
+    return ServoInputs(arms, command, gains, dt, n_move, n_total, gravity, n)
+
+
+def simulate_pd_exudyn(
+    manipulator: Manipulator,
+    kp: float,
+    kd: float = 0.0,
+    *args,
+    runner: Callable[..., ServoHistory] | None = None,
+    **kwargs,
+) -> ExudynClosedLoop:
+    """:func:`flexarm.motion.feedback.simulate_pd`'s move (same command, shaper designed on the
+    same coupled omega_1 of flexarm's default mesh, same default observation time) on Exudyn's
+    robot, step ``dt`` (default :data:`~flexarm.motion.multibody.EXUDYN_DT`), shortened so
+    that the move ends on a sample. Undamped, no payload (Exudyn's model). The arguments are
+    :func:`pd_exudyn_inputs`'s; ``runner`` integrates: :func:`exudyn_servo_response` (default)
+    or a function of its arguments with its result (such as a store of earlier runs)."""
+    inputs = pd_exudyn_inputs(manipulator, kp, kd, *args, **kwargs)
+    arms, command, gains, dt = inputs.arms, inputs.command, inputs.gains, inputs.dt
+    gravity, n = inputs.gravity, inputs.elements_per_arm
+    history = (exudyn_servo_response if runner is None else runner)(
+        arms, inputs.theta, gains, inputs.n_total * dt, dt, gravity, n
     )
     final = float(command.theta(command.end_time))
     tip_final, theta_final = exudyn_servo_static(arms, final, gains, gravity, n)
@@ -230,7 +267,9 @@ __all__ = [
     "ExudynClosedLoop",
     "ServoGains",
     "ServoHistory",
+    "ServoInputs",
     "exudyn_servo_response",
     "exudyn_servo_static",
+    "pd_exudyn_inputs",
     "simulate_pd_exudyn",
 ]
