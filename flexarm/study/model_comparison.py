@@ -5,9 +5,8 @@ the difference to each coupling term, and the move times where large deflection 
 Every function runs flexarm's models. Exudyn's run of the same arguments is made once per process
 (:func:`exudyn_run`: the attribution and the deflection range repeat 5 of notebook 10a's 18
 Exudyn runs), and read from the cache of Exudyn's histories when it holds that very run
-(:func:`~flexarm.study.verification.exudyn_cache.stored_or_live`, as CalculiX's runs are read
-from theirs). flexarm runs at its default step (T1/64,
-:meth:`~flexarm.motion.RotatingArm.simulate`), Exudyn at
+(:func:`~flexarm.study.verification.exudyn_runs.stored_or_live`). flexarm runs at its default
+step (T1/64, :meth:`~flexarm.motion.RotatingArm.simulate`), Exudyn at
 :data:`~flexarm.motion.multibody.EXUDYN_DT`, both as ``python -m flexarm simulate`` does.
 """
 
