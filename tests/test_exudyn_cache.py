@@ -124,6 +124,11 @@ def test_a_closed_loop_case_rerun_live_reproduces_the_cache():
     live, cached = run.live(), cache.history(name, run)
     np.testing.assert_array_equal(live.t, cached.t)
     assert np.abs(live.tip - cached.tip).max() <= 10 * TIP_ERROR
-    reach = sum(a.length for a in run.robot.arms)
-    assert np.abs(live.theta - cached.theta).max() <= 10 * TIP_ERROR / reach
-    np.testing.assert_allclose(cached.torque, live.torque, rtol=0, atol=run.gains.kp * 1e-8)
+    # the hub angle to the tip's error over the robot's length, its rate to what the
+    # trapezoidal rule makes of it (v' = 2 dq / dt - v), the torque to kp and kd times those
+    angle = 10 * TIP_ERROR / sum(a.length for a in run.robot.arms)
+    rate = 2 * angle / run.dt
+    assert np.abs(live.theta - cached.theta).max() <= angle
+    assert np.abs(live.rate - cached.rate).max() <= rate
+    torque = run.gains.kp * angle + run.gains.kd * rate
+    assert np.abs(live.torque - cached.torque).max() <= torque
