@@ -2,18 +2,22 @@
 CalculiX's runs are cached: the tests compare flexarm with Exudyn's numbers without rerunning
 Exudyn's time integration (minutes of CPU) every time.
 
-A :class:`Run` is one prescribed-hub integration of
-:func:`flexarm.references.exudyn.exudyn_response`; the cache holds its sample times and tip.
-Its *key* (:func:`key`) holds every input that Exudyn sees: the arms, the elbow angles, the
-weight, the step and the step count, the cable mesh, the hub command sampled at 65 times, the
-Exudyn version, the Newton tolerance and a hash of the source of the functions that build and
-integrate Exudyn's model. :func:`history` returns the cached history of a run only if its key
-equals the stored one (numbers to 1e-9 relative: round-off of flexarm's own design frequency
-on another BLAS kernel is ~1e-15), and otherwise raises :class:`StaleCacheError`, which names
+A :class:`Run` is one integration: the hub prescribed
+(:func:`flexarm.references.exudyn.exudyn_response`; the cache holds its sample times and tip)
+or driven by the PD motor
+(:func:`~flexarm.study.verification.exudyn_servo.exudyn_servo_response`; also the hub's angle
+and rate). Its *key* (:func:`key`) holds every input that Exudyn sees: the arms, the elbow
+angles, the weight, the step and the step count, the cable mesh, the hub command sampled at 65
+times, the motor's gains and hub inertia, the Exudyn version, the Newton tolerance and a hash
+of the source of the functions that build and integrate Exudyn's model. :func:`history`
+returns the cached history of a run only if its key equals the stored one (numbers to 1e-9
+relative: round-off of flexarm's own design frequency on another BLAS kernel is ~1e-15), and
+otherwise raises :class:`StaleCacheError`, which names
 the differing inputs and the command that regenerates the cache (``make references``, i.e.
 ``python -m flexarm.study.verification.exudyn_cache``). :data:`CASES` lists the cached runs;
 ``tests/test_exudyn_cache.py`` checks every stored key against the current code and runs one
-case live.
+case of each kind live. :mod:`~flexarm.study.verification.exudyn_runs` reads a run from the
+cache when it holds it.
 """
 
 from __future__ import annotations
@@ -40,7 +44,8 @@ from flexarm.study import dynamics_moves as moves
 from flexarm.study.outputs import REFERENCE
 from flexarm.study.verification import exudyn_servo as servo
 
-#: The index (keys, JSON) and the histories (tip x, y per sample, compressed npz).
+#: The index (keys, JSON) and the histories (per sample: t, tip x, y and, on the PD motor, the
+#: hub angle and rate; compressed npz).
 INDEX = REFERENCE / "exudyn_histories.json"
 HISTORIES = REFERENCE / "exudyn_histories.npz"
 #: Relative tolerance of a number of the key (round-off of a computed input is ~1e-15).
@@ -189,8 +194,8 @@ def notebook_run(
     inputs = exudyn_inputs(
         robot, move, move_time, angle_deg, shaper, gravity=STANDARD_GRAVITY, dt=dt
     )
-    steps = inputs.n_total
-    return Run(robot, inputs.theta, steps, inputs.dt, inputs.gravity, inputs.elements_per_arm)
+    i = inputs
+    return Run(robot, i.theta, i.n_total, i.dt, i.gravity, i.elements_per_arm)
 
 
 def _notebook_cases() -> dict[str, Callable[[], Run]]:
